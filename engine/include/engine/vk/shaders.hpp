@@ -1,0 +1,70 @@
+#pragma once
+// SPIR-V by name. Shaders are compiled at build time (cmake/EngineShaders.cmake) into the build
+// folder; the runtime finds "lpv/propagate.gather.comp" as lpv/propagate.gather.comp.spv under the
+// first folder of: $ENGINE_SHADER_PATH (':'-separated), the build's shader folder, and
+// <executable folder>/shaders. A small reflection of the SPIR-V gives each pipeline its
+// descriptor layout, push-constant size and workgroup size, so C++ never restates them.
+#include <vulkan/vulkan.h>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace eng::vk {
+
+class Context;
+
+struct DescriptorBinding {
+    uint32_t set = 0;
+    uint32_t binding = 0;
+    VkDescriptorType type = VK_DESCRIPTOR_TYPE_MAX_ENUM;
+    uint32_t count = 1;
+    VkImageViewType view_type = VK_IMAGE_VIEW_TYPE_2D;  // images: the dimensionality declared
+    std::string name;
+};
+
+struct ShaderReflection {
+    VkShaderStageFlagBits stage = VK_SHADER_STAGE_ALL;
+    std::array<uint32_t, 3> local_size{1, 1, 1};
+    std::vector<DescriptorBinding> bindings;
+    uint32_t push_constant_size = 0;
+};
+
+// Throws eng::Error (naming `what`) when the words are not a SPIR-V module.
+ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view what);
+
+struct ShaderModule {
+    std::string name;
+    std::filesystem::path path;
+    VkShaderModule module = VK_NULL_HANDLE;
+    ShaderReflection reflection;
+};
+
+std::vector<std::filesystem::path> default_shader_paths();
+
+class ShaderLibrary {
+public:
+    explicit ShaderLibrary(Context& context,
+                           std::vector<std::filesystem::path> search = default_shader_paths());
+    ~ShaderLibrary();
+    ShaderLibrary(const ShaderLibrary&) = delete;
+    ShaderLibrary& operator=(const ShaderLibrary&) = delete;
+
+    // Loads (once) and returns the shader; throws naming the folders searched.
+    const ShaderModule& get(std::string_view name);
+    std::filesystem::path find(std::string_view name) const;
+    const std::vector<std::filesystem::path>& search_paths() const { return search_; }
+
+private:
+    Context& context_;
+    std::vector<std::filesystem::path> search_;
+    std::map<std::string, std::unique_ptr<ShaderModule>, std::less<>> modules_;
+};
+
+}  // namespace eng::vk

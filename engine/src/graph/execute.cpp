@@ -1,0 +1,31 @@
+#include "engine/graph/backend.hpp"
+#include "engine/graph/node_context.hpp"
+#include "engine/util/error.hpp"
+
+namespace eng::rg {
+
+void execute(const CompiledGraph& graph, GraphBackend& backend) {
+    backend.begin_graph(graph);
+    for (uint32_t n : graph.order) {
+        const NodeDecl& node = graph.graph->node(n);
+        backend.begin_node(graph, n);
+        NodeContext ctx(graph, n, backend);
+        if (node.pass_count == 1) {
+            ctx.begin_pass(0);
+            node.execute(ctx);
+            ctx.end_pass();
+        } else {
+            node.execute(ctx);
+            if (ctx.passes_recorded() != node.pass_count) {
+                fail("multi-pass node '{}' recorded {} of its {} passes; its execute must call "
+                     "begin_pass(i)/end_pass() for every pass in order",
+                     node.name, ctx.passes_recorded(), node.pass_count);
+            }
+        }
+        backend.end_node(graph, n);
+    }
+    backend.barriers(graph, graph.final_barriers);
+    backend.end_graph(graph);
+}
+
+}  // namespace eng::rg

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Helpers shared by the tests: the GPU fixture (validation on, errors counted), image comparison.
+add_library(test_support STATIC support/gpu_fixture.cpp support/image_compare.cpp)
+target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(test_support PUBLIC eng::engine GTest::gtest)
+target_compile_definitions(test_support PUBLIC
+    TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+    SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+engine_set_warnings(test_support)
+
+# engine_add_test(<name> LABELS <labels> SOURCES <files> [LIBS <libs>])
+# Each test case runs as its own ctest test (gtest_discover_tests), labelled for selection:
+#   unit - no GPU (null backend, CPU maths)      gpu - runs on the Vulkan device (lavapipe)
+function(engine_add_test name)
+    cmake_parse_arguments(ARG "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE test_support GTest::gtest_main ${ARG_LIBS})
+    engine_set_warnings(${name})
+    gtest_discover_tests(${name}
+        PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp"
+        DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_dirs)
+foreach(dir ${test_dirs})
+    if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+        add_subdirectory(${dir})
+    endif()
+endforeach()

@@ -1,0 +1,46 @@
+#include "gpu_fixture.hpp"
+
+namespace eng::test {
+
+Gpu& gpu(const vk::DeviceRequirements& requirements) {
+    static Gpu instance = [&] {
+        Gpu g;
+        vk::ContextDesc desc;
+        desc.app_name = "tests";
+        desc.validation = true;
+        desc.synchronization_validation = true;
+        desc.requirements = requirements;
+        g.context = std::make_unique<vk::Context>(desc);
+        g.shaders = std::make_unique<vk::ShaderLibrary>(*g.context);
+        g.pipelines = std::make_unique<vk::PipelineCache>(*g.context, *g.shaders);
+        return g;
+    }();
+    return instance;
+}
+
+std::filesystem::path output_dir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::filesystem::path dir = TEST_OUTPUT_DIR;
+    if (info) dir /= info->test_suite_name();
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+std::filesystem::path shared_dir() {
+    const std::filesystem::path dir = SHARED_DIR;
+    std::error_code ec;
+    return std::filesystem::is_directory(dir, ec) ? std::filesystem::canonical(dir) : std::filesystem::path{};
+}
+
+void GpuTest::SetUp() { errors_before_ = gpu().context->validation().errors(); }
+
+void GpuTest::TearDown() {
+    vk::Context& ctx = *gpu().context;
+    ctx.wait_idle();
+    const uint32_t errors = ctx.validation().errors() - errors_before_;
+    std::string messages;
+    for (const auto& m : ctx.validation().messages()) messages += "\n  " + m;
+    EXPECT_EQ(errors, 0u) << "validation errors during the test:" << messages;
+}
+
+}  // namespace eng::test

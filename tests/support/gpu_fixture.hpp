@@ -1,0 +1,44 @@
+#pragma once
+// GPU tests: one validated Vulkan context per test process (validation layers and synchronization
+// validation always on), and a fixture that fails the test if the layers reported any error while
+// it ran.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "engine/util/error.hpp"
+#include "engine/vk/context.hpp"
+#include "engine/vk/pipeline.hpp"
+#include "engine/vk/shaders.hpp"
+
+namespace eng::test {
+
+struct Gpu {
+    std::unique_ptr<vk::Context> context;
+    std::unique_ptr<vk::ShaderLibrary> shaders;
+    std::unique_ptr<vk::PipelineCache> pipelines;
+};
+
+// Created on first use with validation; `requirements` only matter on that first call.
+Gpu& gpu(const vk::DeviceRequirements& requirements = {});
+
+// Where tests write images: <build>/test-output/<suite>/.
+std::filesystem::path output_dir();
+// ../shared next to the checkout (scenes, truth images), or empty when absent.
+std::filesystem::path shared_dir();
+
+class GpuTest : public ::testing::Test {
+protected:
+    void SetUp() override;
+    void TearDown() override;
+    vk::Context& context() { return *gpu().context; }
+    vk::ShaderLibrary& shaders() { return *gpu().shaders; }
+    vk::PipelineCache& pipelines() { return *gpu().pipelines; }
+
+private:
+    uint32_t errors_before_ = 0;
+};
+
+}  // namespace eng::test

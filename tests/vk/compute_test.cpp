@@ -1,0 +1,198 @@
+// Compute nodes on the device, with results read back to the host.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "engine/graph/executor.hpp"
+#include "engine/graph/node_context.hpp"
+#include "engine/vk/resources.hpp"
+#include "engine/vk/transfer.hpp"
+#include "gpu_fixture.hpp"
+
+namespace eng::test {
+namespace {
+
+using rg::ImageHandle;
+using rg::NodeBuilder;
+using rg::RenderGraph;
+using rg::Usage;
+
+struct FillPush {
+    float offset;
+    uint32_t width, height;
+};
+
+// A host-visible buffer the graph copies into and the host reads after the frame.
+rg::BufferHandle import_readback(RenderGraph& g, const vk::Buffer& buffer) {
+    rg::ImportedBuffer imp;
+    imp.buffer = buffer.handle();
+    imp.info.size = buffer.size();
+    imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                  VK_ACCESS_2_HOST_READ_BIT};
+    return g.import_buffer("readback", imp);
+}
+
+// fill (compute, storage image) -> copy to a host buffer (transfer).
+std::vector<float> run_fill(GpuTest& t, vk::Context& ctx, vk::PipelineCache& pipelines,
+                            const std::string& shader, uint32_t w, uint32_t h, float offset) {
+    (void)t;
+    vk::Buffer host(ctx, {VkDeviceSize(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                          vk::MemoryUsage::Readback, "readback"});
+    RenderGraph g;
+    struct Fill {
+        ImageHandle image;
+    };
+    const Fill& fill = g.add_compute_node<Fill>(
+        "fill",
+        [&](NodeBuilder& b, Fill& d) {
+            d.image = b.write(b.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h)));
+        },
+        [&, shader](const Fill& d, rg::NodeContext& c) {
+            const auto& p = c.compute_pipeline(shader);
+            c.bind(p, {{0, d.image}});
+            c.push(FillPush{offset, w, h});
+            c.dispatch_threads(w, h);
+        });
+    struct Copy {
+        ImageHandle src;
+        rg::BufferHandle dst;
+    };
+    const auto dst = import_readback(g, host);
+    g.add_transfer_node<Copy>(
+        "copy",
+        [&](NodeBuilder& b, Copy& d) {
+            d.src = b.read(fill.image, Usage::TransferSrc);
+            d.dst = b.write(dst, Usage::TransferDst);
+        },
+        [w, h](const Copy& d, rg::NodeContext& c) {
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {w, h, 1};
+            vkCmdCopyImageToBuffer(c.cmd(), c.image(d.src), c.layout(d.src), c.buffer(d.dst), 1,
+                                   &region);
+        });
+    rg::GraphExecutor executor(ctx, pipelines);
+    executor.run(g.compile());
+    std::vector<float> out(size_t(w) * h);
+    host.invalidate();
+    std::memcpy(out.data(), host.mapped(), out.size() * 4);
+    return out;
+}
+
+class Compute : public GpuTest {};
+
+TEST_F(Compute, NodeWritesAnImageThatIsReadBack) {
+    const uint32_t w = 37, h = 23;  // not a multiple of the 8x8 workgroup
+    const auto values = run_fill(*this, context(), pipelines(), "tests/fill.comp", w, h, 0.5f);
+    for (uint32_t y = 0; y < h; ++y) {
+        for (uint32_t x = 0; x < w; ++x) {
+            ASSERT_FLOAT_EQ(values[y * w + x], float(x + w * y) + 0.5f) << x << "," << y;
+        }
+    }
+}
+
+TEST_F(Compute, ShaderVariantsComeFromPerVariantDefines) {
+    const uint32_t w = 16, h = 4;
+    const auto values = run_fill(*this, context(), pipelines(), "tests/fill.scaled.comp", w, h, 1.0f);
+    for (uint32_t i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(values[i], float(i) * 3.0f + 1.0f);
+}
+
+TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {
+    const uint32_t w = 16, h = 16, n = w * h;
+    std::vector<float> add(n);
+    for (uint32_t i = 0; i < n; ++i) add[i] = float(i % 7);
+    vk::Buffer add_buffer(context(), {n * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                      vk::MemoryUsage::GpuOnly, "add"});
+    vk::upload_buffer(context(), add_buffer, vk::as_bytes(add));
+    vk::Buffer host(context(), {n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "host"});
+
+    RenderGraph g;
+    rg::ImportedBuffer add_import;
+    add_import.buffer = add_buffer.handle();
+    add_import.info.size = n * 4;
+    auto add_handle = g.import_buffer("add", add_import);
+    ImageHandle values = g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h));
+    values = g.add_node("fill", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+                  c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});
+                  c.push(FillPush{0.0f, w, h});
+                  c.dispatch_threads(w, h);
+              }).write(values);
+    auto sum = g.create_buffer("sum", {n * 4});
+    vk::Sampler sampler(context(), {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
+    rg::NodeBuilder sum_node = g.add_node("sum", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+        c.bind(c.compute_pipeline("tests/sum.comp"), {{0, values, sampler.handle()}, {1, add_handle}, {2, sum}});
+        struct {
+            uint32_t width, count;
+        } push{w, n};
+        c.push(push);
+        c.dispatch_threads(n);
+    });
+    sum_node.read(values);
+    sum_node.read(add_handle);
+    sum = sum_node.write(sum);
+    auto dst = import_readback(g, host);
+    rg::NodeBuilder copy = g.add_node("copy", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+        VkBufferCopy region{0, 0, n * 4};
+        vkCmdCopyBuffer(c.cmd(), c.buffer(sum), c.buffer(dst), 1, &region);
+    });
+    copy.read(sum, Usage::TransferSrc);
+    dst = copy.write(dst, Usage::TransferDst);
+    rg::GraphExecutor executor(context(), pipelines());
+    executor.run(g.compile());
+    const float* out = static_cast<const float*>(host.mapped());
+    for (uint32_t i = 0; i < n; ++i) ASSERT_FLOAT_EQ(out[i], float(i) + float(i % 7)) << i;
+}
+
+TEST_F(Compute, BindingAResourceWithTheWrongUsageIsAnError) {
+    RenderGraph g;
+    ImageHandle values = g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
+    values = g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+                  VkClearColorValue clear{};
+                  VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+                  vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1, &range);
+              }).write(values, Usage::TransferDst);
+    // Declared as sampled, bound as a storage image.
+    rg::NodeBuilder wrong = g.add_node("wrong", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+        c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});
+    });
+    wrong.read(values, Usage::Sampled);
+    wrong.side_effect();
+    rg::GraphExecutor executor(context(), pipelines());
+    try {
+        executor.run(g.compile());
+        FAIL();
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("'wrong'"), std::string::npos) << m;
+        EXPECT_NE(m.find("'values'"), std::string::npos) << m;
+        EXPECT_NE(m.find("storage"), std::string::npos) << m;
+    }
+}
+
+TEST_F(Compute, AMissingShaderNamesTheFoldersSearched) {
+    try {
+        pipelines().compute("tests/does_not_exist.comp");
+        FAIL();
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("tests/does_not_exist.comp.spv"), std::string::npos) << m;
+        EXPECT_NE(m.find("ENGINE_SHADER_PATH"), std::string::npos) << m;
+    }
+}
+
+TEST_F(Compute, ReflectionGivesBindingsPushConstantsAndWorkgroupSize) {
+    const auto& p = pipelines().compute("tests/sum.comp");
+    ASSERT_EQ(p.bindings.size(), 3u);
+    EXPECT_EQ(p.bindings[0].type, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
+    EXPECT_EQ(p.bindings[1].type, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    EXPECT_EQ(p.bindings[2].type, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    EXPECT_EQ(p.push_constant_size, 8u);
+    EXPECT_EQ(p.local_size, (std::array<uint32_t, 3>{64, 1, 1}));
+    const auto& f = pipelines().compute("tests/fill.comp");
+    EXPECT_EQ(f.bindings[0].type, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
+    EXPECT_EQ(f.push_constant_size, 12u);
+    EXPECT_EQ(f.local_size, (std::array<uint32_t, 3>{8, 8, 1}));
+}
+
+}  // namespace
+}  // namespace eng::test

@@ -1,0 +1,205 @@
+// Device choice, feature checks, host-owned devices and the validation counter.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "engine/graph/executor.hpp"
+#include "engine/graph/node_context.hpp"
+#include "engine/vk/check.hpp"
+#include "engine/vk/resources.hpp"
+#include "gpu_fixture.hpp"
+
+namespace eng::test {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Context, PicksADeviceAndReportsWhatItIs) {
+    vk::Context ctx(vk::ContextDesc{});
+    EXPECT_FALSE(ctx.info().name.empty());
+    EXPECT_FALSE(ctx.info().driver.empty());
+    EXPECT_GE(ctx.info().api_version, VK_API_VERSION_1_3);
+    EXPECT_TRUE(ctx.has(vk::Feature::DynamicRendering));
+    EXPECT_TRUE(ctx.has(vk::Feature::Synchronization2));
+    EXPECT_TRUE(ctx.has_extension(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME));
+}
+
+TEST(Context, AnUnknownDeviceNameListsTheDevices) {
+    vk::ContextDesc desc;
+    desc.device = "no-such-gpu-9000";
+    const std::string m = error_of([&] { vk::Context ctx(desc); });
+    EXPECT_NE(m.find("'no-such-gpu-9000'"), std::string::npos) << m;
+    EXPECT_NE(m.find("devices:"), std::string::npos) << m;
+}
+
+TEST(Context, TheDeviceCanBeChosenByEnvironment) {
+    vk::Context probe(vk::ContextDesc{});
+    const std::string name = probe.info().name;
+    ::setenv("ENGINE_DEVICE", name.substr(0, 4).c_str(), 1);
+    vk::Context ctx(vk::ContextDesc{});
+    ::unsetenv("ENGINE_DEVICE");
+    EXPECT_EQ(ctx.info().name.substr(0, 4), name.substr(0, 4));
+    ::setenv("ENGINE_DEVICE", "no-such-gpu-9000", 1);
+    const std::string m = error_of([] { vk::Context c(vk::ContextDesc{}); });
+    ::unsetenv("ENGINE_DEVICE");
+    EXPECT_NE(m.find("no-such-gpu-9000"), std::string::npos) << m;
+}
+
+TEST(Context, AMissingRequirementIsNamed) {
+    vk::ContextDesc desc;
+    desc.requirements.require_extension("VK_NV_imaginary_extension");
+    const std::string m = error_of([&] { vk::Context ctx(desc); });
+    EXPECT_NE(m.find("VK_NV_imaginary_extension"), std::string::npos) << m;
+    EXPECT_NE(m.find("no Vulkan device can run the engine"), std::string::npos) << m;
+}
+
+TEST(Context, TheValidationCounterSeesErrors) {
+    // Without this, "zero validation errors" in every other test would prove nothing.
+    vk::ContextDesc desc;
+    desc.validation = true;
+    desc.print_validation_messages = false;
+    vk::Context ctx(desc);
+    ASSERT_TRUE(ctx.validation_enabled());
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = 0;  // VUID-VkBufferCreateInfo-size-00912
+    info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    vkCreateBuffer(ctx.device(), &info, nullptr, &buffer);
+    if (buffer) vkDestroyBuffer(ctx.device(), buffer, nullptr);
+    EXPECT_GE(ctx.validation().errors(), 1u);
+}
+
+TEST(Context, SynchronizationValidationCatchesAMissingBarrier) {
+    vk::ContextDesc desc;
+    desc.validation = true;
+    desc.print_validation_messages = false;
+    vk::Context ctx(desc);
+    vk::Buffer a(ctx, {1024, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                       vk::MemoryUsage::GpuOnly, "a"});
+    vk::Buffer b(ctx, {1024, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                       vk::MemoryUsage::GpuOnly, "b"});
+    ctx.immediate([&](VkCommandBuffer cmd) {
+        VkBufferCopy region{0, 0, 1024};
+        vkCmdCopyBuffer(cmd, a.handle(), b.handle(), 1, &region);
+        vkCmdCopyBuffer(cmd, b.handle(), a.handle(), 1, &region);  // read-after-write, no barrier
+    });
+    EXPECT_GE(ctx.validation().errors(), 1u) << "synchronization validation is not active";
+}
+
+// A host engine creates its own instance and device and lends them to the engine.
+struct HostDevice {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    uint32_t family = 0;
+
+    explicit HostDevice(bool enable_engine_features) {
+        VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+        app.apiVersion = VK_API_VERSION_1_3;
+        VkInstanceCreateInfo ii{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+        ii.pApplicationInfo = &app;
+        ENG_VK_CHECK(vkCreateInstance(&ii, nullptr, &instance));
+        uint32_t count = 1;
+        vkEnumeratePhysicalDevices(instance, &count, &physical);
+        VkPhysicalDeviceVulkan13Features v13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+        v13.dynamicRendering = v13.synchronization2 = v13.maintenance4 = enable_engine_features;
+        VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+        f.pNext = &v13;
+        f.features.geometryShader = f.features.independentBlend = enable_engine_features;
+        const float priority = 1.0f;
+        VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+        qi.queueFamilyIndex = family;
+        qi.queueCount = 1;
+        qi.pQueuePriorities = &priority;
+        const char* ext = VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME;
+        VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+        di.pNext = &f;
+        di.queueCreateInfoCount = 1;
+        di.pQueueCreateInfos = &qi;
+        di.enabledExtensionCount = enable_engine_features ? 1 : 0;
+        di.ppEnabledExtensionNames = &ext;
+        ENG_VK_CHECK(vkCreateDevice(physical, &di, nullptr, &device));
+        vkGetDeviceQueue(device, family, 0, &queue);
+    }
+    ~HostDevice() {
+        vkDestroyDevice(device, nullptr);
+        vkDestroyInstance(instance, nullptr);
+    }
+    vk::ExternalDevice lend(bool with_features) const {
+        vk::ExternalDevice e;
+        e.instance = instance;
+        e.physical_device = physical;
+        e.device = device;
+        e.queue = queue;
+        e.queue_family = family;
+        if (with_features) {
+            e.enabled_features = {vk::Feature::DynamicRendering, vk::Feature::Synchronization2,
+                                  vk::Feature::GeometryShader, vk::Feature::IndependentBlend,
+                                  vk::Feature::Maintenance4};
+            e.enabled_extensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+        }
+        return e;
+    }
+};
+
+TEST(Context, RunsOnADeviceTheHostOwns) {
+    HostDevice host(true);
+    {
+        vk::Context ctx(host.lend(true), {});
+        EXPECT_FALSE(ctx.owns_device());
+        vk::ShaderLibrary shaders(ctx);
+        vk::PipelineCache pipelines(ctx, shaders);
+        vk::Buffer out(ctx, {64 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "out"});
+        rg::RenderGraph g;
+        auto img = g.create_image("img", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
+        img = g.add_node("fill", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+                   c.bind(c.compute_pipeline("tests/fill.comp"), {{0, img}});
+                   struct {
+                       float offset;
+                       uint32_t w, h;
+                   } push{2.0f, 8, 8};
+                   c.push(push);
+                   c.dispatch(1, 1);
+               }).write(img);
+        rg::ImportedBuffer ib;
+        ib.buffer = out.handle();
+        ib.info.size = out.size();
+        ib.final = rg::ResourceState{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                     VK_ACCESS_2_HOST_READ_BIT};
+        auto dst = g.import_buffer("out", ib);
+        rg::NodeBuilder copy = g.add_node("copy", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {8, 8, 1};
+            vkCmdCopyImageToBuffer(c.cmd(), c.image(img), c.layout(img), c.buffer(dst), 1, &region);
+        });
+        copy.read(img, rg::Usage::TransferSrc);
+        dst = copy.write(dst, rg::Usage::TransferDst);
+        rg::GraphExecutor executor(ctx, pipelines);
+        executor.run(g.compile());
+        const float* v = static_cast<const float*>(out.mapped());
+        for (int i = 0; i < 64; ++i) ASSERT_FLOAT_EQ(v[i], float(i) + 2.0f);
+    }
+    // The host's device is still alive and usable after the engine is gone.
+    EXPECT_EQ(vkDeviceWaitIdle(host.device), VK_SUCCESS);
+}
+
+TEST(Context, AHostDeviceWithoutTheEngineFeaturesIsRefusedByName) {
+    HostDevice host(false);
+    const std::string m = error_of([&] { vk::Context ctx(host.lend(false), {}); });
+    for (const char* what : {"dynamicRendering", "synchronization2", "geometryShader",
+                             VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME}) {
+        EXPECT_NE(m.find(what), std::string::npos) << m;
+    }
+}
+
+}  // namespace
+}  // namespace eng::test
