@@ -65,28 +65,29 @@ TEST(GraphBarriers, ComputeGraphicsComputeChain) {
 
     const auto c = g.compile();
     ASSERT_EQ(order_names(c), (std::vector<std::string>{"simulate", "draw", "reduce"}));
-    expect_barriers(g, c.step(0).barriers,
-                    {{"field", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
-                      VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT}},
-                    "simulate");
-    expect_barriers(g, c.step(1).barriers,
-                    {{"field", VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      kGraphicsShaders, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT},
-                     {"color", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                      VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT}},
-                    "draw");
+    expect_barriers(
+        g, c.step(0).barriers,
+        {{"field", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE,
+          VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT}},
+        "simulate");
+    expect_barriers(
+        g, c.step(1).barriers,
+        {{"field", VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+          kGraphicsShaders, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT},
+         {"color", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+          VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT}},
+        "draw");
     // The host buffer starts idle: writing it needs no barrier.
-    expect_barriers(g, c.step(2).barriers,
-                    {{"color", VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT}},
-                    "reduce");
+    expect_barriers(
+        g, c.step(2).barriers,
+        {{"color", VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT}},
+        "reduce");
     expect_barriers(g, c.final_barriers,
                     {{"result", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_UNDEFINED,
                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
@@ -120,8 +121,8 @@ TEST(GraphBarriers, WriteAfterReadWaitsForTheReaders) {
     ASSERT_EQ(refill.size(), 1u);
     // Waits for the vertex-input read (write after read) and, conservatively, orders after the
     // first write again (write after write).
-    EXPECT_EQ(refill[0].src_stages,
-              VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    EXPECT_EQ(refill[0].src_stages, VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT |
+                                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
     EXPECT_EQ(refill[0].src_access, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     EXPECT_EQ(refill[0].dst_access, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 }
@@ -134,10 +135,11 @@ TEST(GraphBarriers, AtomicAccumulationsSerializeOnTheSameImage) {
     acc = g.add_node("add2", rg::NodeKind::Compute, noop()).modify(acc, Usage::Atomic);
     g.mark_output(acc);
     const auto c = g.compile();
-    constexpr VkAccessFlags2 rw = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    constexpr VkAccessFlags2 rw =
+        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
     expect_barriers(g, c.step(0).barriers,
-                    {{"accum", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0, 0,
-                      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}},
+                    {{"accum", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+                      0, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}},
                     "clear");
     expect_barriers(g, c.step(1).barriers,
                     {{"accum", VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
@@ -162,20 +164,18 @@ TEST(GraphBarriers, ImportedImageStartsInItsStateAndEndsInTheRequestedOne) {
     ImageHandle back = g.import_image("backbuffer", swap);
     (void)g.add_node("tonemap", rg::NodeKind::Graphics, noop()).color(back);
     const auto c = g.compile();
-    expect_barriers(g, c.step(0).barriers,
-                    {{"backbuffer", VK_IMAGE_LAYOUT_UNDEFINED,
-                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
-                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT}},
-                    "tonemap");
-    expect_barriers(g, c.final_barriers,
-                    {{"backbuffer", VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                      VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE,
-                      VK_ACCESS_2_NONE}},
-                    "final");
+    expect_barriers(
+        g, c.step(0).barriers,
+        {{"backbuffer", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT}},
+        "tonemap");
+    expect_barriers(
+        g, c.final_barriers,
+        {{"backbuffer", VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+          VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE}},
+        "final");
     EXPECT_EQ(c.final_state_of(back).layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
 }
 
@@ -203,7 +203,8 @@ TEST(GraphBarriers, AnAliasedTransientWaitsForThePreviousOccupant) {
     a = g.add_node("make_a", rg::NodeKind::Compute, noop()).write(a);
     NodeBuilder use_a = g.add_node("use_a", rg::NodeKind::Compute, noop());
     use_a.read(a);
-    ImageHandle mid = use_a.write(g.create_image("mid", rg::ImageInfo::image_2d(VK_FORMAT_R8_UNORM, 4, 4)));
+    ImageHandle mid =
+        use_a.write(g.create_image("mid", rg::ImageInfo::image_2d(VK_FORMAT_R8_UNORM, 4, 4)));
     NodeBuilder make_b = g.add_node("make_b", rg::NodeKind::Compute, noop());
     make_b.read(mid);
     b = make_b.write(b);
@@ -215,7 +216,8 @@ TEST(GraphBarriers, AnAliasedTransientWaitsForThePreviousOccupant) {
                                  [&](const Barrier& x) { return x.resource == b.index; });
     ASSERT_NE(it, barriers.end());
     EXPECT_EQ(it->old_layout, VK_IMAGE_LAYOUT_UNDEFINED) << "contents of 'a' are discarded";
-    EXPECT_EQ(it->src_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT) << "but its reads finish first";
+    EXPECT_EQ(it->src_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT)
+        << "but its reads finish first";
 }
 
 }  // namespace

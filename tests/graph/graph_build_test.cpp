@@ -82,15 +82,18 @@ TEST(GraphCull, RemovesNodesWhoseOutputsNobodyReads) {
         ImageHandle out;
     };
     const auto& make = g.add_compute_node<D>(
-        "make", [&](NodeBuilder& b, D& d) { d.out = b.write(src); }, [](const D&, rg::NodeContext&) {});
+        "make", [&](NodeBuilder& b, D& d) { d.out = b.write(src); },
+        [](const D&, rg::NodeContext&) {});
     const auto& used = g.add_compute_node<D>(
-        "used", [&](NodeBuilder& b, D& d) {
+        "used",
+        [&](NodeBuilder& b, D& d) {
             b.read(make.out);
             d.out = b.write(b.create_image("used.out", small_image()));
         },
         [](const D&, rg::NodeContext&) {});
     g.add_compute_node<D>(
-        "unused", [&](NodeBuilder& b, D& d) {
+        "unused",
+        [&](NodeBuilder& b, D& d) {
             b.read(make.out);
             d.out = b.write(b.create_image("unused.out", small_image()));
         },
@@ -127,16 +130,19 @@ TEST(GraphCull, AnUnusedVariantCostsNothing) {
         input = g.add_node("source", rg::NodeKind::Compute, noop()).write(input);
         std::map<std::string, ImageHandle> results;
         for (const char* variant : {"gather", "scatter"}) {
-            NodeBuilder b = g.add_node(std::string("propagate.") + variant, rg::NodeKind::Compute, noop());
+            NodeBuilder b =
+                g.add_node(std::string("propagate.") + variant, rg::NodeKind::Compute, noop());
             b.read(input);
-            results[variant] = b.write(g.create_image(std::string("result.") + variant, small_image()));
+            results[variant] =
+                b.write(g.create_image(std::string("result.") + variant, small_image()));
         }
         NodeBuilder resolve = g.add_node("resolve", rg::NodeKind::Compute, noop());
         resolve.read(results[chosen]);
         g.mark_output(resolve.write(g.create_image("final", small_image())));
         const auto compiled = g.compile();
-        EXPECT_EQ(order_names(compiled),
-                  (std::vector<std::string>{"source", std::string("propagate.") + chosen, "resolve"}));
+        EXPECT_EQ(
+            order_names(compiled),
+            (std::vector<std::string>{"source", std::string("propagate.") + chosen, "resolve"}));
         const std::string other = std::string(chosen) == "gather" ? "scatter" : "gather";
         EXPECT_EQ(compiled.plan.physical_of[g.find_resource("result." + other)], rg::kNone);
     }
@@ -175,7 +181,8 @@ TEST(GraphAllocate, TransientsWithDisjointLifetimesShareMemory) {
     EXPECT_EQ(plan.physical[p("a")].image.extra_usage & VK_IMAGE_USAGE_SAMPLED_BIT,
               VK_IMAGE_USAGE_SAMPLED_BIT);
     const auto no_alias = rg::stages::allocate(g, order, {.alias_transients = false});
-    EXPECT_NE(no_alias.physical_of[g.find_resource("a")], no_alias.physical_of[g.find_resource("c")]);
+    EXPECT_NE(no_alias.physical_of[g.find_resource("a")],
+              no_alias.physical_of[g.find_resource("c")]);
 }
 
 TEST(GraphAllocate, ImportedAndPersistentResourcesAreNeverShared) {
@@ -222,22 +229,29 @@ TEST(GraphExecute, RunsKeptNodesInOrderWithTheirPassesAndRendering) {
             EXPECT_NE(ctx.view(d.color), VK_NULL_HANDLE);
         });
     g.add_compute_node<D>(
-        "post", [&](NodeBuilder& b, D&) { b.read(draw.color); b.side_effect(); },
+        "post",
+        [&](NodeBuilder& b, D&) {
+            b.read(draw.color);
+            b.side_effect();
+        },
         [&](const D&, rg::NodeContext& ctx) { ran.push_back(ctx.name()); });
     const auto compiled = g.compile();
     rg::NullBackend backend;
     rg::execute(compiled, backend);
     EXPECT_EQ(ran, (std::vector<std::string>{"draw", "post"}));
     const auto& t = backend.trace();
-    EXPECT_NE(std::find(t.begin(), t.end(), "begin rendering 64x64x1 colors=[color] depth=depth"), t.end());
+    EXPECT_NE(std::find(t.begin(), t.end(), "begin rendering 64x64x1 colors=[color] depth=depth"),
+              t.end());
 }
 
 TEST(GraphExecute, MultiPassNodeRecordsACpuLoopOfPasses) {
     // Ping-pong between two images over 4 passes, the shape of the LPV graphics propagation.
     RenderGraph g;
     constexpr uint32_t kPasses = 4;
-    ImageHandle a = g.create_image("a", rg::ImageInfo::image_3d(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 8, 8, true));
-    ImageHandle b = g.create_image("b", rg::ImageInfo::image_3d(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 8, 8, true));
+    ImageHandle a =
+        g.create_image("a", rg::ImageInfo::image_3d(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 8, 8, true));
+    ImageHandle b =
+        g.create_image("b", rg::ImageInfo::image_3d(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 8, 8, true));
     a = g.add_node("inject", rg::NodeKind::Compute, noop()).write(a);
     struct D {
         ImageHandle result;

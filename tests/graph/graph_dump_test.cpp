@@ -41,7 +41,8 @@ void build_example(RenderGraph& g, const std::string& variant) {
         NodeBuilder b = g.add_node(std::string("propagate.") + v, rg::NodeKind::Compute, noop());
         b.read(lpv);
         ImageHandle acc = g.create_image(std::string("accum.") + v, volume);
-        results[v] = b.write(acc, std::string(v) == "scatter" ? Usage::Atomic : Usage::StorageWrite);
+        results[v] =
+            b.write(acc, std::string(v) == "scatter" ? Usage::Atomic : Usage::StorageWrite);
     }
     NodeBuilder resolve = g.add_node("resolve", rg::NodeKind::Graphics, noop());
     resolve.read(results.at(variant));
@@ -61,16 +62,20 @@ TEST(GraphDump, TextReadsLikeTheGraph) {
              "resolve (graphics)",
              "write   lpv@1  storage-write",
              "read    lpv@1  sampled",
-             "barrier lpv: GENERAL -> SHADER_READ_ONLY_OPTIMAL  COMPUTE_SHADER/SHADER_STORAGE_WRITE -> "
+             "barrier lpv: GENERAL -> SHADER_READ_ONLY_OPTIMAL  "
+             "COMPUTE_SHADER/SHADER_STORAGE_WRITE -> "
              "COMPUTE_SHADER/SHADER_SAMPLED_READ",
              "barrier frame: UNDEFINED -> COLOR_ATTACHMENT_OPTIMAL",
-             "culled (nothing kept reads what they write):\n  propagate.scatter (compute) writes accum.scatter@1",
+             "culled (nothing kept reads what they write):\n  propagate.scatter (compute) writes "
+             "accum.scatter@1",
              "accum.scatter",
              "unused",
              "imported",
-             "final transitions:\n  barrier frame: COLOR_ATTACHMENT_OPTIMAL -> SHADER_READ_ONLY_OPTIMAL",
+             "final transitions:\n  barrier frame: COLOR_ATTACHMENT_OPTIMAL -> "
+             "SHADER_READ_ONLY_OPTIMAL",
          }) {
-        EXPECT_NE(text.find(expected), std::string::npos) << "missing: " << expected << "\n" << text;
+        EXPECT_NE(text.find(expected), std::string::npos) << "missing: " << expected << "\n"
+                                                          << text;
     }
     // Times, when given, are printed beside the nodes.
     std::vector<double> ms(g.node_count(), 0.25);
@@ -81,7 +86,8 @@ TEST(GraphDump, SwappingTheVariantCullsTheOther) {
     RenderGraph g;
     build_example(g, "scatter");
     const std::string text = rg::dump_text(g.compile());
-    EXPECT_NE(text.find("propagate.gather (compute) writes accum.gather@1"), std::string::npos) << text;
+    EXPECT_NE(text.find("propagate.gather (compute) writes accum.gather@1"), std::string::npos)
+        << text;
     EXPECT_NE(text.find("write   accum.scatter@1  atomic"), std::string::npos) << text;
 }
 
@@ -90,9 +96,9 @@ TEST(GraphDump, GraphvizHasNodesVersionsAndCulledNodes) {
     build_example(g, "gather");
     const std::string dot = rg::dump_graphviz(g.compile());
     std::ofstream(dump_dir() / "example.dot") << dot;
-    for (const char* expected : {"digraph render_graph", "inject", "\"lpv@1\"",
-                                 "propagate.scatter\\ncompute (culled)", "style=\"dashed\"",
-                                 "GENERAL -> SHADER_READ_ONLY_OPTIMAL", "\"frame@0\""}) {
+    for (const char* expected :
+         {"digraph render_graph", "inject", "\"lpv@1\"", "propagate.scatter\\ncompute (culled)",
+          "style=\"dashed\"", "GENERAL -> SHADER_READ_ONLY_OPTIMAL", "\"frame@0\""}) {
         EXPECT_NE(dot.find(expected), std::string::npos) << "missing: " << expected << "\n" << dot;
     }
 }

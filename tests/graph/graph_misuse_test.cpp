@@ -50,10 +50,12 @@ TEST(GraphMisuse, ACycle) {
 TEST(GraphMisuse, AnUndeclaredAccessInExecute) {
     RenderGraph g;
     ImageHandle secret = g.create_image("shadow.map", small_image(VK_FORMAT_D32_SFLOAT));
-    secret = g.add_node("shadows", rg::NodeKind::Transfer, noop()).write(secret, Usage::TransferDst);
+    secret =
+        g.add_node("shadows", rg::NodeKind::Transfer, noop()).write(secret, Usage::TransferDst);
     g.mark_output(secret);
-    g.add_node("lighting", rg::NodeKind::Compute, [&](rg::NodeContext& ctx) { ctx.image(secret); })
-        .side_effect();
+    g.add_node("lighting", rg::NodeKind::Compute, [&](rg::NodeContext& ctx) {
+         ctx.image(secret);
+     }).side_effect();
     const auto compiled = g.compile();
     rg::NullBackend backend;
     expect_error([&] { rg::execute(compiled, backend); },

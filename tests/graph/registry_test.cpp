@@ -20,11 +20,12 @@ public:
     }
     void register_nodes(mod::Registry& registry) override {
         ++registrations;
-        registry.add_node({"blur.source", {}, {"blur.input"}, [](RenderGraph& g) {
-                               auto h = g.create_image("input", small_image());
-                               h = g.add_node("blur.source", rg::NodeKind::Compute, noop()).write(h);
-                               g.blackboard().put("blur.input", h);
-                           }});
+        registry.add_node(
+            {"blur.source", {}, {"blur.input"}, [](RenderGraph& g) {
+                 auto h = g.create_image("input", small_image());
+                 h = g.add_node("blur.source", rg::NodeKind::Compute, noop()).write(h);
+                 g.blackboard().put("blur.input", h);
+             }});
         for (const char* v : {"gather", "scatter"}) {
             const std::string node = std::string("blur.") + v;
             registry.add_node({node, {"blur.input"}, {"blur.output"}, [node](RenderGraph& g) {
@@ -58,7 +59,8 @@ TEST(Registry, RequirementsOfModulesAreMerged) {
     mod::Registry registry;
     registry.add<BlurModule>();
     const auto r = registry.requirements();
-    EXPECT_EQ(r.optional_features, (std::vector<vk::Feature>{vk::Feature::ShaderImageFloat32AtomicAdd}));
+    EXPECT_EQ(r.optional_features,
+              (std::vector<vk::Feature>{vk::Feature::ShaderImageFloat32AtomicAdd}));
 }
 
 TEST(Registry, AnUnknownVariantListsTheChoices) {

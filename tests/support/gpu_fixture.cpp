@@ -29,10 +29,13 @@ std::filesystem::path output_dir() {
 std::filesystem::path shared_dir() {
     const std::filesystem::path dir = SHARED_DIR;
     std::error_code ec;
-    return std::filesystem::is_directory(dir, ec) ? std::filesystem::canonical(dir) : std::filesystem::path{};
+    return std::filesystem::is_directory(dir, ec) ? std::filesystem::canonical(dir)
+                                                  : std::filesystem::path{};
 }
 
-void GpuTest::SetUp() { errors_before_ = gpu().context->validation().errors(); }
+void GpuTest::SetUp() {
+    errors_before_ = gpu().context->validation().errors();
+}
 
 void GpuTest::TearDown() {
     vk::Context& ctx = *gpu().context;

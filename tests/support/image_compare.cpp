@@ -21,9 +21,9 @@ namespace eng::test {
     img::write_png(dir / (name + ".diff.png"), d.diff, {10.0f, img::ToneMap::Clamp});
     return ::testing::AssertionFailure()
            << name << ": " << d.pixels_over << " pixels (" << d.fraction_over * 100.0
-           << "%) differ by more than " << tolerance << " (allowed "
-           << max_fraction_over * 100.0 << "%); max " << d.max_abs << ", mean " << d.mean_abs
-           << "; images written to " << dir.string();
+           << "%) differ by more than " << tolerance << " (allowed " << max_fraction_over * 100.0
+           << "%); max " << d.max_abs << ", mean " << d.mean_abs << "; images written to "
+           << dir.string();
 }
 
 }  // namespace eng::test

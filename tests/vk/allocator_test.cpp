@@ -59,8 +59,14 @@ TEST_F(Allocator, ImagesAndBuffersNeverShareABlock) {
 
 TEST_F(Allocator, AnAbsurdImageSizeIsAClearError) {
     try {
-        vk::Image image(context(), {VK_IMAGE_TYPE_3D, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                    {100000, 4, 4}, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT, false, "lpv"});
+        vk::Image image(context(), {VK_IMAGE_TYPE_3D,
+                                    VK_FORMAT_R16G16B16A16_SFLOAT,
+                                    {100000, 4, 4},
+                                    1,
+                                    1,
+                                    VK_IMAGE_USAGE_SAMPLED_BIT,
+                                    false,
+                                    "lpv"});
         FAIL();
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("'lpv'"), std::string::npos) << e.what();

@@ -45,7 +45,8 @@ std::vector<float> run_fill(GpuTest& t, vk::Context& ctx, vk::PipelineCache& pip
     const Fill& fill = g.add_compute_node<Fill>(
         "fill",
         [&](NodeBuilder& b, Fill& d) {
-            d.image = b.write(b.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h)));
+            d.image = b.write(
+                b.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h)));
         },
         [&, shader](const Fill& d, rg::NodeContext& c) {
             const auto& p = c.compute_pipeline(shader);
@@ -93,7 +94,8 @@ TEST_F(Compute, NodeWritesAnImageThatIsReadBack) {
 
 TEST_F(Compute, ShaderVariantsComeFromPerVariantDefines) {
     const uint32_t w = 16, h = 4;
-    const auto values = run_fill(*this, context(), pipelines(), "tests/fill.scaled.comp", w, h, 1.0f);
+    const auto values =
+        run_fill(*this, context(), pipelines(), "tests/fill.scaled.comp", w, h, 1.0f);
     for (uint32_t i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(values[i], float(i) * 3.0f + 1.0f);
 }
 
@@ -101,17 +103,20 @@ TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {
     const uint32_t w = 16, h = 16, n = w * h;
     std::vector<float> add(n);
     for (uint32_t i = 0; i < n; ++i) add[i] = float(i % 7);
-    vk::Buffer add_buffer(context(), {n * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                      vk::MemoryUsage::GpuOnly, "add"});
+    vk::Buffer add_buffer(
+        context(), {n * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    vk::MemoryUsage::GpuOnly, "add"});
     vk::upload_buffer(context(), add_buffer, vk::as_bytes(add));
-    vk::Buffer host(context(), {n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "host"});
+    vk::Buffer host(context(),
+                    {n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "host"});
 
     RenderGraph g;
     rg::ImportedBuffer add_import;
     add_import.buffer = add_buffer.handle();
     add_import.info.size = n * 4;
     auto add_handle = g.import_buffer("add", add_import);
-    ImageHandle values = g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h));
+    ImageHandle values =
+        g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h));
     values = g.add_node("fill", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
                   c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});
                   c.push(FillPush{0.0f, w, h});
@@ -120,7 +125,8 @@ TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {
     auto sum = g.create_buffer("sum", {n * 4});
     vk::Sampler sampler(context(), {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
     rg::NodeBuilder sum_node = g.add_node("sum", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
-        c.bind(c.compute_pipeline("tests/sum.comp"), {{0, values, sampler.handle()}, {1, add_handle}, {2, sum}});
+        c.bind(c.compute_pipeline("tests/sum.comp"),
+               {{0, values, sampler.handle()}, {1, add_handle}, {2, sum}});
         struct {
             uint32_t width, count;
         } push{w, n};
@@ -145,12 +151,14 @@ TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {
 
 TEST_F(Compute, BindingAResourceWithTheWrongUsageIsAnError) {
     RenderGraph g;
-    ImageHandle values = g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
-    values = g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
-                  VkClearColorValue clear{};
-                  VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-                  vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1, &range);
-              }).write(values, Usage::TransferDst);
+    ImageHandle values =
+        g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
+    values =
+        g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+             VkClearColorValue clear{};
+             VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+             vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1, &range);
+         }).write(values, Usage::TransferDst);
     // Declared as sampled, bound as a storage image.
     rg::NodeBuilder wrong = g.add_node("wrong", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
         c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});

@@ -157,7 +157,8 @@ TEST(Context, RunsOnADeviceTheHostOwns) {
         EXPECT_FALSE(ctx.owns_device());
         vk::ShaderLibrary shaders(ctx);
         vk::PipelineCache pipelines(ctx, shaders);
-        vk::Buffer out(ctx, {64 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "out"});
+        vk::Buffer out(
+            ctx, {64 * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "out"});
         rg::RenderGraph g;
         auto img = g.create_image("img", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
         img = g.add_node("fill", rg::NodeKind::Compute, [&](rg::NodeContext& c) {

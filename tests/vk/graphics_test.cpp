@@ -34,7 +34,8 @@ img::Image rasterize(const TrianglePush& t, uint32_t w, uint32_t h, glm::vec4 cl
     for (uint32_t y = 0; y < h; ++y) {
         for (uint32_t x = 0; x < w; ++x) {
             const glm::vec2 p(float(x) + 0.5f, float(y) + 0.5f);
-            const float e0 = edge(b, c, p) / area, e1 = edge(c, a, p) / area, e2 = edge(a, b, p) / area;
+            const float e0 = edge(b, c, p) / area, e1 = edge(c, a, p) / area,
+                        e2 = edge(a, b, p) / area;
             const glm::vec4 v = (e0 >= 0 && e1 >= 0 && e2 >= 0) ? t.color : clear;
             float* px = out.at(x, y);
             for (int k = 0; k < 4; ++k) px[k] = v[k];
@@ -51,16 +52,22 @@ TEST_F(Graphics, NodeDrawsATriangleMatchingTheCpuRasterization) {
     TrianglePush tri{{{-0.8f, -0.7f, 0, 0}, {0.9f, -0.2f, 0, 0}, {-0.1f, 0.85f, 0, 0}},
                      {1.0f, 0.5f, 0.25f, 1.0f}};
 
-    vk::Image target(context(), {VK_IMAGE_TYPE_2D, VK_FORMAT_R8G8B8A8_UNORM, {w, h, 1}, 1, 1,
-                                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                                 false, "target"});
+    vk::Image target(context(),
+                     {VK_IMAGE_TYPE_2D,
+                      VK_FORMAT_R8G8B8A8_UNORM,
+                      {w, h, 1},
+                      1,
+                      1,
+                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                      false,
+                      "target"});
     rg::RenderGraph g;
     rg::ImportedImage imp;
     imp.image = target.handle();
     imp.view = target.view();
     imp.info = rg::ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_UNORM, w, h);
-    imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                  VK_ACCESS_2_TRANSFER_READ_BIT};
+    imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT};
     auto color = g.import_image("target", imp);
     struct D {
         rg::ImageHandle color;

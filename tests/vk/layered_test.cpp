@@ -34,18 +34,23 @@ struct Fixture {
 
 Fixture make_volume(vk::Context& ctx) {
     Fixture f;
-    f.volume = vk::Image(ctx, {VK_IMAGE_TYPE_3D, VK_FORMAT_R16G16B16A16_SFLOAT,
-                               {kSize, kSize, kSlices}, 1, 1,
+    f.volume = vk::Image(ctx, {VK_IMAGE_TYPE_3D,
+                               VK_FORMAT_R16G16B16A16_SFLOAT,
+                               {kSize, kSize, kSlices},
+                               1,
+                               1,
                                VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                    VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                               true, "volume"});
+                               true,
+                               "volume"});
     f.imported.image = f.volume.handle();
     f.imported.view = f.volume.view();
     f.imported.layered_view = f.volume.layered_view();
-    f.imported.info = rg::ImageInfo::image_3d(VK_FORMAT_R16G16B16A16_SFLOAT, kSize, kSize, kSlices, true);
-    f.imported.final = rg::ResourceState{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                                         VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                         VK_ACCESS_2_MEMORY_READ_BIT};
+    f.imported.info =
+        rg::ImageInfo::image_3d(VK_FORMAT_R16G16B16A16_SFLOAT, kSize, kSize, kSlices, true);
+    f.imported.final =
+        rg::ResourceState{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT};
     return f;
 }
 
@@ -65,10 +70,11 @@ TEST_F(Layered, AGeometryShaderRoutesEachInstanceToItsSlice) {
     Fixture f = make_volume(context());
     rg::RenderGraph g;
     auto vol = g.import_image("volume", f.imported);
-    (void)g.add_node("slices", rg::NodeKind::Graphics, [](rg::NodeContext& c) {
-         EXPECT_EQ(c.rendering()->layer_count, kSlices);
-         draw_slices(c, kSlices, 0.5f);
-     }).color(vol, rg::Attachment::cleared());
+    (void)
+        g.add_node("slices", rg::NodeKind::Graphics, [](rg::NodeContext& c) {
+             EXPECT_EQ(c.rendering()->layer_count, kSlices);
+             draw_slices(c, kSlices, 0.5f);
+         }).color(vol, rg::Attachment::cleared());
     rg::GraphExecutor executor(context(), pipelines());
     executor.run(g.compile());
     const auto v = read_volume(context(), f.volume);
@@ -88,15 +94,16 @@ TEST_F(Layered, RenderingOneSliceLeavesTheOthers) {
     Fixture f = make_volume(context());
     rg::RenderGraph g;
     auto vol = g.import_image("volume", f.imported);
-    vol = g.add_node("clear", rg::NodeKind::Graphics, [](rg::NodeContext&) {})
-              .color(vol, rg::Attachment::cleared(-1, -1, -1, -1));
+    vol = g.add_node("clear", rg::NodeKind::Graphics, [](rg::NodeContext&) {
+           }).color(vol, rg::Attachment::cleared(-1, -1, -1, -1));
     rg::Attachment slice5 = rg::Attachment::loaded();
     slice5.base_layer = 5;
     slice5.layer_count = 1;
-    (void)g.add_node("slice5", rg::NodeKind::Graphics, [](rg::NodeContext& c) {
-         EXPECT_EQ(c.rendering()->layer_count, 1u);
-         draw_slices(c, 1, 2.0f);
-     }).color(vol, slice5);
+    (void)
+        g.add_node("slice5", rg::NodeKind::Graphics, [](rg::NodeContext& c) {
+             EXPECT_EQ(c.rendering()->layer_count, 1u);
+             draw_slices(c, 1, 2.0f);
+         }).color(vol, slice5);
     rg::GraphExecutor executor(context(), pipelines());
     executor.run(g.compile());
     const auto v = read_volume(context(), f.volume);

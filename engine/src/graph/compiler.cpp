@@ -21,8 +21,10 @@ bool is_depth(VkFormat format) {
         case VK_FORMAT_D32_SFLOAT:
         case VK_FORMAT_D24_UNORM_S8_UINT:
         case VK_FORMAT_D32_SFLOAT_S8_UINT:
-        case VK_FORMAT_X8_D24_UNORM_PACK32: return true;
-        default: return false;
+        case VK_FORMAT_X8_D24_UNORM_PACK32:
+            return true;
+        default:
+            return false;
     }
 }
 
@@ -53,10 +55,11 @@ std::vector<Merged> merge_pass(const RenderGraph& graph, const NodeDecl& node, u
             it = merged.end() - 1;
         } else if (graph.resource(a.resource).kind == ResourceKind::Image &&
                    it->layout != info.layout) {
-            fail("node '{}' uses '{}' as {} ({}) and as {} ({}) in the same pass; an image has "
-                 "one layout at a time: split the node or use one usage",
-                 node.name, graph.resource(a.resource).name, usage_name(it->first_usage),
-                 layout_name(it->layout), usage_name(a.usage), layout_name(info.layout));
+            fail(
+                "node '{}' uses '{}' as {} ({}) and as {} ({}) in the same pass; an image has "
+                "one layout at a time: split the node or use one usage",
+                node.name, graph.resource(a.resource).name, usage_name(it->first_usage),
+                layout_name(it->layout), usage_name(a.usage), layout_name(info.layout));
         }
         it->stages |= info.stages;
         it->access |= info.access;
@@ -94,26 +97,28 @@ void validate(const RenderGraph& graph) {
                      node.name, res.name, info.name);
             }
             if (is_attachment(a.usage) && node.kind != NodeKind::Graphics) {
-                fail("node '{}' is a {} node but declares '{}' as {}; only graphics nodes have "
-                     "attachments",
-                     node.name, node_kind_name(node.kind), res.name, info.name);
+                fail(
+                    "node '{}' is a {} node but declares '{}' as {}; only graphics nodes have "
+                    "attachments",
+                    node.name, node_kind_name(node.kind), res.name, info.name);
             }
             if (is_transfer(a.usage) && node.kind == NodeKind::Graphics) {
-                fail("node '{}' declares '{}' as {}, but copies cannot run inside rendering; "
-                     "use a transfer or compute node",
-                     node.name, res.name, info.name);
+                fail(
+                    "node '{}' declares '{}' as {}, but copies cannot run inside rendering; "
+                    "use a transfer or compute node",
+                    node.name, res.name, info.name);
             }
             if (image && (a.usage == Usage::DepthAttachment || a.usage == Usage::DepthRead) &&
                 !is_depth(res.image.format)) {
-                fail("node '{}' uses '{}' as a depth attachment, but its format is not a depth "
-                     "format",
-                     node.name, res.name);
+                fail(
+                    "node '{}' uses '{}' as a depth attachment, but its format is not a depth "
+                    "format",
+                    node.name, res.name);
             }
             if (image &&
                 (a.usage == Usage::ColorAttachment || a.usage == Usage::ColorAttachmentBlend) &&
                 is_depth(res.image.format)) {
-                fail("node '{}' uses depth image '{}' as a colour attachment", node.name,
-                     res.name);
+                fail("node '{}' uses depth image '{}' as a colour attachment", node.name, res.name);
             }
             if (a.attachment) {
                 const uint32_t layers = res.image.layer_count();
@@ -135,9 +140,10 @@ void validate(const RenderGraph& graph) {
                          node.name, a.read_version, res.name, res.latest_version);
                 }
                 if (a.read_version == 0 && res.lifetime == Lifetime::Transient) {
-                    fail("node '{}' reads '{}', which nobody wrote: write it in an earlier node, "
-                         "or import it if its contents come from outside the graph",
-                         node.name, res.name);
+                    fail(
+                        "node '{}' reads '{}', which nobody wrote: write it in an earlier node, "
+                        "or import it if its contents come from outside the graph",
+                        node.name, res.name);
                 }
                 if (a.read_version > 0) {
                     const uint32_t writer = res.writers[a.read_version - 1];
@@ -149,10 +155,11 @@ void validate(const RenderGraph& graph) {
                                        w.write_version == a.read_version;
                             });
                         if (producer->pass >= a.pass) {
-                            fail("node '{}' pass {} reads {}, which its own pass {} writes; a "
-                                 "pass can only read what earlier passes wrote",
-                                 node.name, a.pass, version_name(res, a.read_version),
-                                 producer->pass);
+                            fail(
+                                "node '{}' pass {} reads {}, which its own pass {} writes; a "
+                                "pass can only read what earlier passes wrote",
+                                node.name, a.pass, version_name(res, a.read_version),
+                                producer->pass);
                         }
                     }
                 }
@@ -173,18 +180,20 @@ void validate(const RenderGraph& graph) {
                                                         layers};
                 if (size && (size->first.width != s.first.width ||
                              size->first.height != s.first.height || size->second != s.second)) {
-                    fail("node '{}' pass {}: attachment '{}' is {}x{} with {} layers, but other "
-                         "attachments are {}x{} with {} layers",
-                         node.name, p, graph.resource(a.resource).name, s.first.width,
-                         s.first.height, s.second, size->first.width, size->first.height,
-                         size->second);
+                    fail(
+                        "node '{}' pass {}: attachment '{}' is {}x{} with {} layers, but other "
+                        "attachments are {}x{} with {} layers",
+                        node.name, p, graph.resource(a.resource).name, s.first.width,
+                        s.first.height, s.second, size->first.width, size->first.height,
+                        size->second);
                 }
                 size = s;
             }
             if (!size) {
-                fail("graphics node '{}' pass {} has no attachment; declare colour or depth "
-                     "targets with color()/depth(), or make it a compute node",
-                     node.name, p);
+                fail(
+                    "graphics node '{}' pass {} has no attachment; declare colour or depth "
+                    "targets with color()/depth(), or make it a compute node",
+                    node.name, p);
             }
         }
     }
@@ -244,7 +253,8 @@ std::vector<uint32_t> order(const RenderGraph& graph, const std::vector<bool>& a
         for (uint32_t n = 0; n < count; ++n) {
             if (!alive[n]) continue;
             for (const Access& a : graph.node(n).accesses) {
-                if (a.resource == r && a.read_version != kNone) readers[a.read_version].push_back(n);
+                if (a.resource == r && a.read_version != kNone)
+                    readers[a.read_version].push_back(n);
             }
         }
         uint32_t last_writer = kNone;
@@ -254,7 +264,8 @@ std::vector<uint32_t> order(const RenderGraph& graph, const std::vector<bool>& a
                 const uint32_t w = res.writers[v - 1];
                 if (alive[w]) {
                     if (last_writer != kNone) {
-                        add_edge(last_writer, w, fmt::format("writes {} after it", version_name(res, v)));
+                        add_edge(last_writer, w,
+                                 fmt::format("writes {} after it", version_name(res, v)));
                     }
                     for (auto [reader, rv] : pending_readers) {
                         add_edge(reader, w,
@@ -315,9 +326,10 @@ std::vector<uint32_t> order(const RenderGraph& graph, const std::vector<bool>& a
                 text += fmt::format("'{}' -> '{}' ({}); ", graph.node(path[i]).name,
                                     graph.node(path[i + 1]).name, why[i]);
             }
-            fail("the render graph has a cycle: {}no order satisfies every version; check which "
-                 "node should read the other's output",
-                 text);
+            fail(
+                "the render graph has a cycle: {}no order satisfies every version; check which "
+                "node should read the other's output",
+                text);
         }
         seen[it->to] = static_cast<int>(path.size() - 1);
     }
@@ -546,14 +558,14 @@ void barriers(const RenderGraph& graph, CompiledGraph& compiled) {
         if (phys == kNone) continue;
         Track& t = tracks[phys];
         ResourceState state{t.layout, t.write_stages | t.read_stages, t.write_access};
-        const std::optional<ResourceState>& final =
-            res.imported_image    ? res.imported_image->final
-            : res.imported_buffer ? res.imported_buffer->final
-                                  : std::optional<ResourceState>{};
+        const std::optional<ResourceState>& final = res.imported_image ? res.imported_image->final
+                                                    : res.imported_buffer
+                                                        ? res.imported_buffer->final
+                                                        : std::optional<ResourceState>{};
         const bool image = res.kind == ResourceKind::Image;
         if (final) {
-            const bool relayout = image && final->layout != VK_IMAGE_LAYOUT_UNDEFINED &&
-                                  final->layout != t.layout;
+            const bool relayout =
+                image && final->layout != VK_IMAGE_LAYOUT_UNDEFINED && final->layout != t.layout;
             const bool wait = final->stages != 0 && state.stages != 0;
             if (relayout || wait) {
                 Barrier b;

@@ -8,26 +8,46 @@ namespace {
 
 const char* format_name(VkFormat f) {
     switch (f) {
-        case VK_FORMAT_R8G8B8A8_UNORM: return "RGBA8_UNORM";
-        case VK_FORMAT_R8G8B8A8_SRGB: return "RGBA8_SRGB";
-        case VK_FORMAT_B8G8R8A8_UNORM: return "BGRA8_UNORM";
-        case VK_FORMAT_B8G8R8A8_SRGB: return "BGRA8_SRGB";
-        case VK_FORMAT_R8G8B8A8_SNORM: return "RGBA8_SNORM";
-        case VK_FORMAT_A2B10G10R10_UNORM_PACK32: return "A2B10G10R10_UNORM";
-        case VK_FORMAT_R16G16B16A16_SFLOAT: return "RGBA16F";
-        case VK_FORMAT_R32G32B32A32_SFLOAT: return "RGBA32F";
-        case VK_FORMAT_R32G32_SFLOAT: return "RG32F";
-        case VK_FORMAT_R16G16_SFLOAT: return "RG16F";
-        case VK_FORMAT_R32_SFLOAT: return "R32F";
-        case VK_FORMAT_R32_UINT: return "R32_UINT";
-        case VK_FORMAT_R32_SINT: return "R32_SINT";
-        case VK_FORMAT_R16_SFLOAT: return "R16F";
-        case VK_FORMAT_R8_UNORM: return "R8_UNORM";
-        case VK_FORMAT_B10G11R11_UFLOAT_PACK32: return "B10G11R11F";
-        case VK_FORMAT_D32_SFLOAT: return "D32F";
-        case VK_FORMAT_D16_UNORM: return "D16";
-        case VK_FORMAT_D24_UNORM_S8_UINT: return "D24S8";
-        default: return "format?";
+        case VK_FORMAT_R8G8B8A8_UNORM:
+            return "RGBA8_UNORM";
+        case VK_FORMAT_R8G8B8A8_SRGB:
+            return "RGBA8_SRGB";
+        case VK_FORMAT_B8G8R8A8_UNORM:
+            return "BGRA8_UNORM";
+        case VK_FORMAT_B8G8R8A8_SRGB:
+            return "BGRA8_SRGB";
+        case VK_FORMAT_R8G8B8A8_SNORM:
+            return "RGBA8_SNORM";
+        case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+            return "A2B10G10R10_UNORM";
+        case VK_FORMAT_R16G16B16A16_SFLOAT:
+            return "RGBA16F";
+        case VK_FORMAT_R32G32B32A32_SFLOAT:
+            return "RGBA32F";
+        case VK_FORMAT_R32G32_SFLOAT:
+            return "RG32F";
+        case VK_FORMAT_R16G16_SFLOAT:
+            return "RG16F";
+        case VK_FORMAT_R32_SFLOAT:
+            return "R32F";
+        case VK_FORMAT_R32_UINT:
+            return "R32_UINT";
+        case VK_FORMAT_R32_SINT:
+            return "R32_SINT";
+        case VK_FORMAT_R16_SFLOAT:
+            return "R16F";
+        case VK_FORMAT_R8_UNORM:
+            return "R8_UNORM";
+        case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
+            return "B10G11R11F";
+        case VK_FORMAT_D32_SFLOAT:
+            return "D32F";
+        case VK_FORMAT_D16_UNORM:
+            return "D16";
+        case VK_FORMAT_D24_UNORM_S8_UINT:
+            return "D24S8";
+        default:
+            return "format?";
     }
 }
 
@@ -46,9 +66,9 @@ std::string describe(const ResourceDecl& r) {
 std::string barrier_text(const RenderGraph& g, const Barrier& b) {
     std::string layout;
     if (b.kind == ResourceKind::Image) {
-        layout = b.old_layout == b.new_layout
-                     ? fmt::format("{}", layout_name(b.new_layout))
-                     : fmt::format("{} -> {}", layout_name(b.old_layout), layout_name(b.new_layout));
+        layout = b.old_layout == b.new_layout ? fmt::format("{}", layout_name(b.new_layout))
+                                              : fmt::format("{} -> {}", layout_name(b.old_layout),
+                                                            layout_name(b.new_layout));
     }
     return fmt::format("{}: {}  {}/{} -> {}/{}", g.resource(b.resource).name, layout,
                        stage_names(b.src_stages), access_names(b.src_access),
@@ -80,8 +100,7 @@ std::string dump_text(const CompiledGraph& compiled, const std::vector<double>* 
         const uint32_t p = compiled.plan.physical_of[r];
         out += fmt::format("  {:<24} {:<34} {:<10} versions 0..{}  {}\n", res.name, describe(res),
                            lifetime_name(res.lifetime), res.latest_version,
-                           p == kNone ? std::string("unused")
-                                      : fmt::format("physical #{}", p));
+                           p == kNone ? std::string("unused") : fmt::format("physical #{}", p));
     }
     out += "nodes in execution order:\n";
     for (uint32_t n : compiled.order) {
@@ -143,19 +162,19 @@ std::string dump_graphviz(const CompiledGraph& compiled) {
     for (uint32_t n = 0; n < g.node_count(); ++n) {
         const NodeDecl& node = g.node(n);
         const bool alive = compiled.alive[n];
-        out += fmt::format(
-            "  n{} [shape=box, style=\"{}\", fillcolor=\"{}\", label={}];\n", n,
-            alive ? "filled" : "dashed", alive ? "#cfe2ff" : "#eeeeee",
-            quoted(fmt::format("{}\\n{}{}", node.name, node_kind_name(node.kind),
-                               alive ? "" : " (culled)")));
+        out += fmt::format("  n{} [shape=box, style=\"{}\", fillcolor=\"{}\", label={}];\n", n,
+                           alive ? "filled" : "dashed", alive ? "#cfe2ff" : "#eeeeee",
+                           quoted(fmt::format("{}\\n{}{}", node.name, node_kind_name(node.kind),
+                                              alive ? "" : " (culled)")));
     }
     for (uint32_t r = 0; r < g.resource_count(); ++r) {
         const ResourceDecl& res = g.resource(r);
         for (uint32_t v = 0; v <= res.latest_version; ++v) {
             if (v == 0 && res.lifetime == Lifetime::Transient) continue;
-            out += fmt::format("  r{}v{} [shape=ellipse, style=filled, fillcolor=\"{}\", label={}];\n",
-                               r, v, res.lifetime == Lifetime::Transient ? "#fff3cd" : "#d1e7dd",
-                               quoted(fmt::format("{}@{}", res.name, v)));
+            out +=
+                fmt::format("  r{}v{} [shape=ellipse, style=filled, fillcolor=\"{}\", label={}];\n",
+                            r, v, res.lifetime == Lifetime::Transient ? "#fff3cd" : "#d1e7dd",
+                            quoted(fmt::format("{}@{}", res.name, v)));
         }
     }
     for (uint32_t n = 0; n < g.node_count(); ++n) {

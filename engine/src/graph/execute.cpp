@@ -17,9 +17,10 @@ void execute(const CompiledGraph& graph, GraphBackend& backend) {
         } else {
             node.execute(ctx);
             if (ctx.passes_recorded() != node.pass_count) {
-                fail("multi-pass node '{}' recorded {} of its {} passes; its execute must call "
-                     "begin_pass(i)/end_pass() for every pass in order",
-                     node.name, ctx.passes_recorded(), node.pass_count);
+                fail(
+                    "multi-pass node '{}' recorded {} of its {} passes; its execute must call "
+                    "begin_pass(i)/end_pass() for every pass in order",
+                    node.name, ctx.passes_recorded(), node.pass_count);
             }
         }
         backend.end_node(graph, n);

@@ -15,9 +15,12 @@ namespace {
 
 VkAttachmentLoadOp load_op(LoadOp op) {
     switch (op) {
-        case LoadOp::Clear: return VK_ATTACHMENT_LOAD_OP_CLEAR;
-        case LoadOp::Load: return VK_ATTACHMENT_LOAD_OP_LOAD;
-        case LoadOp::DontCare: return VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        case LoadOp::Clear:
+            return VK_ATTACHMENT_LOAD_OP_CLEAR;
+        case LoadOp::Load:
+            return VK_ATTACHMENT_LOAD_OP_LOAD;
+        case LoadOp::DontCare:
+            return VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     }
     return VK_ATTACHMENT_LOAD_OP_LOAD;
 }
@@ -61,8 +64,8 @@ struct GraphExecutor::Frame {
     std::vector<VkImageView> temp_views;  // views of imported images, freed when the slot returns
     std::vector<PooledImage> image_pool;
     std::vector<PooledBuffer> buffer_pool;
-    std::vector<BoundImage> images;   // per physical resource
-    std::vector<VkBuffer> buffers;    // per physical resource
+    std::vector<BoundImage> images;  // per physical resource
+    std::vector<VkBuffer> buffers;   // per physical resource
 };
 
 class GraphExecutor::Backend final : public GraphBackend, public GpuServices {
@@ -179,12 +182,14 @@ public:
     VkImageView image_view(uint32_t physical, ViewKind kind, uint32_t layer) override {
         BoundImage& img = frame_.images.at(physical);
         switch (kind) {
-            case ViewKind::Default: return img.view;
+            case ViewKind::Default:
+                return img.view;
             case ViewKind::Layered:
                 if (!img.layered) {
-                    fail("image '{}' has no layered view: create it as a 2D array or as a "
-                         "layered 3D image",
-                         img.name);
+                    fail(
+                        "image '{}' has no layered view: create it as a 2D array or as a "
+                        "layered 3D image",
+                        img.name);
                 }
                 return img.layered;
             case ViewKind::Layer:
@@ -210,9 +215,10 @@ public:
             executor_.context_.info().limits.minUniformBufferOffsetAlignment, 16);
         const VkDeviceSize offset = (frame_.uniform_offset + align - 1) / align * align;
         if (offset + size > frame_.uniforms->size()) {
-            fail("the per-frame uniform ring ({} bytes) is exhausted; raise "
-                 "ExecutorOptions::uniform_bytes",
-                 frame_.uniforms->size());
+            fail(
+                "the per-frame uniform ring ({} bytes) is exhausted; raise "
+                "ExecutorOptions::uniform_bytes",
+                frame_.uniforms->size());
         }
         std::memcpy(static_cast<char*>(frame_.uniforms->mapped()) + offset, data, size);
         frame_.uniform_offset = offset + size;
@@ -263,10 +269,10 @@ GraphExecutor::GraphExecutor(vk::Context& context, vk::PipelineCache& pipelines,
         ENG_VK_CHECK(vkCreateFence(device, &fence, nullptr, &frame->fence));
         context.name(frame->fence, fmt::format("graph frame {} fence", i));
         frame->uniforms = std::make_unique<vk::Buffer>(
-            context, vk::BufferDesc{options_.uniform_bytes,
-                                    VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT |
-                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    vk::MemoryUsage::Upload, fmt::format("uniform ring {}", i)});
+            context,
+            vk::BufferDesc{options_.uniform_bytes,
+                           VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                           vk::MemoryUsage::Upload, fmt::format("uniform ring {}", i)});
         frames_.push_back(std::move(frame));
     }
 }
@@ -290,11 +296,10 @@ void GraphExecutor::finish(Frame& frame) {
     frame.pending = false;
     if (!frame.timed.empty()) {
         std::vector<uint64_t> ticks(frame.timed.size() * 2);
-        ENG_VK_CHECK(vkGetQueryPoolResults(device, frame.queries, 0,
-                                           static_cast<uint32_t>(ticks.size()),
-                                           ticks.size() * sizeof(uint64_t), ticks.data(),
-                                           sizeof(uint64_t),
-                                           VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        ENG_VK_CHECK(
+            vkGetQueryPoolResults(device, frame.queries, 0, static_cast<uint32_t>(ticks.size()),
+                                  ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
+                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
         const uint64_t mask = timestamp_bits_ >= 64 ? ~0ull : ((1ull << timestamp_bits_) - 1);
         const double period = context_.info().timestamp_period_ns;
         timings_.clear();
@@ -351,8 +356,9 @@ void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
             continue;
         }
         if (phys.kind == ResourceKind::Image) {
-            auto it = std::find_if(frame.image_pool.begin(), frame.image_pool.end(),
-                                   [&](const PooledImage& p) { return !p.taken && p.info == phys.image; });
+            auto it = std::find_if(
+                frame.image_pool.begin(), frame.image_pool.end(),
+                [&](const PooledImage& p) { return !p.taken && p.info == phys.image; });
             if (it == frame.image_pool.end()) {
                 vk::ImageDesc desc;
                 desc.type = phys.image.type;
@@ -372,10 +378,12 @@ void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
             it->taken = true;
             it->last_used = frame_number_;
             vk::Image& img = *it->image;
-            frame.images[i] = {img.handle(), img.view(), img.layered_view(), &img, phys.image, name};
+            frame.images[i] = {img.handle(), img.view(), img.layered_view(),
+                               &img,         phys.image, name};
         } else {
-            auto it = std::find_if(frame.buffer_pool.begin(), frame.buffer_pool.end(),
-                                   [&](const PooledBuffer& p) { return !p.taken && p.info == phys.buffer; });
+            auto it = std::find_if(
+                frame.buffer_pool.begin(), frame.buffer_pool.end(),
+                [&](const PooledBuffer& p) { return !p.taken && p.info == phys.buffer; });
             if (it == frame.buffer_pool.end()) {
                 vk::BufferDesc desc{phys.buffer.size, phys.buffer.extra_usage,
                                     vk::MemoryUsage::GpuOnly, name};

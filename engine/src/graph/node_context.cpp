@@ -29,9 +29,13 @@ Binding Binding::static_buffer(uint32_t b, VkBuffer buffer, VkDeviceSize offset,
 NodeContext::NodeContext(const CompiledGraph& graph, uint32_t node, GraphBackend& backend)
     : graph_(graph), node_(node), backend_(backend) {}
 
-const std::string& NodeContext::name() const { return graph_.graph->node(node_).name; }
+const std::string& NodeContext::name() const {
+    return graph_.graph->node(node_).name;
+}
 
-uint32_t NodeContext::pass_count() const { return graph_.graph->node(node_).pass_count; }
+uint32_t NodeContext::pass_count() const {
+    return graph_.graph->node(node_).pass_count;
+}
 
 const Access* NodeContext::declared(uint32_t resource, const char* what) const {
     const NodeDecl& node = graph_.graph->node(node_);
@@ -46,13 +50,15 @@ const Access* NodeContext::declared(uint32_t resource, const char* what) const {
     }
     const std::string& res = graph_.graph->resource(resource).name;
     if (other_pass) {
-        fail("node '{}' uses '{}' in pass {}, but declared it only for pass {}; declare it on "
-             "builder.pass({}) in setup",
-             node.name, res, pass_, other_pass->pass, pass_);
+        fail(
+            "node '{}' uses '{}' in pass {}, but declared it only for pass {}; declare it on "
+            "builder.pass({}) in setup",
+            node.name, res, pass_, other_pass->pass, pass_);
     }
-    fail("node '{}' uses '{}' ({}) in execute without declaring it in setup; declare the access "
-         "with read()/write()/modify() so the graph can order and synchronize it",
-         node.name, res, what);
+    fail(
+        "node '{}' uses '{}' ({}) in execute without declaring it in setup; declare the access "
+        "with read()/write()/modify() so the graph can order and synchronize it",
+        node.name, res, what);
 }
 
 VkImage NodeContext::image(ImageHandle h) const {
@@ -121,14 +127,17 @@ void NodeContext::end_pass() {
 GpuServices& NodeContext::gpu() const {
     GpuServices* services = backend_.gpu();
     if (!services) {
-        fail("node '{}' records GPU work, but the graph runs on a backend without a device (the "
-             "null backend)",
-             name());
+        fail(
+            "node '{}' records GPU work, but the graph runs on a backend without a device (the "
+            "null backend)",
+            name());
     }
     return *services;
 }
 
-vk::Context& NodeContext::device() const { return gpu().context(); }
+vk::Context& NodeContext::device() const {
+    return gpu().context();
+}
 
 const vk::Pipeline& NodeContext::compute_pipeline(std::string_view shader) const {
     return gpu().pipelines().compute(shader);
@@ -160,8 +169,8 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
     for (const Binding& b : bindings) {
         const vk::DescriptorBinding* d = pipeline.binding(b.binding);
         if (!d) {
-            fail("node '{}' binds binding {}, which pipeline '{}' does not have", name(),
-                 b.binding, pipeline.name);
+            fail("node '{}' binds binding {}, which pipeline '{}' does not have", name(), b.binding,
+                 pipeline.name);
         }
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstBinding = b.binding;
@@ -187,17 +196,19 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
                     info.imageLayout = layout(b.image);
                     const bool storage = d->type == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
                     if (storage != (info.imageLayout == VK_IMAGE_LAYOUT_GENERAL)) {
-                        fail("node '{}': binding {} of '{}' is a {} image, but '{}' is declared "
-                             "with a {} usage",
-                             name(), b.binding, pipeline.name, storage ? "storage" : "sampled",
-                             graph_.graph->resource(b.image.index).name,
-                             storage ? "non-storage" : "storage");
+                        fail(
+                            "node '{}': binding {} of '{}' is a {} image, but '{}' is declared "
+                            "with a {} usage",
+                            name(), b.binding, pipeline.name, storage ? "storage" : "sampled",
+                            graph_.graph->resource(b.image.index).name,
+                            storage ? "non-storage" : "storage");
                     }
                 }
                 if (d->type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER && !info.sampler) {
-                    fail("node '{}': binding {} of '{}' is a combined image sampler; give a "
-                         "sampler",
-                         name(), b.binding, pipeline.name);
+                    fail(
+                        "node '{}': binding {} of '{}' is a combined image sampler; give a "
+                        "sampler",
+                        name(), b.binding, pipeline.name);
                 }
                 w.pImageInfo = &info;
                 break;
@@ -213,10 +224,11 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
                     const Access* a = declared(b.buffer.index, "buffer");
                     const bool uniform = d->type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
                     if (uniform != (a->usage == Usage::Uniform)) {
-                        fail("node '{}': binding {} of '{}' is a {} buffer, but '{}' is declared "
-                             "as {}",
-                             name(), b.binding, pipeline.name, uniform ? "uniform" : "storage",
-                             graph_.graph->resource(b.buffer.index).name, usage_name(a->usage));
+                        fail(
+                            "node '{}': binding {} of '{}' is a {} buffer, but '{}' is declared "
+                            "as {}",
+                            name(), b.binding, pipeline.name, uniform ? "uniform" : "storage",
+                            graph_.graph->resource(b.buffer.index).name, usage_name(a->usage));
                     }
                     info = {backend_.buffer(graph_.plan.physical_of[b.buffer.index]), 0,
                             VK_WHOLE_SIZE};
@@ -228,9 +240,10 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
                 break;
             }
             default:
-                fail("node '{}': binding {} of '{}' has a descriptor type the engine does not "
-                     "bind ({})",
-                     name(), b.binding, pipeline.name, static_cast<int>(d->type));
+                fail(
+                    "node '{}': binding {} of '{}' has a descriptor type the engine does not "
+                    "bind ({})",
+                    name(), b.binding, pipeline.name, static_cast<int>(d->type));
         }
         writes.push_back(w);
         ++i;
@@ -239,21 +252,21 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
         const bool given = std::any_of(bindings.begin(), bindings.end(),
                                        [&](const Binding& b) { return b.binding == d.binding; });
         if (!given) {
-            fail("node '{}' binds pipeline '{}' without binding {} ('{}')", name(),
-                 pipeline.name, d.binding, d.name);
+            fail("node '{}' binds pipeline '{}' without binding {} ('{}')", name(), pipeline.name,
+                 d.binding, d.name);
         }
     }
     services.context().cmd_push_descriptor_set(command, pipeline.bind_point, pipeline.layout, 0,
-                                               static_cast<uint32_t>(writes.size()),
-                                               writes.data());
+                                               static_cast<uint32_t>(writes.size()), writes.data());
 }
 
 void NodeContext::push_bytes(const void* data, size_t size) {
     if (!bound_) fail("node '{}' pushes constants before binding a pipeline", name());
     if (size < bound_->push_constant_size) {
-        fail("node '{}' pushes {} bytes, but pipeline '{}' declares {} bytes of push constants; "
-             "the C++ struct and the GLSL block disagree",
-             name(), size, bound_->name, bound_->push_constant_size);
+        fail(
+            "node '{}' pushes {} bytes, but pipeline '{}' declares {} bytes of push constants; "
+            "the C++ struct and the GLSL block disagree",
+            name(), size, bound_->name, bound_->push_constant_size);
     }
     const uint32_t bytes = (bound_->push_constant_size + 3u) & ~3u;
     vkCmdPushConstants(cmd(), bound_->layout, bound_->push_stages, 0,

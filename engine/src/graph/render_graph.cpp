@@ -28,9 +28,12 @@ ImageInfo ImageInfo::image_3d(VkFormat format, uint32_t width, uint32_t height, 
 
 const char* lifetime_name(Lifetime lifetime) {
     switch (lifetime) {
-        case Lifetime::Transient: return "transient";
-        case Lifetime::Imported: return "imported";
-        case Lifetime::Persistent: return "persistent";
+        case Lifetime::Transient:
+            return "transient";
+        case Lifetime::Imported:
+            return "imported";
+        case Lifetime::Persistent:
+            return "persistent";
     }
     return "?";
 }
@@ -83,9 +86,10 @@ uint32_t NodeBuilder::access(uint32_t resource, ResourceKind kind, uint32_t vers
     if (writes) {
         if (version != res.latest_version) {
             const uint32_t by = res.writers.at(res.latest_version - 1);
-            fail("node '{}' writes '{}' from version {}, but version {} was already written by "
-                 "node '{}'; write from the handle that node returned",
-                 node.name, res.name, version, res.latest_version, graph_->nodes_[by].name);
+            fail(
+                "node '{}' writes '{}' from version {}, but version {} was already written by "
+                "node '{}'; write from the handle that node returned",
+                node.name, res.name, version, res.latest_version, graph_->nodes_[by].name);
         }
         a.write_version = ++res.latest_version;
         res.writers.push_back(node_);
@@ -155,8 +159,7 @@ NodeBuilder& NodeBuilder::side_effect() {
 NodeBuilder NodeBuilder::pass(uint32_t index) const {
     const NodeDecl& node = graph_->nodes_.at(node_);
     if (index >= node.pass_count) {
-        fail("node '{}' has {} passes; pass {} does not exist", node.name, node.pass_count,
-             index);
+        fail("node '{}' has {} passes; pass {} does not exist", node.name, node.pass_count, index);
     }
     return NodeBuilder(*graph_, node_, index);
 }
@@ -182,9 +185,10 @@ std::string joined_names(const std::vector<std::string>& names) {
 ImageHandle Blackboard::image(std::string_view name) const {
     auto it = entries_.find(name);
     if (it == entries_.end() || it->second.type() != typeid(ImageHandle)) {
-        fail("the blackboard has no image '{}' (published: {}); add the node that produces it "
-             "first",
-             name, joined_names(names()));
+        fail(
+            "the blackboard has no image '{}' (published: {}); add the node that produces it "
+            "first",
+            name, joined_names(names()));
     }
     return std::any_cast<ImageHandle>(it->second);
 }
@@ -192,9 +196,10 @@ ImageHandle Blackboard::image(std::string_view name) const {
 BufferHandle Blackboard::buffer(std::string_view name) const {
     auto it = entries_.find(name);
     if (it == entries_.end() || it->second.type() != typeid(BufferHandle)) {
-        fail("the blackboard has no buffer '{}' (published: {}); add the node that produces it "
-             "first",
-             name, joined_names(names()));
+        fail(
+            "the blackboard has no buffer '{}' (published: {}); add the node that produces it "
+            "first",
+            name, joined_names(names()));
     }
     return std::any_cast<BufferHandle>(it->second);
 }
@@ -217,8 +222,8 @@ ImageHandle RenderGraph::create_image(std::string name, const ImageInfo& info) {
     const VkExtent3D& e = info.extent;
     if (e.width == 0 || e.height == 0 || e.depth == 0 || info.array_layers == 0 ||
         info.mip_levels == 0) {
-        fail("image '{}': extent {}x{}x{}, {} layers, {} mips: all must be positive", name,
-             e.width, e.height, e.depth, info.array_layers, info.mip_levels);
+        fail("image '{}': extent {}x{}x{}, {} layers, {} mips: all must be positive", name, e.width,
+             e.height, e.depth, info.array_layers, info.mip_levels);
     }
     ResourceDecl decl;
     decl.name = std::move(name);
@@ -264,8 +269,12 @@ BufferHandle RenderGraph::import_buffer(std::string name, const ImportedBuffer& 
     return {add_resource(std::move(decl)), 0};
 }
 
-void RenderGraph::mark_output(ImageHandle h) { resources_.at(h.index).output = true; }
-void RenderGraph::mark_output(BufferHandle h) { resources_.at(h.index).output = true; }
+void RenderGraph::mark_output(ImageHandle h) {
+    resources_.at(h.index).output = true;
+}
+void RenderGraph::mark_output(BufferHandle h) {
+    resources_.at(h.index).output = true;
+}
 
 NodeBuilder RenderGraph::add_node(std::string name, NodeKind kind, ExecuteFn execute,
                                   uint32_t pass_count) {
@@ -298,7 +307,9 @@ uint32_t RenderGraph::find_resource(std::string_view name) const {
     return kNone;
 }
 
-CompiledGraph RenderGraph::compile() const { return compile(CompileOptions{}); }
+CompiledGraph RenderGraph::compile() const {
+    return compile(CompileOptions{});
+}
 
 CompiledGraph RenderGraph::compile(const CompileOptions& options) const {
     stages::validate(*this);

@@ -54,13 +54,18 @@ UsageInfo usage_info(Usage usage, NodeKind kind, VkPipelineStageFlags2 stages_ov
     return info;
 }
 
-const char* usage_name(Usage usage) { return kTable[static_cast<size_t>(usage)].name; }
+const char* usage_name(Usage usage) {
+    return kTable[static_cast<size_t>(usage)].name;
+}
 
 const char* node_kind_name(NodeKind kind) {
     switch (kind) {
-        case NodeKind::Compute: return "compute";
-        case NodeKind::Graphics: return "graphics";
-        case NodeKind::Transfer: return "transfer";
+        case NodeKind::Compute:
+            return "compute";
+        case NodeKind::Graphics:
+            return "graphics";
+        case NodeKind::Transfer:
+            return "transfer";
     }
     return "?";
 }
@@ -70,7 +75,9 @@ bool is_attachment(Usage usage) {
            usage == Usage::DepthAttachment || usage == Usage::DepthRead;
 }
 
-bool is_transfer(Usage usage) { return usage == Usage::TransferSrc || usage == Usage::TransferDst; }
+bool is_transfer(Usage usage) {
+    return usage == Usage::TransferSrc || usage == Usage::TransferDst;
+}
 
 namespace {
 
@@ -148,23 +155,36 @@ std::string access_names(VkAccessFlags2 access) {
 
 const char* layout_name(VkImageLayout layout) {
     switch (layout) {
-        case VK_IMAGE_LAYOUT_UNDEFINED: return "UNDEFINED";
-        case VK_IMAGE_LAYOUT_GENERAL: return "GENERAL";
-        case VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL: return "COLOR_ATTACHMENT_OPTIMAL";
+        case VK_IMAGE_LAYOUT_UNDEFINED:
+            return "UNDEFINED";
+        case VK_IMAGE_LAYOUT_GENERAL:
+            return "GENERAL";
+        case VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL:
+            return "COLOR_ATTACHMENT_OPTIMAL";
         case VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL:
             return "DEPTH_STENCIL_ATTACHMENT_OPTIMAL";
         case VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL:
             return "DEPTH_STENCIL_READ_ONLY_OPTIMAL";
-        case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL: return "SHADER_READ_ONLY_OPTIMAL";
-        case VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL: return "TRANSFER_SRC_OPTIMAL";
-        case VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL: return "TRANSFER_DST_OPTIMAL";
-        case VK_IMAGE_LAYOUT_PREINITIALIZED: return "PREINITIALIZED";
-        case VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL: return "DEPTH_ATTACHMENT_OPTIMAL";
-        case VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL: return "DEPTH_READ_ONLY_OPTIMAL";
-        case VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL: return "READ_ONLY_OPTIMAL";
-        case VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL: return "ATTACHMENT_OPTIMAL";
-        case VK_IMAGE_LAYOUT_PRESENT_SRC_KHR: return "PRESENT_SRC";
-        default: return "LAYOUT?";
+        case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL:
+            return "SHADER_READ_ONLY_OPTIMAL";
+        case VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL:
+            return "TRANSFER_SRC_OPTIMAL";
+        case VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL:
+            return "TRANSFER_DST_OPTIMAL";
+        case VK_IMAGE_LAYOUT_PREINITIALIZED:
+            return "PREINITIALIZED";
+        case VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL:
+            return "DEPTH_ATTACHMENT_OPTIMAL";
+        case VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL:
+            return "DEPTH_READ_ONLY_OPTIMAL";
+        case VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL:
+            return "READ_ONLY_OPTIMAL";
+        case VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL:
+            return "ATTACHMENT_OPTIMAL";
+        case VK_IMAGE_LAYOUT_PRESENT_SRC_KHR:
+            return "PRESENT_SRC";
+        default:
+            return "LAYOUT?";
     }
 }
 

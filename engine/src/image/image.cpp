@@ -1,12 +1,12 @@
 #include "engine/image/image.hpp"
 
+#include <Imath/half.h>
 #include <ImfArray.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
-#include <Imath/half.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -22,7 +22,9 @@ float half_to_float(uint16_t bits) {
     return static_cast<float>(Imath::half(Imath::half::FromBits, bits));
 }
 
-uint16_t float_to_half(float value) { return Imath::half(value).bits(); }
+uint16_t float_to_half(float value) {
+    return Imath::half(value).bits();
+}
 
 float linear_to_srgb(float c) {
     c = std::clamp(c, 0.0f, 1.0f);
@@ -36,8 +38,10 @@ float srgb_to_linear(float c) {
 float tone_map(float x, ToneMap op) {
     x = std::max(x, 0.0f);
     switch (op) {
-        case ToneMap::Clamp: return std::min(x, 1.0f);
-        case ToneMap::Reinhard: return x / (1.0f + x);
+        case ToneMap::Clamp:
+            return std::min(x, 1.0f);
+        case ToneMap::Reinhard:
+            return x / (1.0f + x);
         case ToneMap::Aces: {
             // Narkowicz's fit of the ACES filmic curve.
             const float a = 2.51f, b = 0.03f, c = 2.43f, d = 0.59f, e = 0.14f;
@@ -47,8 +51,7 @@ float tone_map(float x, ToneMap op) {
     return x;
 }
 
-Image decode(std::span<const std::byte> texels, VkFormat format, uint32_t width,
-             uint32_t height) {
+Image decode(std::span<const std::byte> texels, VkFormat format, uint32_t width, uint32_t height) {
     Image out(width, height);
     const size_t n = size_t(width) * height;
     auto need = [&](size_t bytes_per_texel) {
@@ -64,8 +67,10 @@ Image decode(std::span<const std::byte> texels, VkFormat format, uint32_t width,
         case VK_FORMAT_B8G8R8A8_UNORM:
         case VK_FORMAT_B8G8R8A8_SRGB: {
             need(4);
-            const bool srgb = format == VK_FORMAT_R8G8B8A8_SRGB || format == VK_FORMAT_B8G8R8A8_SRGB;
-            const bool bgr = format == VK_FORMAT_B8G8R8A8_UNORM || format == VK_FORMAT_B8G8R8A8_SRGB;
+            const bool srgb =
+                format == VK_FORMAT_R8G8B8A8_SRGB || format == VK_FORMAT_B8G8R8A8_SRGB;
+            const bool bgr =
+                format == VK_FORMAT_B8G8R8A8_UNORM || format == VK_FORMAT_B8G8R8A8_SRGB;
             for (size_t i = 0; i < n; ++i) {
                 for (int c = 0; c < 4; ++c) {
                     const int src = (bgr && c < 3) ? 2 - c : c;
@@ -100,7 +105,8 @@ Image decode(std::span<const std::byte> texels, VkFormat format, uint32_t width,
             }
             break;
         }
-        default: fail("decode: texel format {} is not supported", static_cast<int>(format));
+        default:
+            fail("decode: texel format {} is not supported", static_cast<int>(format));
     }
     return out;
 }
@@ -116,10 +122,11 @@ void write_exr(const std::filesystem::path& path, const Image& image) {
         Imf::FrameBuffer fb;
         const size_t xs = sizeof(float) * 4, ys = xs * image.width;
         for (int c = 0; c < 4; ++c) {
-            fb.insert(names[c],
-                      Imf::Slice(Imf::FLOAT,
-                                 reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()) + c),
-                                 xs, ys));
+            fb.insert(
+                names[c],
+                Imf::Slice(Imf::FLOAT,
+                           reinterpret_cast<char*>(const_cast<float*>(image.pixels.data()) + c), xs,
+                           ys));
         }
         file.setFrameBuffer(fb);
         file.writePixels(static_cast<int>(image.height));
@@ -160,14 +167,13 @@ void write_png(const std::filesystem::path& path, const Image& image, const PngO
     for (size_t i = 0; i < rgba.size(); ++i) {
         const float v = image.pixels[i];
         const bool alpha = i % 4 == 3;
-        const float mapped =
-            alpha ? std::clamp(v, 0.0f, 1.0f)
-                  : linear_to_srgb(tone_map(v * options.exposure, options.tone_map));
+        const float mapped = alpha
+                                 ? std::clamp(v, 0.0f, 1.0f)
+                                 : linear_to_srgb(tone_map(v * options.exposure, options.tone_map));
         rgba[i] = static_cast<uint8_t>(std::lround(mapped * 255.0f));
     }
-    if (!stbi_write_png(path.c_str(), static_cast<int>(image.width),
-                        static_cast<int>(image.height), 4, rgba.data(),
-                        static_cast<int>(image.width * 4))) {
+    if (!stbi_write_png(path.c_str(), static_cast<int>(image.width), static_cast<int>(image.height),
+                        4, rgba.data(), static_cast<int>(image.width * 4))) {
         fail("cannot write PNG {}", path.string());
     }
 }
@@ -197,7 +203,8 @@ Difference compare(const Image& actual, const Image& expected, float tolerance) 
     for (size_t i = 0; i < n; ++i) {
         double pixel_max = 0, pixel_sum = 0;
         for (int c = 0; c < 3; ++c) {
-            const double e = std::abs(double(actual.pixels[i * 4 + c]) - expected.pixels[i * 4 + c]);
+            const double e =
+                std::abs(double(actual.pixels[i * 4 + c]) - expected.pixels[i * 4 + c]);
             d.diff.pixels[i * 4 + c] = static_cast<float>(e);
             pixel_max = std::max(pixel_max, e);
             pixel_sum += e;

@@ -24,7 +24,8 @@ Module& Registry::add(std::unique_ptr<Module> module) {
 }
 
 void Registry::add_node(NodeFactory factory) {
-    if (factory.name.empty() || !factory.build) fail("a node factory needs a name and a build function");
+    if (factory.name.empty() || !factory.build)
+        fail("a node factory needs a name and a build function");
     if (nodes_.count(factory.name)) fail("node factory '{}' is registered twice", factory.name);
     const std::string name = factory.name;
     nodes_.emplace(name, std::move(factory));
@@ -47,7 +48,8 @@ void Registry::add_variant(Variant variant) {
 
 const NodeFactory& Registry::node(std::string_view name) const {
     auto it = nodes_.find(name);
-    if (it == nodes_.end()) fail("no node factory '{}' is registered (known: {})", name, keys(nodes_));
+    if (it == nodes_.end())
+        fail("no node factory '{}' is registered (known: {})", name, keys(nodes_));
     return it->second;
 }
 
@@ -101,9 +103,11 @@ void Registry::build_node(rg::RenderGraph& graph, std::string_view name) const {
                 if (out == input) producers += (producers.empty() ? "" : ", ") + n;
             }
         }
-        fail("node '{}' needs '{}' on the blackboard, which nothing has published yet; build "
-             "first one of: {}",
-             factory.name, input, producers.empty() ? "(no registered node publishes it)" : producers);
+        fail(
+            "node '{}' needs '{}' on the blackboard, which nothing has published yet; build "
+            "first one of: {}",
+            factory.name, input,
+            producers.empty() ? "(no registered node publishes it)" : producers);
     }
     factory.build(graph);
     for (const auto& output : factory.outputs) {

@@ -5,7 +5,8 @@ namespace eng::vk {
 const char* result_name(VkResult result) {
     switch (result) {
 #define ENG_RESULT(r) \
-    case r: return #r;
+    case r:           \
+        return #r;
         ENG_RESULT(VK_SUCCESS)
         ENG_RESULT(VK_NOT_READY)
         ENG_RESULT(VK_TIMEOUT)
@@ -30,14 +31,15 @@ const char* result_name(VkResult result) {
         ENG_RESULT(VK_SUBOPTIMAL_KHR)
         ENG_RESULT(VK_ERROR_OUT_OF_DATE_KHR)
 #undef ENG_RESULT
-        default: return "VK_RESULT_UNKNOWN";
+        default:
+            return "VK_RESULT_UNKNOWN";
     }
 }
 
 void check(VkResult result, const char* call, std::string_view object) {
     if (result >= 0) return;
-    std::string message = fmt::format("{} failed with {} ({})", call, result_name(result),
-                                      static_cast<int>(result));
+    std::string message =
+        fmt::format("{} failed with {} ({})", call, result_name(result), static_cast<int>(result));
     if (!object.empty()) message += fmt::format(" for '{}'", object);
     throw VulkanError(result, std::move(message));
 }

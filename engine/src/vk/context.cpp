@@ -34,7 +34,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBit
 }
 
 VkDebugUtilsMessengerCreateInfoEXT messenger_info(ValidationLog* log) {
-    VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    VkDebugUtilsMessengerCreateInfoEXT info{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
                            VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
@@ -96,11 +97,16 @@ int find_queue_family(VkPhysicalDevice device, VkSurfaceKHR surface, uint32_t* t
 
 int type_rank(VkPhysicalDeviceType type) {
     switch (type) {
-        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-        case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-        default: return 4;
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return 0;
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return 1;
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return 2;
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return 3;
+        default:
+            return 4;
     }
 }
 
@@ -146,7 +152,8 @@ std::vector<DeviceReport> survey_with_surface(VkInstance instance,
         for (Feature f : requirements.features) {
             const char* ext = feature_extension(f);
             if (ext && !contains(extensions, ext)) {
-                report.missing.push_back(fmt::format("feature {} (extension {})", feature_name(f), ext));
+                report.missing.push_back(
+                    fmt::format("feature {} (extension {})", feature_name(f), ext));
             } else if (!supported[f]) {
                 report.missing.push_back(fmt::format("feature {}", feature_name(f)));
             }
@@ -167,11 +174,16 @@ std::vector<DeviceReport> survey_with_surface(VkInstance instance,
 
 const char* device_type_name(VkPhysicalDeviceType type) {
     switch (type) {
-        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
-        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
-        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
-        case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
-        default: return "other";
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return "discrete GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return "integrated GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return "virtual GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return "CPU";
+        default:
+            return "other";
     }
 }
 
@@ -250,16 +262,18 @@ Context::Context(const ExternalDevice& external, const DeviceRequirements& modul
         }
     }
     if (!missing.empty()) {
-        fail("the host's device '{}' was not created with what the engine needs: {}. Enable "
-             "these at vkCreateDevice (see eng::vk::engine_requirements() and each module's "
-             "requirements()).",
-             info_.name, join(missing));
+        fail(
+            "the host's device '{}' was not created with what the engine needs: {}. Enable "
+            "these at vkCreateDevice (see eng::vk::engine_requirements() and each module's "
+            "requirements()).",
+            info_.name, join(missing));
     }
     uint32_t count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &count, nullptr);
     std::vector<VkQueueFamilyProperties> families(count);
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &count, families.data());
-    if (queue_family_ >= count) fail("ExternalDevice: queue_family {} does not exist", queue_family_);
+    if (queue_family_ >= count)
+        fail("ExternalDevice: queue_family {} does not exist", queue_family_);
     info_.timestamp_valid_bits = families[queue_family_].timestampValidBits;
     load_functions();
 }
@@ -290,9 +304,10 @@ void Context::create_instance(const ContextDesc& desc) {
         return std::strcmp(l.layerName, kValidationLayer) == 0;
     });
     if (validation_ && !have_layer) {
-        fail("validation was requested but {} is not installed; install the Debian package "
-             "vulkan-validationlayers (bash .ci/setup does) or run without validation",
-             kValidationLayer);
+        fail(
+            "validation was requested but {} is not installed; install the Debian package "
+            "vulkan-validationlayers (bash .ci/setup does) or run without validation",
+            kValidationLayer);
     }
 
     vkEnumerateInstanceExtensionProperties(nullptr, &count, nullptr);
@@ -310,9 +325,10 @@ void Context::create_instance(const ContextDesc& desc) {
         extensions.push_back(e.c_str());
     }
     if (!missing.empty()) {
-        fail("the Vulkan instance lacks extensions {} (needed for windowed mode); run headless "
-             "or install a Vulkan driver with window-system support",
-             join(missing));
+        fail(
+            "the Vulkan instance lacks extensions {} (needed for windowed mode); run headless "
+            "or install a Vulkan driver with window-system support",
+            join(missing));
     }
 
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
@@ -326,7 +342,8 @@ void Context::create_instance(const ContextDesc& desc) {
     info.ppEnabledExtensionNames = extensions.data();
 
     VkDebugUtilsMessengerCreateInfoEXT messenger = messenger_info(log_.get());
-    const VkValidationFeatureEnableEXT sync = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    const VkValidationFeatureEnableEXT sync =
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
     VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
     features.enabledValidationFeatureCount = 1;
     features.pEnabledValidationFeatures = &sync;
@@ -335,7 +352,7 @@ void Context::create_instance(const ContextDesc& desc) {
         info.ppEnabledLayerNames = &kValidationLayer;
         if (desc.synchronization_validation) features.pNext = &messenger;
         info.pNext = desc.synchronization_validation ? static_cast<void*>(&features)
-                                                      : static_cast<void*>(&messenger);
+                                                     : static_cast<void*>(&messenger);
     }
     ENG_VK_CHECK(vkCreateInstance(&info, nullptr, &instance_));
 
@@ -356,8 +373,9 @@ std::vector<DeviceReport> Context::survey(VkInstance instance,
 void Context::pick_device(const ContextDesc& desc, const DeviceRequirements& requirements) {
     auto reports = survey_with_surface(instance_, requirements, surface_);
     if (reports.empty()) {
-        fail("no Vulkan device found; install Mesa's lavapipe (Debian package "
-             "mesa-vulkan-drivers, bash .ci/setup) or a GPU driver");
+        fail(
+            "no Vulkan device found; install Mesa's lavapipe (Debian package "
+            "mesa-vulkan-drivers, bash .ci/setup) or a GPU driver");
     }
     auto describe = [&] {
         std::string s;
@@ -460,8 +478,9 @@ void Context::load_functions() {
     cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
         vkGetDeviceProcAddr(device_, "vkCmdPushDescriptorSetKHR"));
     if (!cmd_push_descriptor_set) {
-        fail("vkCmdPushDescriptorSetKHR is missing: the device must enable "
-             VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
+        fail(
+            "vkCmdPushDescriptorSetKHR is missing: the device must "
+            "enable " VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
     }
     allocator_ = std::make_unique<Allocator>(physical_, device_);
 
@@ -532,6 +551,8 @@ void Context::immediate(const std::function<void(VkCommandBuffer)>& record) {
     ENG_VK_CHECK(result);
 }
 
-void Context::wait_idle() const { vkDeviceWaitIdle(device_); }
+void Context::wait_idle() const {
+    vkDeviceWaitIdle(device_);
+}
 
 }  // namespace eng::vk

@@ -40,7 +40,9 @@ void add_unique(std::vector<T>& list, const T& value) {
 
 }  // namespace
 
-const char* feature_name(Feature feature) { return kFeatures[static_cast<size_t>(feature)].name; }
+const char* feature_name(Feature feature) {
+    return kFeatures[static_cast<size_t>(feature)].name;
+}
 
 const char* feature_extension(Feature feature) {
     return kFeatures[static_cast<size_t>(feature)].extension;
@@ -55,7 +57,9 @@ FeatureChain::FeatureChain() {
     link(true);
 }
 
-FeatureChain::FeatureChain(const FeatureChain& other) { *this = other; }
+FeatureChain::FeatureChain(const FeatureChain& other) {
+    *this = other;
+}
 
 FeatureChain& FeatureChain::operator=(const FeatureChain& other) {
     core_ = other.core_;
@@ -83,27 +87,44 @@ VkPhysicalDeviceFeatures2* FeatureChain::chain(bool with_atomic_float) {
 VkBool32& FeatureChain::operator[](Feature feature) {
     VkPhysicalDeviceFeatures& f = core_.features;
     switch (feature) {
-        case Feature::GeometryShader: return f.geometryShader;
-        case Feature::IndependentBlend: return f.independentBlend;
-        case Feature::FragmentStoresAndAtomics: return f.fragmentStoresAndAtomics;
-        case Feature::VertexPipelineStoresAndAtomics: return f.vertexPipelineStoresAndAtomics;
-        case Feature::SamplerAnisotropy: return f.samplerAnisotropy;
+        case Feature::GeometryShader:
+            return f.geometryShader;
+        case Feature::IndependentBlend:
+            return f.independentBlend;
+        case Feature::FragmentStoresAndAtomics:
+            return f.fragmentStoresAndAtomics;
+        case Feature::VertexPipelineStoresAndAtomics:
+            return f.vertexPipelineStoresAndAtomics;
+        case Feature::SamplerAnisotropy:
+            return f.samplerAnisotropy;
         case Feature::ShaderStorageImageWriteWithoutFormat:
             return f.shaderStorageImageWriteWithoutFormat;
-        case Feature::DepthClamp: return f.depthClamp;
-        case Feature::ShaderInt64: return f.shaderInt64;
-        case Feature::ShaderDrawParameters: return v11_.shaderDrawParameters;
-        case Feature::TimelineSemaphore: return v12_.timelineSemaphore;
-        case Feature::HostQueryReset: return v12_.hostQueryReset;
-        case Feature::ScalarBlockLayout: return v12_.scalarBlockLayout;
-        case Feature::ShaderOutputLayer: return v12_.shaderOutputLayer;
-        case Feature::DynamicRendering: return v13_.dynamicRendering;
-        case Feature::Synchronization2: return v13_.synchronization2;
-        case Feature::Maintenance4: return v13_.maintenance4;
-        case Feature::ShaderImageFloat32AtomicAdd: return atomic_float_.shaderImageFloat32AtomicAdd;
+        case Feature::DepthClamp:
+            return f.depthClamp;
+        case Feature::ShaderInt64:
+            return f.shaderInt64;
+        case Feature::ShaderDrawParameters:
+            return v11_.shaderDrawParameters;
+        case Feature::TimelineSemaphore:
+            return v12_.timelineSemaphore;
+        case Feature::HostQueryReset:
+            return v12_.hostQueryReset;
+        case Feature::ScalarBlockLayout:
+            return v12_.scalarBlockLayout;
+        case Feature::ShaderOutputLayer:
+            return v12_.shaderOutputLayer;
+        case Feature::DynamicRendering:
+            return v13_.dynamicRendering;
+        case Feature::Synchronization2:
+            return v13_.synchronization2;
+        case Feature::Maintenance4:
+            return v13_.maintenance4;
+        case Feature::ShaderImageFloat32AtomicAdd:
+            return atomic_float_.shaderImageFloat32AtomicAdd;
         case Feature::ShaderBufferFloat32AtomicAdd:
             return atomic_float_.shaderBufferFloat32AtomicAdd;
-        case Feature::Count: break;
+        case Feature::Count:
+            break;
     }
     static VkBool32 invalid = VK_FALSE;
     return invalid;
@@ -144,7 +165,8 @@ DeviceRequirements engine_requirements() {
         .require(Feature::Synchronization2)
         .require(Feature::GeometryShader)
         .require(Feature::IndependentBlend)
-        .require(Feature::Maintenance4)  // SPIR-V 1.6 (glslang --target-env vulkan1.3) uses LocalSizeId
+        .require(
+            Feature::Maintenance4)  // SPIR-V 1.6 (glslang --target-env vulkan1.3) uses LocalSizeId
         .require_extension(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
     r.want(Feature::SamplerAnisotropy);
     return r;

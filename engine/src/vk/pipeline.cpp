@@ -51,20 +51,22 @@ Pipeline& PipelineCache::create_layout(std::string key, std::string name,
     for (const ShaderModule* s : stages) {
         const ShaderReflection& r = s->reflection;
         if (r.push_constant_size) {
-            pipeline->push_constant_size = std::max(pipeline->push_constant_size,
-                                                    r.push_constant_size);
+            pipeline->push_constant_size =
+                std::max(pipeline->push_constant_size, r.push_constant_size);
             pipeline->push_stages |= r.stage;
         }
         for (const DescriptorBinding& b : r.bindings) {
             if (b.set != 0) {
-                fail("shader '{}' puts binding {} in set {}; engine pipelines use one "
-                     "push-descriptor set, set 0",
-                     s->name, b.binding, b.set);
+                fail(
+                    "shader '{}' puts binding {} in set {}; engine pipelines use one "
+                    "push-descriptor set, set 0",
+                    s->name, b.binding, b.set);
             }
             auto it = std::find_if(layout_bindings.begin(), layout_bindings.end(),
                                    [&](const auto& l) { return l.binding == b.binding; });
             if (it == layout_bindings.end()) {
-                layout_bindings.push_back({b.binding, b.type, b.count, static_cast<VkShaderStageFlags>(r.stage), nullptr});
+                layout_bindings.push_back({b.binding, b.type, b.count,
+                                           static_cast<VkShaderStageFlags>(r.stage), nullptr});
                 pipeline->bindings.push_back(b);
             } else if (it->descriptorType != b.type) {
                 fail("pipeline '{}': binding {} has different descriptor types in its stages",
@@ -84,9 +86,9 @@ Pipeline& PipelineCache::create_layout(std::string key, std::string name,
     set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
     set_info.bindingCount = static_cast<uint32_t>(layout_bindings.size());
     set_info.pBindings = layout_bindings.data();
-    ENG_VK_CHECK_NAMED(vkCreateDescriptorSetLayout(context_.device(), &set_info, nullptr,
-                                                   &pipeline->set_layout),
-                       pipeline->name);
+    ENG_VK_CHECK_NAMED(
+        vkCreateDescriptorSetLayout(context_.device(), &set_info, nullptr, &pipeline->set_layout),
+        pipeline->name);
     context_.name(pipeline->set_layout, pipeline->name + " set layout");
 
     VkPushConstantRange range{pipeline->push_stages, 0, (pipeline->push_constant_size + 3u) & ~3u};
@@ -118,9 +120,9 @@ const Pipeline& PipelineCache::compute(std::string_view shader_name) {
     info.stage.module = shader.module;
     info.stage.pName = "main";
     info.layout = p.layout;
-    ENG_VK_CHECK_NAMED(vkCreateComputePipelines(context_.device(), VK_NULL_HANDLE, 1, &info,
-                                                nullptr, &p.pipeline),
-                       p.name);
+    ENG_VK_CHECK_NAMED(
+        vkCreateComputePipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline),
+        p.name);
     context_.name(p.pipeline, p.name);
     return p;
 }
@@ -143,8 +145,8 @@ std::string graphics_key(const GraphicsPipelineDesc& d) {
     for (VkFormat f : d.color_formats) key += fmt::format("|cf{}", static_cast<int>(f));
     for (const auto& b : d.blend) {
         key += fmt::format("|b{}{}{}{}{}", b.blendEnable, static_cast<int>(b.srcColorBlendFactor),
-                           static_cast<int>(b.dstColorBlendFactor), static_cast<int>(b.colorBlendOp),
-                           b.colorWriteMask);
+                           static_cast<int>(b.dstColorBlendFactor),
+                           static_cast<int>(b.colorBlendOp), b.colorWriteMask);
     }
     return key;
 }
@@ -173,17 +175,22 @@ const Pipeline& PipelineCache::graphics(const GraphicsPipelineDesc& d) {
         s.pName = "main";
         stages.push_back(s);
     }
-    VkPipelineVertexInputStateCreateInfo vertex{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineVertexInputStateCreateInfo vertex{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vertex.vertexBindingDescriptionCount = static_cast<uint32_t>(d.vertex_input.bindings.size());
     vertex.pVertexBindingDescriptions = d.vertex_input.bindings.data();
-    vertex.vertexAttributeDescriptionCount = static_cast<uint32_t>(d.vertex_input.attributes.size());
+    vertex.vertexAttributeDescriptionCount =
+        static_cast<uint32_t>(d.vertex_input.attributes.size());
     vertex.pVertexAttributeDescriptions = d.vertex_input.attributes.data();
-    VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo assembly{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = d.topology;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo viewport{
+        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    VkPipelineRasterizationStateCreateInfo raster{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.polygonMode = VK_POLYGON_MODE_FILL;
     raster.cullMode = d.cull;
     raster.frontFace = d.front_face;
@@ -191,24 +198,30 @@ const Pipeline& PipelineCache::graphics(const GraphicsPipelineDesc& d) {
     raster.depthBiasEnable = d.depth_bias;
     raster.lineWidth = 1.0f;
     if (d.depth_clamp && !context_.has(Feature::DepthClamp)) {
-        fail("pipeline '{}' clamps depth, but the device was created without depthClamp; add "
-             "Feature::DepthClamp to the requirements",
-             name);
+        fail(
+            "pipeline '{}' clamps depth, but the device was created without depthClamp; add "
+            "Feature::DepthClamp to the requirements",
+            name);
     }
-    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo multisample{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    VkPipelineDepthStencilStateCreateInfo depth{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = d.depth_test;
     depth.depthWriteEnable = d.depth_write;
     depth.depthCompareOp = d.depth_compare;
-    std::vector<VkPipelineColorBlendAttachmentState> blend(d.color_formats.size(), blend_disabled());
+    std::vector<VkPipelineColorBlendAttachmentState> blend(d.color_formats.size(),
+                                                           blend_disabled());
     for (size_t i = 0; i < d.blend.size() && i < blend.size(); ++i) blend[i] = d.blend[i];
-    VkPipelineColorBlendStateCreateInfo blending{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkPipelineColorBlendStateCreateInfo blending{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blending.attachmentCount = static_cast<uint32_t>(blend.size());
     blending.pAttachments = blend.data();
     std::vector<VkDynamicState> dynamic{VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     if (d.depth_bias) dynamic.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
-    VkPipelineDynamicStateCreateInfo dynamic_info{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    VkPipelineDynamicStateCreateInfo dynamic_info{
+        VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dynamic_info.dynamicStateCount = static_cast<uint32_t>(dynamic.size());
     dynamic_info.pDynamicStates = dynamic.data();
     VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};

@@ -13,8 +13,10 @@ bool is_depth_format(VkFormat format) {
         case VK_FORMAT_D32_SFLOAT:
         case VK_FORMAT_D24_UNORM_S8_UINT:
         case VK_FORMAT_D32_SFLOAT_S8_UINT:
-        case VK_FORMAT_X8_D24_UNORM_PACK32: return true;
-        default: return false;
+        case VK_FORMAT_X8_D24_UNORM_PACK32:
+            return true;
+        default:
+            return false;
     }
 }
 
@@ -25,10 +27,12 @@ VkImageAspectFlags aspect_of(VkFormat format) {
 uint32_t format_texel_size(VkFormat format) {
     switch (format) {
         case VK_FORMAT_R8_UNORM:
-        case VK_FORMAT_R8_UINT: return 1;
+        case VK_FORMAT_R8_UINT:
+            return 1;
         case VK_FORMAT_R16_SFLOAT:
         case VK_FORMAT_R16_UNORM:
-        case VK_FORMAT_D16_UNORM: return 2;
+        case VK_FORMAT_D16_UNORM:
+            return 2;
         case VK_FORMAT_R8G8B8A8_UNORM:
         case VK_FORMAT_R8G8B8A8_SRGB:
         case VK_FORMAT_B8G8R8A8_UNORM:
@@ -41,13 +45,17 @@ uint32_t format_texel_size(VkFormat format) {
         case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
         case VK_FORMAT_D32_SFLOAT:
         case VK_FORMAT_D24_UNORM_S8_UINT:
-        case VK_FORMAT_R8G8B8A8_SNORM: return 4;
+        case VK_FORMAT_R8G8B8A8_SNORM:
+            return 4;
         case VK_FORMAT_R16G16B16A16_SFLOAT:
-        case VK_FORMAT_R32G32_SFLOAT: return 8;
+        case VK_FORMAT_R32G32_SFLOAT:
+            return 8;
         case VK_FORMAT_R32G32B32A32_SFLOAT:
         case VK_FORMAT_R32G32B32A32_UINT:
-        case VK_FORMAT_R32G32B32A32_SINT: return 16;
-        default: return 0;
+        case VK_FORMAT_R32G32B32A32_SINT:
+            return 16;
+        default:
+            return 0;
     }
 }
 
@@ -64,9 +72,9 @@ Buffer::Buffer(Context& context, const BufferDesc& desc) : context_(&context), d
     vkGetBufferMemoryRequirements(context.device(), buffer_, &req);
     try {
         allocation_ = context.allocator().allocate(req, desc.memory, true);
-        ENG_VK_CHECK_NAMED(vkBindBufferMemory(context.device(), buffer_, allocation_.memory,
-                                              allocation_.offset),
-                           desc.name);
+        ENG_VK_CHECK_NAMED(
+            vkBindBufferMemory(context.device(), buffer_, allocation_.memory, allocation_.offset),
+            desc.name);
     } catch (...) {
         release();
         throw;
@@ -74,7 +82,9 @@ Buffer::Buffer(Context& context, const BufferDesc& desc) : context_(&context), d
     context.name(buffer_, desc.name);
 }
 
-Buffer::~Buffer() { release(); }
+Buffer::~Buffer() {
+    release();
+}
 
 void Buffer::release() {
     if (!context_) return;
@@ -84,7 +94,9 @@ void Buffer::release() {
     context_ = nullptr;
 }
 
-Buffer::Buffer(Buffer&& other) noexcept { *this = std::move(other); }
+Buffer::Buffer(Buffer&& other) noexcept {
+    *this = std::move(other);
+}
 
 Buffer& Buffer::operator=(Buffer&& other) noexcept {
     if (this != &other) {
@@ -138,15 +150,14 @@ VkImageView make_view(Context& context, VkImage image, VkImageViewType type, VkF
 Image::Image(Context& context, const ImageDesc& desc) : context_(&context), desc_(desc) {
     const VkExtent3D e = desc.extent;
     if (e.width == 0 || e.height == 0 || e.depth == 0) {
-        fail("image '{}': extent {}x{}x{} must be positive", desc.name, e.width, e.height,
-             e.depth);
+        fail("image '{}': extent {}x{}x{} must be positive", desc.name, e.width, e.height, e.depth);
     }
     const auto& limits = context.info().limits;
-    const uint32_t max_dim = desc.type == VK_IMAGE_TYPE_3D ? limits.maxImageDimension3D
-                                                           : limits.maxImageDimension2D;
+    const uint32_t max_dim =
+        desc.type == VK_IMAGE_TYPE_3D ? limits.maxImageDimension3D : limits.maxImageDimension2D;
     if (e.width > max_dim || e.height > max_dim || e.depth > max_dim) {
-        fail("image '{}': extent {}x{}x{} exceeds the device limit of {} per dimension",
-             desc.name, e.width, e.height, e.depth, max_dim);
+        fail("image '{}': extent {}x{}x{} exceeds the device limit of {} per dimension", desc.name,
+             e.width, e.height, e.depth, max_dim);
     }
     if (desc.layered_3d && desc.type != VK_IMAGE_TYPE_3D) {
         fail("image '{}': layered_3d is only meaningful for 3D images", desc.name);
@@ -174,14 +185,16 @@ Image::Image(Context& context, const ImageDesc& desc) : context_(&context), desc
         context.name(image_, desc.name);
 
         VkImageViewType type = VK_IMAGE_VIEW_TYPE_2D;
-        if (desc.type == VK_IMAGE_TYPE_3D) type = VK_IMAGE_VIEW_TYPE_3D;
-        else if (desc.array_layers > 1) type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
-        view_ = make_view(context, image_, type, desc.format, desc.mip_levels, 0,
-                          desc.array_layers, desc.name + " view");
+        if (desc.type == VK_IMAGE_TYPE_3D)
+            type = VK_IMAGE_VIEW_TYPE_3D;
+        else if (desc.array_layers > 1)
+            type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+        view_ = make_view(context, image_, type, desc.format, desc.mip_levels, 0, desc.array_layers,
+                          desc.name + " view");
         if (desc.layered_3d) {
             // A 2D-array view of a 3D image covers one mip level; its layers are the slices.
-            layered_view_ = make_view(context, image_, VK_IMAGE_VIEW_TYPE_2D_ARRAY, desc.format,
-                                      1, 0, e.depth, desc.name + " slices");
+            layered_view_ = make_view(context, image_, VK_IMAGE_VIEW_TYPE_2D_ARRAY, desc.format, 1,
+                                      0, e.depth, desc.name + " slices");
         } else if (desc.array_layers > 1) {
             layered_view_ = view_;
         }
@@ -201,14 +214,15 @@ VkImageView Image::layer_view(uint32_t layer) {
         fail("image '{}': layer {} out of range ({} layers)", desc_.name, layer, layer_count());
     }
     if (!layer_views_[layer]) {
-        layer_views_[layer] =
-            make_view(*context_, image_, VK_IMAGE_VIEW_TYPE_2D, desc_.format, 1, layer, 1,
-                      fmt::format("{} layer {}", desc_.name, layer));
+        layer_views_[layer] = make_view(*context_, image_, VK_IMAGE_VIEW_TYPE_2D, desc_.format, 1,
+                                        layer, 1, fmt::format("{} layer {}", desc_.name, layer));
     }
     return layer_views_[layer];
 }
 
-Image::~Image() { release(); }
+Image::~Image() {
+    release();
+}
 
 void Image::release() {
     if (!context_) return;
@@ -226,7 +240,9 @@ void Image::release() {
     context_ = nullptr;
 }
 
-Image::Image(Image&& other) noexcept { *this = std::move(other); }
+Image::Image(Image&& other) noexcept {
+    *this = std::move(other);
+}
 
 Image& Image::operator=(Image&& other) noexcept {
     if (this != &other) {
@@ -265,7 +281,9 @@ Sampler::~Sampler() {
     if (context_ && sampler_) vkDestroySampler(context_->device(), sampler_, nullptr);
 }
 
-Sampler::Sampler(Sampler&& other) noexcept { *this = std::move(other); }
+Sampler::Sampler(Sampler&& other) noexcept {
+    *this = std::move(other);
+}
 
 Sampler& Sampler::operator=(Sampler&& other) noexcept {
     if (this != &other) {

@@ -64,22 +64,33 @@ struct Type {
 
 VkShaderStageFlagBits stage_of(uint32_t model) {
     switch (model) {
-        case 0: return VK_SHADER_STAGE_VERTEX_BIT;
-        case 1: return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-        case 2: return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-        case 3: return VK_SHADER_STAGE_GEOMETRY_BIT;
-        case 4: return VK_SHADER_STAGE_FRAGMENT_BIT;
-        case 5: return VK_SHADER_STAGE_COMPUTE_BIT;
-        default: return VK_SHADER_STAGE_ALL;
+        case 0:
+            return VK_SHADER_STAGE_VERTEX_BIT;
+        case 1:
+            return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+        case 2:
+            return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+        case 3:
+            return VK_SHADER_STAGE_GEOMETRY_BIT;
+        case 4:
+            return VK_SHADER_STAGE_FRAGMENT_BIT;
+        case 5:
+            return VK_SHADER_STAGE_COMPUTE_BIT;
+        default:
+            return VK_SHADER_STAGE_ALL;
     }
 }
 
 VkImageViewType view_type_of(uint32_t dim, bool arrayed) {
     switch (dim) {
-        case 0: return arrayed ? VK_IMAGE_VIEW_TYPE_1D_ARRAY : VK_IMAGE_VIEW_TYPE_1D;
-        case 2: return VK_IMAGE_VIEW_TYPE_3D;
-        case 3: return arrayed ? VK_IMAGE_VIEW_TYPE_CUBE_ARRAY : VK_IMAGE_VIEW_TYPE_CUBE;
-        default: return arrayed ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+        case 0:
+            return arrayed ? VK_IMAGE_VIEW_TYPE_1D_ARRAY : VK_IMAGE_VIEW_TYPE_1D;
+        case 2:
+            return VK_IMAGE_VIEW_TYPE_3D;
+        case 3:
+            return arrayed ? VK_IMAGE_VIEW_TYPE_CUBE_ARRAY : VK_IMAGE_VIEW_TYPE_CUBE;
+        default:
+            return arrayed ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
     }
 }
 
@@ -119,8 +130,12 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
         if (count == 0 || i + count > words.size()) fail("'{}': truncated SPIR-V", what);
         const uint32_t* w = &words[i];
         switch (op) {
-            case OpName: names[w[1]] = string_at(i + 2, i + count); break;
-            case OpEntryPoint: out.stage = stage_of(w[1]); break;
+            case OpName:
+                names[w[1]] = string_at(i + 2, i + count);
+                break;
+            case OpEntryPoint:
+                out.stage = stage_of(w[1]);
+                break;
             case OpExecutionMode:
                 if (w[2] == ModeLocalSize) out.local_size = {w[3], w[4], w[5]};
                 break;
@@ -155,8 +170,11 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
             case OpConstant:
                 if (count >= 4) constants[w[2]] = w[3];
                 break;
-            case OpVariable: variables[w[2]] = Var{w[1], w[3]}; break;
-            default: break;
+            case OpVariable:
+                variables[w[2]] = Var{w[1], w[3]};
+                break;
+            default:
+                break;
         }
         i += count;
     }
@@ -168,11 +186,15 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
     std::function<uint32_t(uint32_t)> size_of = [&](uint32_t id) -> uint32_t {
         const Type& t = types[id];
         switch (t.op) {
-            case OpTypeBool: return 4;
+            case OpTypeBool:
+                return 4;
             case OpTypeInt:
-            case OpTypeFloat: return t.operands[0] / 8;
-            case OpTypeVector: return t.operands[1] * size_of(t.operands[0]);
-            case OpTypeMatrix: return t.operands[1] * size_of(t.operands[0]);
+            case OpTypeFloat:
+                return t.operands[0] / 8;
+            case OpTypeVector:
+                return t.operands[1] * size_of(t.operands[0]);
+            case OpTypeMatrix:
+                return t.operands[1] * size_of(t.operands[0]);
             case OpTypeArray: {
                 const uint32_t stride =
                     array_stride.count(id) ? array_stride[id] : size_of(t.operands[0]);
@@ -188,12 +210,13 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
                         member = stride->second * types[t.operands[m]].operands[1];
                     }
                     const auto offset = member_offset.find({id, m});
-                    size = std::max(size, (offset != member_offset.end() ? offset->second : 0) +
-                                              member);
+                    size = std::max(size,
+                                    (offset != member_offset.end() ? offset->second : 0) + member);
                 }
                 return size;
             }
-            default: return 0;
+            default:
+                return 0;
         }
     };
 
@@ -240,7 +263,9 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
                 b.view_type = view_type_of(t.operands[1], t.operands[3] != 0);
                 break;
             }
-            case OpTypeSampler: b.type = VK_DESCRIPTOR_TYPE_SAMPLER; break;
+            case OpTypeSampler:
+                b.type = VK_DESCRIPTOR_TYPE_SAMPLER;
+                break;
             case OpTypeStruct:
                 if (var.storage == StorageStorageBuffer || buffer_block[type_id]) {
                     b.type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -248,7 +273,8 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
                     b.type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
                 }
                 break;
-            default: continue;
+            default:
+                continue;
         }
         out.bindings.push_back(b);
     }
@@ -293,9 +319,10 @@ std::filesystem::path ShaderLibrary::find(std::string_view name) const {
         if (std::filesystem::exists(path)) return path;
         searched += "\n  " + dir.string();
     }
-    fail("shader '{}' not found ({} in:{}); build the 'shaders' target, or point "
-         "ENGINE_SHADER_PATH at the folder holding the compiled SPIR-V",
-         name, file, searched.empty() ? std::string(" (no search folders)") : searched);
+    fail(
+        "shader '{}' not found ({} in:{}); build the 'shaders' target, or point "
+        "ENGINE_SHADER_PATH at the folder holding the compiled SPIR-V",
+        name, file, searched.empty() ? std::string(" (no search folders)") : searched);
 }
 
 const ShaderModule& ShaderLibrary::get(std::string_view name) {

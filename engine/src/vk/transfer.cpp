@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "engine/vk/context.hpp"
 #include "engine/util/error.hpp"
+#include "engine/vk/context.hpp"
 #include "engine/vk/resources.hpp"
 
 namespace eng::vk {
@@ -12,7 +12,8 @@ namespace {
 VkDeviceSize image_bytes(const Image& image) {
     const ImageDesc& d = image.desc();
     const uint32_t texel = format_texel_size(d.format);
-    if (texel == 0) fail("image '{}': format {} cannot be staged", d.name, static_cast<int>(d.format));
+    if (texel == 0)
+        fail("image '{}': format {} cannot be staged", d.name, static_cast<int>(d.format));
     return VkDeviceSize(texel) * d.extent.width * d.extent.height * d.extent.depth * d.array_layers;
 }
 
@@ -84,8 +85,8 @@ std::vector<std::byte> read_buffer(Context& context, const Buffer& buffer) {
         std::memcpy(out.data(), buffer.mapped(), out.size());
         return out;
     }
-    Buffer staging(context, {buffer.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                             MemoryUsage::Readback, buffer.desc().name + " readback"});
+    Buffer staging(context, {buffer.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::Readback,
+                             buffer.desc().name + " readback"});
     context.immediate([&](VkCommandBuffer cmd) {
         VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
         b.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;

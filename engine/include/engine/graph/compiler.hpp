@@ -78,9 +78,9 @@ struct CompiledGraph {
     std::vector<bool> alive;             // per node
     std::vector<uint32_t> order;         // kept nodes in execution order
     ResourcePlan plan;
-    std::vector<Step> steps;             // one per pass of each kept node, in order
-    std::vector<uint32_t> node_first_step;  // per node; kNone when culled
-    std::vector<Barrier> final_barriers;    // imported resources into their final state
+    std::vector<Step> steps;                 // one per pass of each kept node, in order
+    std::vector<uint32_t> node_first_step;   // per node; kNone when culled
+    std::vector<Barrier> final_barriers;     // imported resources into their final state
     std::vector<ResourceState> final_state;  // per resource, after the graph
 
     const Step& step(uint32_t node, uint32_t pass = 0) const;

@@ -167,8 +167,8 @@ public:
     // ctx.end_pass()). Setup declares each pass's accesses through builder.pass(i); the graph
     // derives the barriers between passes and begins rendering for graphics passes.
     template <typename Data, typename Setup, typename Execute>
-    const Data& add_multipass_node(std::string name, NodeKind kind, uint32_t passes,
-                                   Setup&& setup, Execute&& execute) {
+    const Data& add_multipass_node(std::string name, NodeKind kind, uint32_t passes, Setup&& setup,
+                                   Execute&& execute) {
         return add_typed<Data>(std::move(name), kind, passes, setup, execute);
     }
 
@@ -195,12 +195,12 @@ private:
                           Execute& execute) {
         auto data = std::make_shared<Data>();
         Data* raw = data.get();
-        NodeBuilder builder =
-            add_node(std::move(name), kind,
-                     [raw, exec = std::forward<Execute>(execute)](NodeContext& ctx) {
-                         exec(static_cast<const Data&>(*raw), ctx);
-                     },
-                     passes);
+        NodeBuilder builder = add_node(
+            std::move(name), kind,
+            [raw, exec = std::forward<Execute>(execute)](NodeContext& ctx) {
+                exec(static_cast<const Data&>(*raw), ctx);
+            },
+            passes);
         nodes_.back().data = data;
         setup(builder, *raw);
         return *raw;

@@ -27,8 +27,7 @@ struct Image {
 
 // Texels read back from an image of `format` (tightly packed) as linear float RGBA. sRGB formats
 // are decoded; single-channel formats fill red (green, blue 0, alpha 1).
-Image decode(std::span<const std::byte> texels, VkFormat format, uint32_t width,
-             uint32_t height);
+Image decode(std::span<const std::byte> texels, VkFormat format, uint32_t width, uint32_t height);
 
 enum class ToneMap { Clamp, Reinhard, Aces };
 
@@ -52,8 +51,8 @@ void write_png(const std::filesystem::path& path, const Image& image,
 Image read_png(const std::filesystem::path& path, bool srgb = true);
 
 struct Difference {
-    double max_abs = 0;    // largest per-channel difference (RGB)
-    double mean_abs = 0;   // mean over pixels of the RGB mean difference
+    double max_abs = 0;   // largest per-channel difference (RGB)
+    double mean_abs = 0;  // mean over pixels of the RGB mean difference
     double rmse = 0;
     size_t pixels_over = 0;  // pixels whose max RGB difference exceeds the tolerance
     double fraction_over = 0;

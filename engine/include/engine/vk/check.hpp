@@ -10,7 +10,8 @@ namespace eng::vk {
 
 class VulkanError : public Error {
 public:
-    VulkanError(VkResult result, std::string message) : Error(std::move(message)), result_(result) {}
+    VulkanError(VkResult result, std::string message)
+        : Error(std::move(message)), result_(result) {}
     VkResult result() const { return result_; }
 
 private:

@@ -160,9 +160,11 @@ private:
 
 template <typename Handle>
 constexpr VkObjectType object_type_of();
-#define ENG_OBJECT_TYPE(T, E) \
-    template <>               \
-    constexpr VkObjectType object_type_of<T>() { return E; }
+#define ENG_OBJECT_TYPE(T, E)                    \
+    template <>                                  \
+    constexpr VkObjectType object_type_of<T>() { \
+        return E;                                \
+    }
 ENG_OBJECT_TYPE(VkBuffer, VK_OBJECT_TYPE_BUFFER)
 ENG_OBJECT_TYPE(VkImage, VK_OBJECT_TYPE_IMAGE)
 ENG_OBJECT_TYPE(VkImageView, VK_OBJECT_TYPE_IMAGE_VIEW)
