@@ -9,6 +9,7 @@ add_library(engine STATIC
     src/graph/render_graph.cpp
     src/graph/usage.cpp
     src/image/image.cpp
+    src/scene/scene.cpp
     src/module/registry.cpp
     src/vk/allocator.cpp
     src/vk/check.cpp
