@@ -29,6 +29,7 @@ find_package(fmt REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)
+find_package(TinyGLTF REQUIRED)
 
 # Every compiled shader lands here; the runtime finds SPIR-V by name under this folder.
 set(ENGINE_SHADER_OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders CACHE INTERNAL "")

@@ -5,3 +5,17 @@ engine_add_test(vk_tests LABELS gpu SOURCES
     layered_test.cpp
     timestamps_test.cpp
     allocator_test.cpp)
+
+# Windowed mode needs a display: ctest runs it under a virtual X server.
+find_program(XVFB_RUN xvfb-run)
+add_executable(window_tests window_test.cpp)
+target_link_libraries(window_tests PRIVATE test_support GTest::gtest_main)
+engine_set_warnings(window_tests)
+if(XVFB_RUN)
+    add_test(NAME Window.PresentsFramesAndSurvivesAResize
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_tests>)
+    set_tests_properties(Window.PresentsFramesAndSurvivesAResize PROPERTIES
+        LABELS "gpu;window" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 120)
+else()
+    message(WARNING "xvfb-run not found: the windowed-mode test is not registered (bash .ci/setup installs xvfb)")
+endif()

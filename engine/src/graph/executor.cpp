@@ -435,6 +435,10 @@ void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
     frame.pending = true;
 }
 
+void GraphExecutor::wait_for_slot() {
+    finish(*frames_[frame_number_ % frames_.size()]);
+}
+
 void GraphExecutor::run(const CompiledGraph& graph) {
     submit(graph);
     wait_idle();

@@ -51,6 +51,9 @@ public:
     // Waits until this frame slot's previous submission is done (collecting its timings), records
     // the graph and submits it.
     void submit(const CompiledGraph& graph, const SubmitSync& sync = {});
+    // Waits for the frame slot the next submit() will use (before acquiring a swapchain image
+    // whose semaphore that slot's last submission waited on).
+    void wait_for_slot();
     // submit() and wait for it.
     void run(const CompiledGraph& graph);
     // Waits for every submission; their timings become available.

@@ -1,0 +1,9 @@
+# A shader error must fail the build and name the file and line: build a tiny project that uses
+# cmake/EngineShaders.cmake on a broken shader and check what the build says.
+add_test(NAME Build.AShaderErrorFailsTheBuildWithFileAndLine
+         COMMAND ${CMAKE_COMMAND}
+                 -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/bad_shader
+                 -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/bad_shader
+                 -DENGINE_CMAKE_DIR=${PROJECT_SOURCE_DIR}/cmake
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_shader_error.cmake)
+set_tests_properties(Build.AShaderErrorFailsTheBuildWithFileAndLine PROPERTIES LABELS unit)
