@@ -154,10 +154,21 @@ const vk::Pipeline& NodeContext::graphics_pipeline(vk::GraphicsPipelineDesc desc
 }
 
 void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings) {
+    gpu();
+    vkCmdBindPipeline(cmd(), pipeline.bind_point, pipeline.pipeline);
+    bound_ = &pipeline;
+    write_descriptors(pipeline, bindings, true);
+}
+
+void NodeContext::push_bindings(std::initializer_list<Binding> bindings) {
+    if (!bound_) fail("node '{}' pushes descriptors before binding a pipeline", name());
+    write_descriptors(*bound_, bindings, false);
+}
+
+void NodeContext::write_descriptors(const vk::Pipeline& pipeline,
+                                    std::initializer_list<Binding> bindings, bool require_all) {
     GpuServices& services = gpu();
     VkCommandBuffer command = cmd();
-    vkCmdBindPipeline(command, pipeline.bind_point, pipeline.pipeline);
-    bound_ = &pipeline;
     if (pipeline.bindings.empty()) return;
 
     const size_t n = bindings.size();
@@ -249,6 +260,7 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
         ++i;
     }
     for (const vk::DescriptorBinding& d : pipeline.bindings) {
+        if (!require_all) break;
         const bool given = std::any_of(bindings.begin(), bindings.end(),
                                        [&](const Binding& b) { return b.binding == d.binding; });
         if (!given) {

@@ -73,7 +73,11 @@ public:
     const vk::Pipeline& compute_pipeline(std::string_view shader) const;
     // Fills the attachment formats from the current pass when the desc leaves them empty.
     const vk::Pipeline& graphics_pipeline(vk::GraphicsPipelineDesc desc) const;
+    // Binds the pipeline and pushes its descriptors; every binding the pipeline declares must
+    // be given.
     void bind(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings);
+    // Pushes descriptors again for the bound pipeline (per-draw textures); only those given.
+    void push_bindings(std::initializer_list<Binding> bindings);
     template <typename T>
     void push(const T& constants) {
         push_bytes(&constants, sizeof(T));
@@ -96,6 +100,8 @@ public:
 
 private:
     const Access* declared(uint32_t resource, const char* what) const;
+    void write_descriptors(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings,
+                           bool require_all);
     GpuServices& gpu() const;
 
     const CompiledGraph& graph_;

@@ -1,0 +1,88 @@
+#include "engine/scene/gpu_scene.hpp"
+
+#include <cstddef>
+
+#include "engine/graph/node_context.hpp"
+#include "engine/util/error.hpp"
+#include "engine/vk/transfer.hpp"
+
+namespace eng::scene {
+namespace {
+
+vk::Image make_texture(vk::Context& context, uint32_t w, uint32_t h, bool srgb,
+                       std::span<const std::byte> rgba, const std::string& name) {
+    vk::ImageDesc desc;
+    desc.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+    desc.extent = {w, h, 1};
+    desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    desc.name = name;
+    vk::Image image(context, desc);
+    vk::upload_image(context, image, rgba, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    return image;
+}
+
+}  // namespace
+
+GpuScene::GpuScene(vk::Context& context, const Scene& scene) : scene_(scene) {
+    if (scene.vertices.empty() || scene.indices.empty()) {
+        fail("scene '{}' has no triangles to render", scene.name);
+    }
+    vertices_ = vk::Buffer(context,
+                           {scene.vertices.size() * sizeof(Vertex),
+                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            vk::MemoryUsage::GpuOnly, scene.name + " vertices"});
+    vk::upload_buffer(context, vertices_, vk::as_bytes(scene.vertices));
+    indices_ =
+        vk::Buffer(context, {scene.indices.size() * sizeof(uint32_t),
+                             VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             vk::MemoryUsage::GpuOnly, scene.name + " indices"});
+    vk::upload_buffer(context, indices_, vk::as_bytes(scene.indices));
+    for (const Texture& t : scene.textures) {
+        if (t.rgba8.size() != size_t(t.width) * t.height * 4 || t.width == 0) {
+            fail("scene '{}': texture '{}' has {} bytes for {}x{} texels", scene.name, t.name,
+                 t.rgba8.size(), t.width, t.height);
+        }
+        textures_.push_back(make_texture(context, t.width, t.height, t.srgb,
+                                         std::as_bytes(std::span(t.rgba8)), "texture " + t.name));
+    }
+    const uint8_t white[4] = {255, 255, 255, 255};
+    white_ = make_texture(context, 1, 1, true, std::as_bytes(std::span(white)), "texture white");
+    vk::SamplerDesc s;
+    s.address = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    s.max_anisotropy = 8.0f;
+    s.name = "scene sampler";
+    sampler_ = vk::Sampler(context, s);
+}
+
+vk::VertexInput GpuScene::vertex_input() {
+    vk::VertexInput in;
+    in.bindings.push_back({0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX});
+    in.attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)});
+    in.attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)});
+    in.attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
+    return in;
+}
+
+VkImageView GpuScene::texture(int32_t index) const {
+    if (index < 0 || index >= static_cast<int32_t>(textures_.size())) return white_.view();
+    return textures_[static_cast<size_t>(index)].view();
+}
+
+void GpuScene::draw(rg::NodeContext& ctx,
+                    const std::function<void(const Draw&, const Material&)>& per_draw) const {
+    const VkDeviceSize offset = 0;
+    VkBuffer vb = vertices_.handle();
+    vkCmdBindVertexBuffers(ctx.cmd(), 0, 1, &vb, &offset);
+    vkCmdBindIndexBuffer(ctx.cmd(), indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
+    static const Material fallback{};
+    for (const Draw& d : scene_.draws) {
+        const Material& m =
+            d.material < scene_.materials.size() ? scene_.materials[d.material] : fallback;
+        per_draw(d, m);
+        ctx.draw_indexed(d.index_count, 1, d.first_index);
+    }
+}
+
+}  // namespace eng::scene

@@ -1,0 +1,91 @@
+#pragma once
+// The direct lighting module. Its nodes and their contract (blackboard names):
+//
+//   direct.shadows  (graphics, one pass per cascade)  -> "shadow.map"  D32 2D array
+//   direct.gbuffer  (graphics)                         -> "gbuffer.albedo" (RGBA8 sRGB, a =
+//   metallic)
+//                                                         "gbuffer.normal" (RGBA16F world normal, w
+//                                                         = roughness) "gbuffer.depth"  (D32)
+//   direct.shade    (compute)  gbuffer.*, shadow.map   -> "lighting.direct" (RGBA16F radiance)
+//   direct.compose  (compute)  lighting.direct [+ lighting.indirect if published] -> "frame.hdr"
+//   direct.tonemap  (graphics) frame.hdr [, "frame.target" if published] -> "frame.ldr"
+//
+// Variants: stage "direct" = {shadows, gbuffer, shade}; stage "output" = {compose, tonemap}.
+// The caller sets the frame's inputs (scene, camera, sun, size) before building the graph.
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "direct/cascades.hpp"
+#include "direct/frame_uniforms.hpp"
+#include "engine/image/image.hpp"
+#include "engine/module/registry.hpp"
+#include "engine/scene/camera.hpp"
+#include "engine/scene/gpu_scene.hpp"
+#include "engine/vk/resources.hpp"
+
+namespace direct {
+
+namespace names {
+inline constexpr const char* kShadowMap = "shadow.map";
+inline constexpr const char* kAlbedo = "gbuffer.albedo";
+inline constexpr const char* kNormal = "gbuffer.normal";
+inline constexpr const char* kDepth = "gbuffer.depth";
+inline constexpr const char* kDirect = "lighting.direct";
+inline constexpr const char* kIndirect = "lighting.indirect";
+inline constexpr const char* kFrameHdr = "frame.hdr";
+inline constexpr const char* kFrameTarget = "frame.target";
+inline constexpr const char* kFrameLdr = "frame.ldr";
+}  // namespace names
+
+inline constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
+inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
+
+struct ToneMapSettings {
+    float exposure = 1.0f;
+    eng::img::ToneMap op = eng::img::ToneMap::Aces;
+};
+
+struct FrameInputs {
+    const eng::scene::GpuScene* scene = nullptr;
+    eng::scene::CameraMatrices camera;
+    eng::scene::DirectionalLight sun;
+    VkExtent2D resolution{0, 0};
+};
+
+class DirectLightingModule final : public eng::mod::Module {
+public:
+    explicit DirectLightingModule(eng::vk::Context& context);
+
+    std::string_view name() const override { return "direct"; }
+    void register_nodes(eng::mod::Registry& registry) override;
+
+    // Before building each frame's graph.
+    void set_frame(const FrameInputs& inputs);
+    const FrameInputs& frame() const { return frame_; }
+    const std::vector<Cascade>& cascades() const { return cascades_; }
+    const FrameUniforms& uniforms() const { return uniforms_; }
+
+    ShadowSettings shadows;
+    ToneMapSettings tonemap;
+
+private:
+    void add_shadows(eng::rg::RenderGraph& graph);
+    void add_gbuffer(eng::rg::RenderGraph& graph);
+    void add_shade(eng::rg::RenderGraph& graph);
+    void add_compose(eng::rg::RenderGraph& graph);
+    void add_tonemap(eng::rg::RenderGraph& graph);
+    const eng::scene::GpuScene& scene() const;
+
+    FrameInputs frame_;
+    std::vector<Cascade> cascades_;
+    FrameUniforms uniforms_;
+    eng::vk::Sampler point_;
+    eng::vk::Sampler linear_;
+    eng::vk::Sampler shadow_;
+};
+
+}  // namespace direct

@@ -1,0 +1,25 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "direct/frame.glsl"
+// G-buffer: albedo (sRGB target, alpha = metallic) and world normal (w = roughness).
+
+layout(location = 0) in vec3 v_normal;
+layout(location = 1) in vec2 v_uv;
+layout(location = 0) out vec4 out_albedo;
+layout(location = 1) out vec4 out_normal;
+
+layout(binding = 1) uniform sampler2D base_color_texture;
+layout(push_constant) uniform Material {
+    vec4 base_color;
+    float roughness;
+    float metallic;
+} material;
+
+void main() {
+    vec4 albedo = material.base_color * texture(base_color_texture, v_uv);
+    vec3 n = normalize(v_normal);
+    // Two-sided: thin geometry (curtains) seen from behind shades with the facing normal.
+    if (!gl_FrontFacing) n = -n;
+    out_albedo = vec4(albedo.rgb, material.metallic);
+    out_normal = vec4(n, material.roughness);
+}
