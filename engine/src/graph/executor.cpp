@@ -73,11 +73,10 @@ public:
     Backend(GraphExecutor& executor, Frame& frame) : executor_(executor), frame_(frame) {}
 
     void begin_graph(const CompiledGraph& graph) override {
-        if (executor_.timestamp_bits_ && executor_.options_.timestamps) {
+        if (timing() && !graph.order.empty()) {
             vkCmdResetQueryPool(frame_.cmd, frame_.queries, 0,
                                 static_cast<uint32_t>(graph.order.size() * 2));
         }
-        (void)graph;
     }
     void end_graph(const CompiledGraph&) override {}
 
@@ -211,8 +210,11 @@ public:
     vk::PipelineCache& pipelines() override { return executor_.pipelines_; }
 
     UniformSlice uniform(const void* data, size_t size) override {
-        const VkDeviceSize align = std::max<VkDeviceSize>(
-            executor_.context_.info().limits.minUniformBufferOffsetAlignment, 16);
+        // The ring is bound as uniform or storage buffer: satisfy both alignments.
+        const auto& limits = executor_.context_.info().limits;
+        const VkDeviceSize align =
+            std::max({limits.minUniformBufferOffsetAlignment,
+                      limits.minStorageBufferOffsetAlignment, VkDeviceSize{16}});
         const VkDeviceSize offset = (frame_.uniform_offset + align - 1) / align * align;
         if (offset + size > frame_.uniforms->size()) {
             fail(

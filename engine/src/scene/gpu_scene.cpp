@@ -65,6 +65,12 @@ vk::VertexInput GpuScene::vertex_input() {
     return in;
 }
 
+vk::VertexInput GpuScene::position_input() {
+    vk::VertexInput in = vertex_input();
+    in.attributes.resize(1);
+    return in;
+}
+
 VkImageView GpuScene::texture(int32_t index) const {
     if (index < 0 || index >= static_cast<int32_t>(textures_.size())) return white_.view();
     return textures_[static_cast<size_t>(index)].view();

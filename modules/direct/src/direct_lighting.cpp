@@ -138,7 +138,7 @@ void DirectLightingModule::add_shadows(RenderGraph& graph) {
         [this](const Data&, NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/shadow.vert";
-            desc.vertex_input = eng::scene::GpuScene::vertex_input();
+            desc.vertex_input = eng::scene::GpuScene::position_input();
             desc.depth_test = desc.depth_write = true;
             desc.depth_bias = true;
             for (uint32_t i = 0; i < ctx.pass_count(); ++i) {

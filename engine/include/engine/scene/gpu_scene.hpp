@@ -26,6 +26,8 @@ public:
     VkBuffer index_buffer() const { return indices_.handle(); }
     // location 0: position, 1: normal, 2: uv (scene::Vertex).
     static vk::VertexInput vertex_input();
+    // Only location 0, position (depth-only passes).
+    static vk::VertexInput position_input();
     VkImageView texture(int32_t index) const;
     VkSampler sampler() const { return sampler_.handle(); }
 

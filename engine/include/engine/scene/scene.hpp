@@ -91,6 +91,9 @@ struct Scene {
     std::vector<DirectionalLight> lights;
     std::vector<Camera> cameras;  // the first is the scene's camera
     uint32_t node_count = 0;
+    // Things the loader skipped or replaced without failing (a point light, a missing texture
+    // image), one sentence each, for the caller to log.
+    std::vector<std::string> warnings;
 
     Bounds bounds() const;
     size_t triangle_count() const { return indices.size() / 3; }

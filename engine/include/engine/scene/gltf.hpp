@@ -1,0 +1,43 @@
+#pragma once
+// glTF 2.0 loader (.gltf with external or embedded buffers, and .glb), built on tinygltf.
+//
+// What it reads from the default scene (scene 0 when the file names none; every root node when
+// the file has no scenes):
+//  - TRIANGLES primitives, indexed or not (indices are generated); TRIANGLE_STRIP and
+//    TRIANGLE_FAN are converted to triangle lists. POSITION (float VEC3), NORMAL (float VEC3;
+//    smooth area-weighted normals are computed when absent), TEXCOORD_0 (float, or normalised
+//    unsigned byte/short VEC2). Node transforms (TRS or matrix) are baked into world-space
+//    vertices; normals use the inverse-transpose and the winding is flipped under mirroring.
+//  - Materials: baseColorFactor, baseColorTexture (decoded to RGBA8 sRGB), metallic, roughness,
+//    emissive (times KHR_materials_emissive_strength). Primitives without a material get a
+//    white default material appended after the file's own.
+//  - KHR_lights_punctual directional lights (direction = the node's -Z in world space,
+//    irradiance = intensity in lux / 683) and perspective cameras.
+//
+// Not supported, reported in Scene::warnings and skipped: point and spot lights, orthographic
+// cameras, POINTS/LINES primitives, a base-colour image that is missing or cannot be decoded
+// (the material keeps its baseColorFactor), a texCoord other than 0 (TEXCOORD_0 is used).
+// tinygltf's own warnings are passed on prefixed "tinygltf: ". Sparse and bufferView-less
+// accessors are rejected as errors. Degenerate triangles of strips and fans are dropped. A light
+// colour above 1 is scaled to a peak of 1 with the factor moved into the irradiance; a camera
+// without zfar (infinite) gets max(100, 1e5 * znear).
+//
+// Everything else that makes a file unusable throws eng::Error whose message starts with the
+// file's path and names the problem and the object (accessor, mesh and primitive, node, ...):
+// a missing or unreadable file, invalid JSON, a truncated .bin or .glb, an accessor outside its
+// buffer view or buffer, a wrong accessor type, an index past the vertex count, a NaN or
+// infinite position, a node cycle, a required extension other than KHR_lights_punctual. Every
+// accessor is checked before it is read, so no input makes the loader read out of bounds.
+//
+// Scene::name is the file's stem, Scene::node_count the number of nodes in the loaded scene,
+// Scene::meshes has one entry per glTF mesh (Draw::mesh is the glTF mesh index), and there is
+// one Draw per primitive per node that instances it.
+#include <filesystem>
+
+#include "engine/scene/scene.hpp"
+
+namespace eng::scene {
+
+Scene load_gltf(const std::filesystem::path& path);
+
+}  // namespace eng::scene

@@ -1,0 +1,92 @@
+#pragma once
+// The frame the sample app, the benchmark and the image tests render: direct lighting (G-buffer,
+// cascaded shadows, Blinn-Phong), optionally global illumination, compose and tone map. It shows
+// how a host engine composes modules: each stage is a variant built from the registry by name.
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "direct/direct_lighting.hpp"
+#include "engine/graph/executor.hpp"
+#include "engine/graph/readback.hpp"
+#include "engine/module/registry.hpp"
+#include "engine/scene/camera.hpp"
+#include "engine/scene/gpu_scene.hpp"
+
+namespace samples {
+
+// Layers that can be captured: name -> blackboard resource.
+//   direct, indirect, albedo, normal, depth, final (HDR), ldr (tone-mapped, 8-bit sRGB)
+const std::vector<std::string>& layer_names();
+const char* layer_resource(const std::string& layer);
+
+struct RenderSettings {
+    uint32_t width = 1280;
+    uint32_t height = 720;
+    direct::ShadowSettings shadows;
+    direct::ToneMapSettings tonemap;
+};
+
+struct NodeTime {
+    std::string name;
+    double ms = 0.0;
+};
+
+class Renderer {
+public:
+    Renderer(eng::vk::Context& context, const eng::scene::Scene& scene);
+    ~Renderer();
+
+    eng::mod::Registry& registry() { return registry_; }
+    direct::DirectLightingModule& direct() { return *direct_; }
+    eng::vk::Context& context() { return context_; }
+    eng::vk::PipelineCache& pipelines() { return *pipelines_; }
+    eng::rg::GraphExecutor& executor() { return *executor_; }
+    const eng::scene::GpuScene& gpu_scene() const { return *gpu_scene_; }
+
+    RenderSettings settings;
+
+    // Where the tone-mapped frame goes in windowed mode, and the semaphores of its submission.
+    struct Target {
+        eng::rg::ImportedImage image;
+        eng::rg::SubmitSync sync;
+        std::vector<std::string> panel;  // text drawn over the frame (timings, settings)
+    };
+
+    // Builds the frame's graph (direct lighting, the GI stage when `gi` is set, compose and tone
+    // map; a readback node per layer in `capture`), compiles and submits it. Without a target it
+    // renders into a transient image and waits for the frame (headless); with one it returns
+    // after submitting (the caller presents).
+    void render(const eng::scene::Camera& camera, const eng::scene::DirectionalLight& sun,
+                const std::vector<std::string>& capture = {}, const Target* target = nullptr);
+
+    // The GI stage, built between direct lighting and output when set: (graph, camera, sun).
+    std::function<void(eng::rg::RenderGraph&, const eng::scene::CameraMatrices&,
+                       const eng::scene::DirectionalLight&)>
+        gi;
+
+    // After the frame finished: a captured layer as linear RGBA (throws if not captured).
+    eng::img::Image layer(const std::string& name) const;
+    std::vector<NodeTime> timings() const;
+    // Text dump of the last compiled graph with the last GPU times.
+    std::string dump_text() const;
+    std::string dump_graphviz() const;
+
+private:
+    eng::vk::Context& context_;
+    std::unique_ptr<eng::vk::ShaderLibrary> shaders_;
+    std::unique_ptr<eng::vk::PipelineCache> pipelines_;
+    std::unique_ptr<eng::rg::GraphExecutor> executor_;
+    std::unique_ptr<eng::scene::GpuScene> gpu_scene_;
+    eng::mod::Registry registry_;
+    direct::DirectLightingModule* direct_ = nullptr;
+    std::map<std::string, std::unique_ptr<eng::rg::ImageReadback>> readbacks_;
+    std::vector<std::string> captured_;
+    std::unique_ptr<eng::rg::RenderGraph> last_graph_;
+    std::unique_ptr<eng::rg::CompiledGraph> last_compiled_;
+};
+
+}  // namespace samples

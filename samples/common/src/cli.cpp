@@ -1,0 +1,121 @@
+#include "samples/cli.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "engine/util/error.hpp"
+
+namespace samples {
+
+Cli::Cli(std::string program, std::string summary)
+    : program_(std::move(program)), summary_(std::move(summary)) {
+    flag("--help", "print this help and exit", [] {});
+}
+
+void Cli::option(std::string name, std::string value_name, std::string help,
+                 std::function<void(const std::string&)> apply) {
+    entries_.push_back({std::move(name), std::move(value_name), std::move(help), std::move(apply)});
+}
+
+void Cli::flag(std::string name, std::string help, std::function<void()> apply) {
+    entries_.push_back({std::move(name), "", std::move(help),
+                        [apply = std::move(apply)](const std::string&) { apply(); }, true});
+}
+
+void Cli::section(std::string title) {
+    Entry e;
+    e.name = std::move(title);
+    e.is_section = true;
+    entries_.push_back(std::move(e));
+}
+
+std::string Cli::help() const {
+    std::string out = fmt::format("usage: {} [options]\n\n{}\n", program_, summary_);
+    for (const Entry& e : entries_) {
+        if (e.is_section) {
+            out += fmt::format("\n{}:\n", e.name);
+            continue;
+        }
+        const std::string left = e.is_flag ? e.name : e.name + " " + e.value_name;
+        out += fmt::format("  {:<30} {}\n", left, e.help);
+    }
+    return out;
+}
+
+bool Cli::parse(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        std::string value;
+        bool has_value = false;
+        if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+            value = arg.substr(eq + 1);
+            arg = arg.substr(0, eq);
+            has_value = true;
+        }
+        if (arg == "--help" || arg == "-h") {
+            std::fputs(help().c_str(), stdout);
+            return false;
+        }
+        const Entry* entry = nullptr;
+        for (const Entry& e : entries_) {
+            if (!e.is_section && e.name == arg) entry = &e;
+        }
+        if (!entry) eng::fail("unknown option '{}' (see --help)", arg);
+        if (entry->is_flag) {
+            if (has_value) eng::fail("option {} takes no value", arg);
+            entry->apply("");
+            continue;
+        }
+        if (!has_value) {
+            if (i + 1 >= argc) eng::fail("option {} needs a value ({})", arg, entry->value_name);
+            value = argv[++i];
+        }
+        entry->apply(value);
+    }
+    return true;
+}
+
+uint32_t Cli::to_uint(const std::string& option, const std::string& value, uint32_t min,
+                      uint32_t max) {
+    uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (ec != std::errc() || end != value.data() + value.size()) {
+        eng::fail("{} expects a whole number, got '{}'", option, value);
+    }
+    if (v < min || v > max) eng::fail("{} = {} is out of range [{}, {}]", option, value, min, max);
+    return static_cast<uint32_t>(v);
+}
+
+float Cli::to_float(const std::string& option, const std::string& value, float min, float max) {
+    std::istringstream in(value);
+    float v = 0;
+    in >> v;
+    if (!in || !in.eof() || !std::isfinite(v))
+        eng::fail("{} expects a number, got '{}'", option, value);
+    if (v < min || v > max) eng::fail("{} = {} is out of range [{}, {}]", option, value, min, max);
+    return v;
+}
+
+std::vector<float> Cli::to_floats(const std::string& option, const std::string& value,
+                                  size_t count) {
+    std::vector<float> out;
+    std::stringstream in(value);
+    std::string part;
+    while (std::getline(in, part, ',')) out.push_back(to_float(option, part, -1e9f, 1e9f));
+    if (out.size() != count) {
+        eng::fail("{} expects {} comma-separated numbers, got '{}'", option, count, value);
+    }
+    return out;
+}
+
+bool Cli::to_bool(const std::string& option, const std::string& value) {
+    if (value == "on" || value == "1" || value == "true" || value == "yes") return true;
+    if (value == "off" || value == "0" || value == "false" || value == "no") return false;
+    eng::fail("{} expects on or off, got '{}'", option, value);
+}
+
+}  // namespace samples

@@ -1,0 +1,3 @@
+engine_add_test(app_tests LABELS "gpu;app" SOURCES app_test.cpp)
+target_compile_definitions(app_tests PRIVATE LPV_SCENES_EXE="$<TARGET_FILE:lpv_scenes>")
+add_dependencies(app_tests lpv_scenes)

@@ -1,0 +1,97 @@
+// The sample scenes app end to end: the headless main job writes its images and prints node
+// timings; the windowed mode presents non-black frames under a virtual X server.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/image/image.hpp"
+#include "gpu_fixture.hpp"
+
+namespace eng::test {
+namespace {
+
+struct ProcessResult {
+    int status = -1;
+    std::string output;
+};
+
+ProcessResult run_command(const std::string& command) {
+    ProcessResult r;
+    std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buffer{};
+    while (std::fgets(buffer.data(), int(buffer.size()), pipe)) r.output += buffer.data();
+    const int status = ::pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+TEST(App, HeadlessRunWritesImagesAndPrintsNodeTimings) {
+    const auto out = output_dir() / "headless";
+    std::filesystem::remove_all(out);
+    const ProcessResult r =
+        run_command(std::string(LPV_SCENES_EXE) +
+                    " --headless --validation --scene cornell --width 160 --height 120" +
+                    " --frames 2 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* text : {"frame 1/2:", "frame 2/2:", "direct.shadows", "direct.shade",
+                             "summary over 2 frames", "validation: 0 errors"}) {
+        EXPECT_NE(r.output.find(text), std::string::npos) << "missing '" << text << "' in:\n"
+                                                          << r.output;
+    }
+    for (const char* file : {"cornell.png", "cornell.final.exr", "cornell.direct.exr",
+                             "cornell.albedo.exr", "cornell.normal.exr", "cornell.direct.png"}) {
+        EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+    }
+    const img::Image final = img::read_exr(out / "cornell.final.exr");
+    EXPECT_EQ(final.width, 160u);
+    EXPECT_GT(img::mean(final).r, 0.01);
+}
+
+TEST(App, BadInputGetsAClearError) {
+    const ProcessResult scene =
+        run_command(std::string(LPV_SCENES_EXE) + " --headless --scene /nonexistent/scene.gltf");
+    EXPECT_EQ(scene.status, 1);
+    EXPECT_NE(scene.output.find("/nonexistent/scene.gltf"), std::string::npos) << scene.output;
+    const ProcessResult option = run_command(std::string(LPV_SCENES_EXE) + " --width 0");
+    EXPECT_EQ(option.status, 1);
+    EXPECT_NE(option.output.find("--width"), std::string::npos) << option.output;
+    const ProcessResult name =
+        run_command(std::string(LPV_SCENES_EXE) + " --headless --scene sponza");
+    EXPECT_EQ(name.status, 1);
+    EXPECT_NE(name.output.find("atrium"), std::string::npos) << name.output;
+}
+
+TEST(App, HelpDocumentsEveryOption) {
+    const ProcessResult r = run_command(std::string(LPV_SCENES_EXE) + " --help");
+    ASSERT_EQ(r.status, 0);
+    for (const char* option :
+         {"--scene", "--width", "--height", "--frames", "--camera", "--sun", "--out", "--device",
+          "--headless", "--window", "--layers", "--list-devices"}) {
+        EXPECT_NE(r.output.find(option), std::string::npos) << option;
+    }
+}
+
+TEST(App, WindowedModePresentsANonBlackImageUnderXvfb) {
+    if (std::system("command -v xvfb-run > /dev/null") != 0)
+        GTEST_SKIP() << "xvfb-run is not installed";
+    const auto shot = output_dir() / "window.png";
+    std::filesystem::remove(shot);
+    const ProcessResult r = run_command(
+        "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(LPV_SCENES_EXE) +
+        " --window --validation --scene cornell --width 320 --height 240 --frames 4 --screenshot " +
+        shot.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("4 frames presented"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("validation: 0 errors"), std::string::npos) << r.output;
+    ASSERT_TRUE(std::filesystem::exists(shot));
+    const img::Image image = img::read_png(shot);
+    EXPECT_EQ(image.width, 320u);
+    const img::Mean m = img::mean(image);
+    EXPECT_GT(m.r + m.g + m.b, 0.03) << "the presented frame is black";
+}
+
+}  // namespace
+}  // namespace eng::test

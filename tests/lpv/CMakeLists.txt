@@ -1,0 +1,8 @@
+# LPV maths and CPU reference (no GPU): SH constants, face table, injection, propagation, occlusion.
+engine_add_test(lpv_math_tests LABELS unit SOURCES
+    sh_basis_test.cpp
+    face_table_test.cpp
+    injection_test.cpp
+    propagation_test.cpp
+    occlusion_test.cpp
+    LIBS lpv_core)

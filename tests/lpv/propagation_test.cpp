@@ -1,0 +1,277 @@
+// Propagation: flux through one step in an open volume, the iteration scheme, gather = scatter.
+//
+// ---- The flux bound of one open-volume step (derivation) -----------------------------------
+// A VPL of flux F and unit normal n has coefficients c = F / pi * sh_cos(n), so its 2-band
+// intensity is
+//     I(w) = <c, sh_dir(w)> = F / pi * (Y00 * sqrt(pi)/2 + |Y1| * sqrt(pi/3) * cos t)
+//          = F / pi * (1/4 + 1/2 cos t),          cos t = <n, w>,
+// whose integral over the sphere is F (2 pi * F / pi * [mu/4 + mu^2/4] from -1 to 1 = F).
+// One step reprojects the light leaving through face f into a VPL of flux
+//     F_f = W_f * max(0, I(w_f)) * visibility,  coefficients F_f / pi * sh_cos(n_f),
+// and such a VPL carries total flux 2 sqrt(pi) * F_f / pi * sqrt(pi)/2 = F_f. With no GV and no
+// boundary in reach, the step's total is therefore
+//     S(n) = sum over the 30 faces of W_f * max(0, I(w_f)),
+// a 30-point quadrature of the integral of max(0, I).
+//  - Exact clamped integral: I < 0 where cos t < -1/2 (a 60 degree cap around -n), so
+//        integral max(0, I) = 2 F [mu/4 + mu^2/4] from -1/2 to 1 = 2 F (1/2 + 1/16) = 9/8 F.
+//    The 1/8 F is the 2-band lobe's negative part that the clamp refuses to propagate backwards.
+//  - Without the clamp the quadrature is exact for ANY 2-band function a + <b, w>:
+//        sum_f W_f (a + <b, w_f>) = a * sum_f W_f + <b, sum_f W_f w_f> = 4 pi a + 0,
+//    because the solid angles tile the sphere (sum 4 pi) and the direction set is centrally
+//    symmetric (with w_f, -w_f is in the set with the same weight, so sum W_f w_f = 0). So the
+//    unclamped step conserves exactly F (checked below; it fails with the published side solid
+//    angle 0.4234413544, which sums to 4 pi + 2.4e-4).
+//  - Hence S(n) = F + sum_f W_f max(0, -I(w_f)) >= F, and since -I <= F / (4 pi) and only the
+//    faces within 60 degrees of -n count, S(n) <= F (1 + max_n sum_{cap} W_f / (4 pi)). The most
+//    face solid angle a 60-degree cap holds (measured) is 2 front + 8 side faces around an edge
+//    direction, 2 W_front + 8 W_side = 4 pi / 3 exactly (as 24 W_side = 4 pi - 6 W_front),
+//    giving the rigorous but loose S <= 4/3 F.
+//  - The actual quadrature error depends on how the 30 face directions fall inside that cap.
+//    Measured over 200000 random normals and refined by local search (the test
+//    QuadratureOfClampedLobeStaysWithinMeasuredBound recomputes it over 100000 normals):
+//        min S / F = 1.11362  at n ~ (-0.691, 0.691, -0.214) (between axes: the cap catches
+//                             directions near its rim, where -I is small),
+//        max S / F = 1.14091  at n ~ (-0.161, 0.974, -0.161) (near an axis, tilted towards a
+//                             diagonal: the front face at -n and several sides sit deep in the
+//                             cap),
+//        on an axis 1.13821, on a diagonal 1.12583, vs the exact 9/8 = 1.125 (-1.0% .. +1.4%).
+//    So one open-volume step multiplies a VPL's flux by a factor in [1.1136, 1.1410].
+//  - For any volume made of non-negative cosine lobes (all that injection and propagation
+//    produce), max(0, sum_k I_k) <= sum_k max(0, I_k), so every later step also multiplies the
+//    total by a factor in [1, 1.1410]: the 2-band clamp makes LPV light grow by at most 14% per
+//    step in the open, and absorption (GV, leaving the grid) is what keeps it bounded.
+#include <lpv/cpu_reference.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "lpv_test_util.hpp"
+
+namespace {
+
+namespace sh = lpv::shared;
+using lpv::GvGrid;
+using lpv::ShGrid;
+using lpv::Vpl;
+using lpv::test::uniform;
+
+constexpr double measured_min_ratio = 1.11362;
+constexpr double measured_max_ratio = 1.14091;
+
+// S(n) / F through the shared functions, with or without the clamp.
+double quadrature_ratio(glm::vec3 n, bool clamp) {
+    const glm::vec4 c = sh::vpl_coeffs(n, 1.0f);
+    double sum = 0.0;
+    for (int i = 0; i < sh::LPV_NEIGHBOUR_COUNT; ++i) {
+        for (int f = 0; f < sh::LPV_FACE_COUNT; ++f) {
+            const double intensity = glm::dot(c, sh::sh_dir(sh::face_dir(i, f)));
+            sum += sh::face_solid_angle(f) * (clamp ? std::max(0.0, intensity) : intensity);
+        }
+    }
+    return sum;
+}
+
+ShGrid single_vpl(int n, glm::ivec3 cell, glm::vec3 normal, glm::vec3 flux) {
+    ShGrid grid(n, 1.0f, glm::vec3(0.0f));
+    // Placed half a cell against the normal from the centre: the injection shift brings it back.
+    const Vpl vpl{grid.cell_centre(cell) - 0.5f * normal * grid.cell_size, normal, flux};
+    lpv::inject_vpls(grid, std::span<const Vpl>(&vpl, 1));
+    return grid;
+}
+
+TEST(Propagation, UnclampedFaceQuadratureConservesFluxExactly) {
+    std::mt19937 rng(21);
+    for (int trial = 0; trial < 100; ++trial)
+        EXPECT_NEAR(quadrature_ratio(lpv::test::random_unit(rng), false), 1.0, 1e-6);
+}
+
+TEST(Propagation, QuadratureOfClampedLobeStaysWithinMeasuredBound) {
+    std::mt19937 rng(1);
+    double lo = 10.0, hi = 0.0;
+    for (int trial = 0; trial < 100000; ++trial) {
+        const double r = quadrature_ratio(lpv::test::random_unit(rng), true);
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+    }
+    RecordProperty("min_ratio", std::to_string(lo));
+    RecordProperty("max_ratio", std::to_string(hi));
+    // Rigorous bracket from the derivation, then the measured extremes (random sampling only
+    // approaches them from inside).
+    EXPECT_GE(lo, 1.0);
+    EXPECT_LE(hi, 4.0 / 3.0);
+    EXPECT_GE(lo, measured_min_ratio - 1e-5);
+    EXPECT_LE(hi, measured_max_ratio + 1e-5);
+    EXPECT_LT(lo, 9.0 / 8.0);
+    EXPECT_GT(hi, 9.0 / 8.0);
+    EXPECT_LT(lo, measured_min_ratio + 2e-3);
+    EXPECT_GT(hi, measured_max_ratio - 2e-3);
+    EXPECT_NEAR(quadrature_ratio(glm::vec3(1, 0, 0), true), 1.13821, 1e-5);
+    EXPECT_NEAR(quadrature_ratio(glm::normalize(glm::vec3(1, 1, 1)), true), 1.12583, 1e-5);
+}
+
+TEST(Propagation, OneStepInOpenVolumeKeepsFluxWithinTwoBandBound) {
+    std::mt19937 rng(4);
+    const GvGrid open(32, 1.0f, glm::vec3(0.0f));
+    for (int trial = 0; trial < 12; ++trial) {
+        const glm::vec3 n = lpv::test::random_unit(rng);
+        const glm::vec3 flux(1.0f, 2.5f, 0.25f);
+        const ShGrid injected = single_vpl(32, glm::ivec3(16), n, flux);
+        ShGrid step;
+        lpv::propagate_step(injected, open, step);
+        const glm::vec3 ratio = lpv::total_flux(step) / flux;
+        for (int ch = 0; ch < 3; ++ch) {
+            EXPECT_GE(ratio[ch], measured_min_ratio - 1e-5);
+            EXPECT_LE(ratio[ch], measured_max_ratio + 1e-5);
+            EXPECT_NEAR(ratio[ch], quadrature_ratio(n, true), 2e-5);
+        }
+    }
+}
+
+TEST(Propagation, LaterOpenVolumeStepsGrowFluxByAtMostTheLobeBound) {
+    std::mt19937 rng(8);
+    const GvGrid open(32, 1.0f, glm::vec3(0.0f));
+    ShGrid current = single_vpl(32, glm::ivec3(16), lpv::test::random_unit(rng), glm::vec3(1.0f));
+    float previous = lpv::total_flux(current).r;
+    // 8 steps from the centre stay 8 cells inside the boundary: nothing leaves the grid.
+    for (int it = 0; it < 8; ++it) {
+        ShGrid next;
+        lpv::propagate_step(current, open, next);
+        const float now = lpv::total_flux(next).r;
+        EXPECT_GE(now / previous, 1.0f - 1e-5f) << "iteration " << it + 1;
+        EXPECT_LE(now / previous, measured_max_ratio + 1e-5) << "iteration " << it + 1;
+        previous = now;
+        current = std::move(next);
+    }
+}
+
+TEST(Propagation, LightMovesOneCellPerStepAndNotBehindTheLobe) {
+    const GvGrid open(8, 1.0f, glm::vec3(0.0f));
+    const glm::ivec3 c(4, 4, 4);
+    const ShGrid injected = single_vpl(8, c, glm::vec3(1, 0, 0), glm::vec3(1.0f));
+    ShGrid step;
+    lpv::propagate_step(injected, open, step);
+    for (int k = 0; k < 8; ++k) {
+        for (int j = 0; j < 8; ++j) {
+            for (int i = 0; i < 8; ++i) {
+                const glm::ivec3 cell(i, j, k);
+                const glm::ivec3 delta = glm::abs(cell - c);
+                const bool neighbour = delta.x + delta.y + delta.z == 1;
+                const bool behind = cell == c - glm::ivec3(1, 0, 0);
+                const float dc = step.r[step.index(cell)].x;
+                if (neighbour && !behind)
+                    EXPECT_GT(dc, 0.0f) << i << "," << j << "," << k;
+                else
+                    EXPECT_EQ(dc, 0.0f) << i << "," << j << "," << k;
+            }
+        }
+    }
+    // The front neighbour gets the most.
+    const float front = step.r[step.index(c + glm::ivec3(1, 0, 0))].x;
+    const float side = step.r[step.index(c + glm::ivec3(0, 1, 0))].x;
+    EXPECT_GT(front, side);
+}
+
+TEST(Propagation, AccumulationIsInjectedPlusEachIterationOfThePrevious) {
+    std::mt19937 rng(9);
+    ShGrid injected(10, 0.5f, glm::vec3(-1.0f));
+    std::vector<Vpl> vpls;
+    for (int v = 0; v < 50; ++v)
+        vpls.push_back({glm::vec3(uniform(rng, 0.0f, 3.0f), uniform(rng, 0.0f, 3.0f),
+                                  uniform(rng, 0.0f, 3.0f)),
+                        lpv::test::random_unit(rng), glm::vec3(uniform(rng, 0.0f, 1.0f))});
+    lpv::inject_vpls(injected, vpls);
+    const GvGrid gv(10, 0.5f, glm::vec3(-1.0f));
+
+    const ShGrid none = lpv::propagate(injected, gv, 0, true);
+    EXPECT_EQ(none.r, injected.r);
+
+    ShGrid expected = injected, current = injected;
+    for (int it = 0; it < 3; ++it) {
+        ShGrid next;
+        lpv::propagate_step(current, gv, next);
+        for (std::size_t c = 0; c < expected.cell_count(); ++c) {
+            expected.r[c] += next.r[c];
+            expected.g[c] += next.g[c];
+            expected.b[c] += next.b[c];
+        }
+        current = std::move(next);
+    }
+    const ShGrid got = lpv::propagate(injected, gv, 3, true);
+    EXPECT_EQ(got.r, expected.r);
+    EXPECT_EQ(got.g, expected.g);
+    EXPECT_EQ(got.b, expected.b);
+}
+
+TEST(Propagation, GatherAndScatterAgreeOnRandomVolumeWithRandomGv) {
+    std::mt19937 rng(13);
+    const int n = 16;
+    ShGrid injected(n, 0.25f, glm::vec3(2.0f, -1.0f, 0.5f));
+    std::uniform_real_distribution<float> coeff(-1.0f, 1.0f);
+    auto random_vec4 = [&] { return glm::vec4(coeff(rng), coeff(rng), coeff(rng), coeff(rng)); };
+    for (std::size_t c = 0; c < injected.cell_count(); ++c) {
+        injected.r[c] = random_vec4();
+        injected.g[c] = random_vec4();
+        injected.b[c] = random_vec4();
+    }
+    GvGrid gv(n, injected.cell_size, injected.origin);
+    std::vector<lpv::Surfel> surfels;
+    const float extent = n * injected.cell_size;
+    for (int s = 0; s < 3000; ++s)
+        surfels.push_back(
+            {injected.origin + glm::vec3(uniform(rng, 0.0f, extent), uniform(rng, 0.0f, extent),
+                                         uniform(rng, 0.0f, extent)),
+             lpv::test::random_unit(rng),
+             uniform(rng, 0.0f, 1.5f) * injected.cell_size * injected.cell_size});
+    lpv::inject_geometry(gv, surfels);
+
+    for (int iterations : {1, 8}) {
+        const ShGrid gather =
+            lpv::propagate(injected, gv, iterations, true, lpv::PropagationForm::gather);
+        const ShGrid scatter =
+            lpv::propagate(injected, gv, iterations, true, lpv::PropagationForm::scatter);
+        // The propagated part is a sum of non-negative multiples of cosine lobes, whose linear
+        // coefficients never exceed 1.16 x their DC: its DC is the cell's magnitude scale.
+        const float eps = std::numeric_limits<float>::epsilon();
+        int bad = 0;
+        for (std::size_t c = 0; c < injected.cell_count(); ++c) {
+            const std::vector<glm::vec4>* channels[2][3] = {{&gather.r, &gather.g, &gather.b},
+                                                            {&scatter.r, &scatter.g, &scatter.b}};
+            const std::vector<glm::vec4>* inj[3] = {&injected.r, &injected.g, &injected.b};
+            for (int ch = 0; ch < 3; ++ch) {
+                const glm::vec4 a = (*channels[0][ch])[c];
+                const glm::vec4 b = (*channels[1][ch])[c];
+                const float scale = 2.0f * (a.x - (*inj[ch])[c].x) + 1e-30f;
+                // Plus the rounding of adding into the accumulation (a few ulps of the sum).
+                for (int k = 0; k < 4; ++k)
+                    if (std::abs(a[k] - b[k]) > 1e-5f * scale + 4.0f * eps * std::abs(a[k])) ++bad;
+            }
+        }
+        EXPECT_EQ(bad, 0) << iterations << " iterations";
+        const glm::vec3 fg = lpv::total_flux(gather), fs = lpv::total_flux(scatter);
+        for (int ch = 0; ch < 3; ++ch)
+            EXPECT_NEAR(fg[ch], fs[ch], 1e-5f * std::abs(fg[ch])) << iterations << " iterations";
+    }
+}
+
+TEST(Propagation, RejectsMismatchedGvAndNegativeIterations) {
+    const ShGrid grid(8, 1.0f, glm::vec3(0.0f));
+    const GvGrid other_size(4, 1.0f, glm::vec3(0.0f));
+    const GvGrid other_origin(8, 1.0f, glm::vec3(0.5f));
+    ShGrid out;
+    EXPECT_THROW(lpv::propagate_step(grid, other_size, out), eng::Error);
+    EXPECT_THROW(lpv::propagate_step_scatter(grid, other_origin, out), eng::Error);
+    EXPECT_THROW((void)lpv::propagate(grid, GvGrid(8, 1.0f, glm::vec3(0.0f)), -1, true),
+                 eng::Error);
+    EXPECT_THROW((void)lpv::propagate(grid, other_size, 2, true), eng::Error);
+    ShGrid same(8, 1.0f, glm::vec3(0.0f));
+    EXPECT_THROW(lpv::propagate_step(same, GvGrid(8, 1.0f, glm::vec3(0.0f)), same), eng::Error);
+    // Without occlusion the GV is never read.
+    EXPECT_NO_THROW((void)lpv::propagate(grid, GvGrid{}, 2, false));
+}
+
+}  // namespace
