@@ -126,6 +126,19 @@ TEST(Injection, SurfelsInOneGvCellKeepPerCoefficientMaximum) {
     EXPECT_EQ(reversed.blocking, gv.blocking);
 }
 
+TEST(Injection, ALoneSurfelKeepsItsDirectionalCoefficients) {
+    // The maximum starts from "empty", not from zero: max(0, c) would drop the negative linear
+    // coefficient of an upward-facing floor surfel, making it block light isotropically.
+    GvGrid gv(4, 1.0f, glm::vec3(0.0f));
+    const std::vector<Surfel> floor = {{glm::vec3(2.0f, 2.0f, 2.0f), glm::vec3(0, 1, 0), 1.0f}};
+    lpv::inject_geometry(gv, floor);
+    const glm::vec4 stored = gv.blocking[gv.index(glm::ivec3(2, 2, 2))];
+    EXPECT_FLOAT_EQ(stored.y, -sh::LPV_SH_COS_C1);
+    // Light falling onto the floor (travelling -Y) is blocked far more than light leaving it.
+    EXPECT_LT(sh::gv_visibility(stored, glm::vec3(0, -1, 0)), 0.3f);
+    EXPECT_GT(sh::gv_visibility(stored, glm::vec3(0, 1, 0)), 0.9f);
+}
+
 TEST(LpvGrid, CellCentresAndLinearIndexFollowTheConvention) {
     const ShGrid grid(5, 0.5f, glm::vec3(1.0f, 2.0f, 3.0f));
     EXPECT_EQ(grid.cell_centre(glm::ivec3(0)), glm::vec3(1.25f, 2.25f, 3.25f));

@@ -68,13 +68,20 @@ void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls) {
 }
 
 void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels) {
+    // The maximum starts from "empty", not from zero: max(0, c) would clamp away the negative
+    // (directional) coefficients of the first surfel and make every blocker isotropic.
+    std::vector<bool> occupied(gv.blocking.size(), false);
+    for (size_t i = 0; i < gv.blocking.size(); ++i) {
+        occupied[i] = gv.blocking[i] != glm::vec4(0.0f);
+    }
     for (const Surfel& surfel : surfels) {
         // GV centres sit on integer coordinates, so rounding picks the nearest centre.
         glm::ivec3 cell;
         if (!cell_of((surfel.position - gv.origin) / gv.cell_size + 0.5f, gv.n, cell)) continue;
-        glm::vec4& stored = gv.blocking[gv.index(cell)];
-        stored =
-            glm::max(stored, shared::blocking_coeffs(surfel.normal, surfel.area, gv.cell_size));
+        const size_t index = gv.index(cell);
+        const glm::vec4 b = shared::blocking_coeffs(surfel.normal, surfel.area, gv.cell_size);
+        gv.blocking[index] = occupied[index] ? glm::max(gv.blocking[index], b) : b;
+        occupied[index] = true;
     }
 }
 

@@ -36,7 +36,8 @@ void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls);
 // whose centre is nearest, floor((p - origin) / s + 0.5); outside surfels are dropped. Several
 // surfels in one cell keep the per-coefficient maximum: what the graphics path's MAX blending and
 // a compute path's order-preserving float atomicMax (floats mapped to ordered uints) produce, and
-// independent of the order surfels arrive in.
+// independent of the order surfels arrive in. The maximum starts from "empty" (a cell's first
+// surfel is stored as is); a cell that is exactly zero counts as empty.
 void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels);
 
 // The GV at the centre of the face shared by destination cell dst and its source
