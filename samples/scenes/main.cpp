@@ -39,7 +39,7 @@ struct Options {
     std::optional<std::vector<float>> sun_dir;
     std::optional<float> sun_irradiance;
     std::filesystem::path out = "out";
-    std::vector<std::string> layers{"final", "ldr", "direct", "albedo", "normal"};
+    std::vector<std::string> layers{"final", "ldr", "direct", "indirect", "albedo", "normal"};
     std::string device;
     bool validation = false;
     bool list_devices = false;
@@ -106,13 +106,14 @@ Cli make_cli(Options& o) {
                });
     cli.option("--out", "FOLDER", "where images are written [out]",
                [&](const std::string& v) { o.out = v; });
-    cli.option("--layers", "LIST",
-               "layers written: final, ldr, direct, indirect, albedo, normal, depth, or none "
-               "[final,ldr,direct,albedo,normal]",
-               [&](const std::string& v) {
-                   o.layers = v == "none" ? std::vector<std::string>{} : split(v);
-                   for (const auto& l : o.layers) samples::layer_resource(l);  // validates
-               });
+    cli.option(
+        "--layers", "LIST",
+        "layers written: final, ldr, direct, indirect, albedo, normal, depth, any blackboard "
+        "image (rsm.flux), or none [final,ldr,direct,indirect,albedo,normal]",
+        [&](const std::string& v) {
+            o.layers = v == "none" ? std::vector<std::string>{} : split(v);
+            for (const auto& l : o.layers) samples::layer_resource(l);  // validates
+        });
     cli.option("--exposure", "X", "exposure multiplier before the tone curve [1]",
                [&](const std::string& v) {
                    o.render.tonemap.exposure = Cli::to_float("--exposure", v, 0, 1e6f);
@@ -148,6 +149,50 @@ Cli make_cli(Options& o) {
     cli.option("--pcf-radius", "TEXELS", "shadow filter radius [1]", [&](const std::string& v) {
         o.render.shadows.pcf_radius = Cli::to_float("--pcf-radius", v, 0, 8);
     });
+    cli.section("Global illumination (Light Propagation Volumes)");
+    cli.option("--gi", "on|off", "indirect light from the LPV [on]",
+               [&](const std::string& v) { o.render.gi = Cli::to_bool("--gi", v); });
+    cli.option("--variant", "NAME",
+               "propagation: compute-gather, compute-scatter, graphics-gather, graphics-scatter "
+               "[compute-gather]",
+               [&](const std::string& v) { o.render.lpv.variant = v; });
+    cli.option(
+        "--cascades", "N", "LPV cascades, each twice the cell size of the last [4]",
+        [&](const std::string& v) { o.render.lpv.cascades = Cli::to_uint("--cascades", v, 1, 8); });
+    cli.option("--grid", "N", "cells per axis of every cascade [32]", [&](const std::string& v) {
+        o.render.lpv.grid = Cli::to_uint("--grid", v, 4, 128);
+    });
+    cli.option("--propagations", "N", "propagation iterations [8]", [&](const std::string& v) {
+        o.render.lpv.propagations = Cli::to_uint("--propagations", v, 0, 256);
+    });
+    cli.option("--rsm", "N", "RSM size per cascade: N^2 VPLs [64]", [&](const std::string& v) {
+        o.render.lpv.rsm_size = Cli::to_uint("--rsm", v, 4, 2048);
+    });
+    cli.option("--cell-size", "METRES", "finest cascade's cell [from the scene's size]",
+               [&](const std::string& v) {
+                   o.render.lpv.cell_size = Cli::to_float("--cell-size", v, 1e-4f, 1e4f);
+               });
+    cli.option("--gi-intensity", "X", "scales the indirect light [1]", [&](const std::string& v) {
+        o.render.lpv.intensity = Cli::to_float("--gi-intensity", v, 0, 1e6f);
+    });
+    cli.option("--damping", "on|off", "light-bleeding damping at resolve [on]",
+               [&](const std::string& v) { o.render.lpv.damping = Cli::to_bool("--damping", v); });
+    cli.option(
+        "--occlusion", "on|off", "geometry volume blocks propagation [on]",
+        [&](const std::string& v) { o.render.lpv.occlusion = Cli::to_bool("--occlusion", v); });
+    cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {
+        if (v == "f16")
+            o.render.lpv.format = lpv::VolumeFormat::Float16;
+        else if (v == "f32")
+            o.render.lpv.format = lpv::VolumeFormat::Float32;
+        else
+            eng::fail("--volume-format: '{}' is not f16 or f32", v);
+    });
+    cli.option("--integer-atomics", "on|off",
+               "compute paths: fixed point instead of float atomics [off]",
+               [&](const std::string& v) {
+                   o.render.lpv.integer_atomics = Cli::to_bool("--integer-atomics", v);
+               });
     cli.section("Device");
     cli.option("--device", "NAME", "use the device whose name contains NAME (also ENGINE_DEVICE)",
                [&](const std::string& v) { o.device = v; });
@@ -183,7 +228,7 @@ void list_devices() {
     info.pApplicationInfo = &app;
     VkInstance instance = VK_NULL_HANDLE;
     ENG_VK_CHECK(vkCreateInstance(&info, nullptr, &instance));
-    for (const auto& r : eng::vk::Context::survey(instance, {})) {
+    for (const auto& r : eng::vk::Context::survey(instance, samples::Renderer::requirements())) {
         std::string missing;
         for (const auto& m : r.missing) missing += (missing.empty() ? "" : ", ") + m;
         fmt::print("{} ({}; {}): {}\n", r.info.name, eng::vk::device_type_name(r.info.type),
@@ -246,6 +291,7 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
     desc.app_name = "lpv_scenes";
     desc.validation = o.validation;
     desc.device = o.device;
+    desc.requirements = samples::Renderer::requirements();
     eng::vk::Context context(desc);
     fmt::print("device: {} ({}, {})\n", context.info().name,
                eng::vk::device_type_name(context.info().type), context.info().driver);
@@ -286,6 +332,11 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
         for (const auto& w : samples::write_layers(renderer, o.layers, o.out, scene.name)) {
             fmt::print("  {:<9} {}\n", w.layer, w.path.string());
         }
+        fmt::print("layer means (linear RGB):\n");
+        for (const auto& layer : o.layers) {
+            const eng::img::Mean m = eng::img::mean(renderer.layer(layer));
+            fmt::print("  {:<9} {:.4g} {:.4g} {:.4g}\n", layer, m.r, m.g, m.b);
+        }
     }
     if (context.validation_enabled()) {
         fmt::print("validation: {} errors, {} warnings\n", context.validation().errors(),
@@ -304,6 +355,7 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
     desc.device = o.device;
     desc.instance_extensions = eng::platform::Window::required_instance_extensions();
     desc.create_surface = [&](VkInstance instance) { return window.create_surface(instance); };
+    desc.requirements = samples::Renderer::requirements();
     eng::vk::Context context(desc);
     fmt::print("device: {} ({})\n", context.info().name, context.info().driver);
     samples::Renderer renderer(context, scene);
@@ -408,6 +460,10 @@ int main(int argc, char** argv) {
         if (o.list_devices) {
             list_devices();
             return 0;
+        }
+        lpv::validate(o.render.lpv);
+        if (!o.render.gi) {
+            std::erase(o.layers, std::string("indirect"));
         }
         eng::scene::Scene scene = load_scene(o.scene);
         const bool window = o.mode == Mode::Window ||

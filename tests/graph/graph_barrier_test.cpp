@@ -153,6 +153,27 @@ TEST(GraphBarriers, AtomicAccumulationsSerializeOnTheSameImage) {
                     "add2");
 }
 
+TEST(GraphBarriers, AReadAfterAReadWriteWaitsForTheNewWrite) {
+    // Found by synchronization validation: after modify() in the same stage as an earlier read,
+    // the next read must still wait for the new write, even though an earlier barrier had made
+    // the previous contents visible to that stage.
+    RenderGraph g;
+    auto buf = g.create_buffer("accum", {256});
+    buf = g.add_node("init", rg::NodeKind::Compute, noop()).write(buf);
+    NodeBuilder reader = g.add_node("read", rg::NodeKind::Compute, noop());
+    reader.read(buf);
+    reader.side_effect();
+    buf = g.add_node("add", rg::NodeKind::Compute, noop()).modify(buf, Usage::StorageReadWrite);
+    NodeBuilder pack = g.add_node("pack", rg::NodeKind::Compute, noop());
+    pack.read(buf, Usage::StorageRead);
+    pack.side_effect();
+    const auto c = g.compile();
+    const auto& barriers = c.step(g.find_node("pack")).barriers;
+    ASSERT_EQ(barriers.size(), 1u);
+    EXPECT_EQ(barriers[0].src_access, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    EXPECT_EQ(barriers[0].dst_access, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+}
+
 TEST(GraphBarriers, ImportedImageStartsInItsStateAndEndsInTheRequestedOne) {
     RenderGraph g;
     rg::ImportedImage swap;

@@ -368,7 +368,7 @@ TEST(BuiltinScenes, AtriumLightAndCamera) {
     EXPECT_LE(elevation, 65.0f);
     // Across the short (Z) axis, mostly.
     EXPECT_GT(std::abs(sun.direction.z), 2.0f * std::abs(sun.direction.x));
-    EXPECT_FLOAT_EQ(sun.irradiance, 2.0f * kPi);
+    EXPECT_FLOAT_EQ(sun.irradiance, kPi);
     EXPECT_EQ(sun.color, glm::vec3(1.0f));
 
     const auto& c = s.cameras[0];

@@ -1,5 +1,7 @@
 #include "gpu_fixture.hpp"
 
+#include "lpv/lpv_module.hpp"
+
 namespace eng::test {
 
 Gpu& gpu(const vk::DeviceRequirements& requirements) {
@@ -9,7 +11,9 @@ Gpu& gpu(const vk::DeviceRequirements& requirements) {
         desc.app_name = "tests";
         desc.validation = true;
         desc.synchronization_validation = true;
-        desc.requirements = requirements;
+        // Every module's needs, so that any test in this process can run any node.
+        desc.requirements = lpv::device_requirements();
+        desc.requirements.merge(requirements);
         g.context = std::make_unique<vk::Context>(desc);
         g.shaders = std::make_unique<vk::ShaderLibrary>(*g.context);
         g.pipelines = std::make_unique<vk::PipelineCache>(*g.context, *g.shaders);

@@ -501,7 +501,10 @@ void barriers(const RenderGraph& graph, CompiledGraph& compiled) {
                     t.write_stages = m.stages;
                     t.write_access = m.writes ? (m.access & kWriteAccess) : 0;
                     t.read_stages = m.writes ? 0 : m.stages;
-                    t.visible = {{m.stages, m.access}};
+                    // A read sees the transition through this barrier; what a write produces
+                    // is visible to nobody yet.
+                    t.visible.clear();
+                    if (!m.writes) t.visible.emplace_back(m.stages, m.access);
                 } else if (m.writes) {
                     // Write after write / after read.
                     b.src_stages = t.write_stages | t.read_stages;
@@ -510,7 +513,7 @@ void barriers(const RenderGraph& graph, CompiledGraph& compiled) {
                     t.write_stages = m.stages;
                     t.write_access = m.access & kWriteAccess;
                     t.read_stages = 0;
-                    t.visible = {{m.stages, m.access}};
+                    t.visible.clear();  // the new contents are visible to nobody yet
                 } else {
                     // Read after write: make the write visible to this stage and access once.
                     if (t.write_stages != 0 && !visible_to(t, m.stages, m.access)) {

@@ -10,7 +10,7 @@ void execute(const CompiledGraph& graph, GraphBackend& backend) {
         const NodeDecl& node = graph.graph->node(n);
         backend.begin_node(graph, n);
         NodeContext ctx(graph, n, backend);
-        if (node.pass_count == 1) {
+        if (!node.multi_pass) {
             ctx.begin_pass(0);
             node.execute(ctx);
             ctx.end_pass();

@@ -288,6 +288,7 @@ NodeBuilder RenderGraph::add_node(std::string name, NodeKind kind, ExecuteFn exe
     node.name = std::move(name);
     node.kind = kind;
     node.pass_count = pass_count;
+    node.multi_pass = pass_count > 1;
     node.execute = std::move(execute);
     nodes_.push_back(std::move(node));
     return NodeBuilder(*this, static_cast<uint32_t>(nodes_.size() - 1));

@@ -605,7 +605,7 @@ Scene atrium() {
         glm::normalize(glm::vec3(std::cos(elevation) * std::sin(azimuth), -std::sin(elevation),
                                  std::cos(elevation) * std::cos(azimuth)));
     sun.color = glm::vec3(1.0f);
-    sun.irradiance = 2.0f * kPi;
+    sun.irradiance = kPi;  // white facing the sun: radiance 1, sunlit floor ~0.4 (exposure 1)
     scene.lights.push_back(sun);
 
     Camera camera;

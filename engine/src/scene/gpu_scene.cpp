@@ -77,7 +77,8 @@ VkImageView GpuScene::texture(int32_t index) const {
 }
 
 void GpuScene::draw(rg::NodeContext& ctx,
-                    const std::function<void(const Draw&, const Material&)>& per_draw) const {
+                    const std::function<void(const Draw&, const Material&)>& per_draw,
+                    uint32_t instances) const {
     const VkDeviceSize offset = 0;
     VkBuffer vb = vertices_.handle();
     vkCmdBindVertexBuffers(ctx.cmd(), 0, 1, &vb, &offset);
@@ -87,7 +88,7 @@ void GpuScene::draw(rg::NodeContext& ctx,
         const Material& m =
             d.material < scene_.materials.size() ? scene_.materials[d.material] : fallback;
         per_draw(d, m);
-        ctx.draw_indexed(d.index_count, 1, d.first_index);
+        ctx.draw_indexed(d.index_count, instances, d.first_index);
     }
 }
 

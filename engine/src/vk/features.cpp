@@ -20,6 +20,7 @@ constexpr FeatureEntry kFeatures[] = {
     {"shaderStorageImageWriteWithoutFormat", nullptr},
     {"depthClamp", nullptr},
     {"shaderInt64", nullptr},
+    {"shaderClipDistance", nullptr},
     {"shaderDrawParameters", nullptr},
     {"timelineSemaphore", nullptr},
     {"hostQueryReset", nullptr},
@@ -103,6 +104,8 @@ VkBool32& FeatureChain::operator[](Feature feature) {
             return f.depthClamp;
         case Feature::ShaderInt64:
             return f.shaderInt64;
+        case Feature::ShaderClipDistance:
+            return f.shaderClipDistance;
         case Feature::ShaderDrawParameters:
             return v11_.shaderDrawParameters;
         case Feature::TimelineSemaphore:

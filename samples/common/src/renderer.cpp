@@ -24,6 +24,8 @@ const char* layer_resource(const std::string& layer) {
     if (layer == "albedo") return names::kAlbedo;
     if (layer == "normal") return names::kNormal;
     if (layer == "depth") return names::kDepth;
+    // Any other image on the frame's blackboard, by its name ("rsm.flux", "lpv.injected.r").
+    if (layer.find('.') != std::string::npos) return layer.c_str();
     std::string known;
     for (const auto& l : layer_names()) known += (known.empty() ? "" : ", ") + l;
     eng::fail("unknown layer '{}'; layers are: {}", layer, known);
@@ -35,6 +37,11 @@ Renderer::Renderer(eng::vk::Context& context, const eng::scene::Scene& scene) : 
     executor_ = std::make_unique<eng::rg::GraphExecutor>(context, *pipelines_);
     gpu_scene_ = std::make_unique<eng::scene::GpuScene>(context, scene);
     direct_ = &registry_.add<direct::DirectLightingModule>(context);
+    lpv_ = &registry_.add<lpv::LpvModule>(context);
+}
+
+eng::vk::DeviceRequirements Renderer::requirements() {
+    return lpv::device_requirements();
 }
 
 Renderer::~Renderer() {
@@ -53,7 +60,11 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
     // The previous frame's graph may still be executing: keep it alive until this one is built.
     auto graph = std::make_unique<eng::rg::RenderGraph>();
     registry_.build(*graph, "direct", "default");
-    if (gi) gi(*graph, matrices, sun);
+    if (settings.gi) {
+        lpv_->settings = settings.lpv;
+        lpv_->set_frame({gpu_scene_.get(), matrices, sun, size, {}});
+        registry_.build(*graph, "gi", settings.lpv.variant);
+    }
     if (target) {
         graph->blackboard().put(names::kFrameTarget,
                                 graph->import_image("frame.target", target->image));

@@ -55,6 +55,8 @@ struct NodeDecl {
     std::string name;
     NodeKind kind = NodeKind::Compute;
     uint32_t pass_count = 1;
+    // Its execute records its passes itself (begin_pass/end_pass), even when there is one.
+    bool multi_pass = false;
     bool side_effect = false;
     std::vector<Access> accesses;
     ExecuteFn execute;
@@ -169,7 +171,7 @@ public:
     template <typename Data, typename Setup, typename Execute>
     const Data& add_multipass_node(std::string name, NodeKind kind, uint32_t passes, Setup&& setup,
                                    Execute&& execute) {
-        return add_typed<Data>(std::move(name), kind, passes, setup, execute);
+        return add_typed<Data>(std::move(name), kind, passes, setup, execute, true);
     }
 
     Blackboard& blackboard() { return blackboard_; }
@@ -192,7 +194,7 @@ private:
 
     template <typename Data, typename Setup, typename Execute>
     const Data& add_typed(std::string name, NodeKind kind, uint32_t passes, Setup& setup,
-                          Execute& execute) {
+                          Execute& execute, bool multi_pass = false) {
         auto data = std::make_shared<Data>();
         Data* raw = data.get();
         NodeBuilder builder = add_node(
@@ -202,6 +204,7 @@ private:
             },
             passes);
         nodes_.back().data = data;
+        nodes_.back().multi_pass = multi_pass || passes > 1;
         setup(builder, *raw);
         return *raw;
     }

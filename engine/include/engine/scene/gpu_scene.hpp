@@ -33,8 +33,10 @@ public:
 
     // Binds the vertex and index buffers, then for every draw calls `per_draw` (push the
     // material's constants and texture) and records it.
+    // `instances`: each draw is recorded with that many instances (gl_InstanceIndex).
     void draw(rg::NodeContext& ctx,
-              const std::function<void(const Draw&, const Material&)>& per_draw) const;
+              const std::function<void(const Draw&, const Material&)>& per_draw,
+              uint32_t instances = 1) const;
 
 private:
     const Scene& scene_;

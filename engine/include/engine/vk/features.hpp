@@ -18,6 +18,7 @@ enum class Feature : unsigned {
     ShaderStorageImageWriteWithoutFormat,
     DepthClamp,
     ShaderInt64,
+    ShaderClipDistance,
     // Vulkan 1.1
     ShaderDrawParameters,
     // Vulkan 1.2

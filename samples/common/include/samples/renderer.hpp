@@ -15,6 +15,7 @@
 #include "engine/module/registry.hpp"
 #include "engine/scene/camera.hpp"
 #include "engine/scene/gpu_scene.hpp"
+#include "lpv/lpv_module.hpp"
 
 namespace samples {
 
@@ -28,6 +29,8 @@ struct RenderSettings {
     uint32_t height = 720;
     direct::ShadowSettings shadows;
     direct::ToneMapSettings tonemap;
+    bool gi = true;
+    lpv::Settings lpv;
 };
 
 struct NodeTime {
@@ -40,8 +43,12 @@ public:
     Renderer(eng::vk::Context& context, const eng::scene::Scene& scene);
     ~Renderer();
 
+    // What the renderer's modules need from the device: create the Context with this.
+    static eng::vk::DeviceRequirements requirements();
+
     eng::mod::Registry& registry() { return registry_; }
     direct::DirectLightingModule& direct() { return *direct_; }
+    lpv::LpvModule& lpv() { return *lpv_; }
     eng::vk::Context& context() { return context_; }
     eng::vk::PipelineCache& pipelines() { return *pipelines_; }
     eng::rg::GraphExecutor& executor() { return *executor_; }
@@ -56,17 +63,12 @@ public:
         std::vector<std::string> panel;  // text drawn over the frame (timings, settings)
     };
 
-    // Builds the frame's graph (direct lighting, the GI stage when `gi` is set, compose and tone
-    // map; a readback node per layer in `capture`), compiles and submits it. Without a target it
-    // renders into a transient image and waits for the frame (headless); with one it returns
-    // after submitting (the caller presents).
+    // Builds the frame's graph (direct lighting, the GI stage "gi" with settings.lpv.variant when
+    // settings.gi is on, compose and tone map; a readback node per layer in `capture`), compiles
+    // and submits it. Without a target it renders into a transient image and waits for the frame
+    // (headless); with one it returns after submitting (the caller presents).
     void render(const eng::scene::Camera& camera, const eng::scene::DirectionalLight& sun,
                 const std::vector<std::string>& capture = {}, const Target* target = nullptr);
-
-    // The GI stage, built between direct lighting and output when set: (graph, camera, sun).
-    std::function<void(eng::rg::RenderGraph&, const eng::scene::CameraMatrices&,
-                       const eng::scene::DirectionalLight&)>
-        gi;
 
     // After the frame finished: a captured layer as linear RGBA (throws if not captured).
     eng::img::Image layer(const std::string& name) const;
@@ -83,6 +85,7 @@ private:
     std::unique_ptr<eng::scene::GpuScene> gpu_scene_;
     eng::mod::Registry registry_;
     direct::DirectLightingModule* direct_ = nullptr;
+    lpv::LpvModule* lpv_ = nullptr;
     std::map<std::string, std::unique_ptr<eng::rg::ImageReadback>> readbacks_;
     std::vector<std::string> captured_;
     std::unique_ptr<eng::rg::RenderGraph> last_graph_;

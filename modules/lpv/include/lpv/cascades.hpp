@@ -1,0 +1,47 @@
+#pragma once
+// Placement of the LPV cascades (CLPV): nested grids of the same resolution, each twice the cell
+// size of the previous, centred on the camera and snapped to whole cells of their own size so
+// that the light does not swim as the camera moves; and, per cascade, the light's orthographic
+// view for its reflective shadow map, fitted to the cascade's cube and snapped to RSM texels.
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/scene/scene.hpp"
+#include "lpv/settings.hpp"
+
+namespace lpv {
+
+struct CascadeGrid {
+    glm::vec3 origin{0.0f};  // world position of the grid's min corner
+    float cell_size = 1.0f;
+    uint32_t n = 32;
+    glm::vec3 extent() const { return glm::vec3(cell_size * float(n)); }
+    glm::vec3 centre() const { return origin + extent() * 0.5f; }
+};
+
+// The finest cell size for a scene when Settings::cell_size is 0: an eighth of the scene's
+// smallest dimension. Light moves one cell per propagation, so the paper's 8 propagations carry
+// it across the scene's smallest extent (a room's height, a box's width) in the finest cascade;
+// finer cells give sharper but shorter-reaching indirect light (the Cornell box loses half its
+// one-bounce light at a quarter of this size, measured against the Cycles truth).
+float auto_cell_size(const eng::scene::Bounds& scene);
+
+// Each cascade is centred on the camera, its centre clamped so that the cascade does not reach
+// past the scene's bounds where it can help it (a camera outside or at the edge of the scene
+// still gets its finest cells over the scene), then snapped to whole cells of its own size.
+std::vector<CascadeGrid> place_cascades(glm::vec3 camera, float finest_cell, uint32_t count,
+                                        uint32_t grid, const eng::scene::Bounds& scene);
+
+struct RsmView {
+    glm::mat4 view_proj{1.0f};
+    glm::mat4 inv_view_proj{1.0f};
+    float texel_area = 0.0f;  // m^2 perpendicular to the light covered by one RSM texel
+};
+
+// `light_direction`: direction of travel. The view covers the cascade's cube and the scene's
+// depth range along the light (casters outside the cube still shadow it).
+RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
+                 const eng::scene::Bounds& scene);
+
+}  // namespace lpv

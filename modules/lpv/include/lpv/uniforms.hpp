@@ -1,0 +1,33 @@
+#pragma once
+// C++ side of shaders/include/lpv/frame.glsl (std140; only vec4/mat4 members). Change both
+// together.
+#include <glm/glm.hpp>
+
+namespace lpv {
+
+inline constexpr int kMaxCascades = 8;
+inline constexpr uint32_t kFlagOcclusion = 1u;
+inline constexpr uint32_t kFlagDamping = 2u;
+
+struct CascadeUniform {
+    glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size
+    glm::mat4 rsm_view_proj{1.0f};
+    glm::mat4 rsm_inv_view_proj{1.0f};
+    glm::vec4 rsm{0.0f};  // x: RSM texel area
+};
+
+struct Uniforms {
+    CascadeUniform cascade[kMaxCascades]{};
+    glm::uvec4 dims{0u};  // N, cascades, RSM size, flags
+    glm::vec4 sun_direction{0.0f};
+    glm::vec4 sun_irradiance{0.0f};
+    glm::vec4 params{1.0f, 1.0f, 0.0f,
+                     1.0f};  // intensity, camera GV stride, pixel angle, fixed-point scale
+    glm::mat4 camera_inv_view_proj{1.0f};
+    glm::vec4 camera_position{0.0f};
+    glm::uvec4 resolution{0u};
+};
+static_assert(sizeof(CascadeUniform) == 160);
+static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 2);
+
+}  // namespace lpv

@@ -1,0 +1,120 @@
+#include "lpv/cascades.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "engine/util/error.hpp"
+
+namespace lpv {
+
+const std::vector<std::string>& variant_names() {
+    static const std::vector<std::string> names{"compute-gather", "compute-scatter",
+                                                "graphics-gather", "graphics-scatter"};
+    return names;
+}
+
+void validate(const Settings& s) {
+    if (s.cascades < 1 || s.cascades > 8) eng::fail("LPV cascades = {}: choose 1 to 8", s.cascades);
+    if (s.grid < 4 || s.grid > 128) {
+        eng::fail("LPV grid = {}^3: choose 4 to 128 cells per axis", s.grid);
+    }
+    if (s.grid * s.cascades > 1024) {
+        eng::fail(
+            "LPV {} cascades of {}^3 need a {}-texel-wide volume; keep cascades x grid <= 1024",
+            s.cascades, s.grid, s.grid * s.cascades);
+    }
+    if (s.propagations > 256) eng::fail("LPV propagations = {}: choose 0 to 256", s.propagations);
+    if (s.rsm_size < 4 || s.rsm_size > 2048 || s.rsm_size * s.cascades > 8192) {
+        eng::fail("LPV RSM size = {}^2 per cascade: choose 4 to 2048 (and cascades x size <= 8192)",
+                  s.rsm_size);
+    }
+    if (!(s.cell_size >= 0.0f) || !std::isfinite(s.cell_size)) {
+        eng::fail("LPV cell size = {}: give a positive size in metres, or 0 for automatic",
+                  s.cell_size);
+    }
+    if (!(s.intensity >= 0.0f) || !std::isfinite(s.intensity)) {
+        eng::fail("GI intensity = {}: must be a non-negative number", s.intensity);
+    }
+    const auto& v = variant_names();
+    if (std::find(v.begin(), v.end(), s.variant) == v.end()) {
+        eng::fail(
+            "LPV variant '{}' does not exist; choose compute-gather, compute-scatter, "
+            "graphics-gather or graphics-scatter",
+            s.variant);
+    }
+}
+
+float auto_cell_size(const eng::scene::Bounds& scene) {
+    const glm::vec3 size = scene.size();
+    const float smallest = std::max(std::min({size.x, size.y, size.z}), 1e-3f);
+    return smallest / 8.0f;
+}
+
+std::vector<CascadeGrid> place_cascades(glm::vec3 camera, float finest_cell, uint32_t count,
+                                        uint32_t grid, const eng::scene::Bounds& scene) {
+    if (!(finest_cell > 0.0f) || !std::isfinite(finest_cell)) {
+        eng::fail("LPV cell size {} is not usable", finest_cell);
+    }
+    std::vector<CascadeGrid> out;
+    float cell = finest_cell;
+    for (uint32_t c = 0; c < count; ++c) {
+        CascadeGrid g;
+        g.cell_size = cell;
+        g.n = grid;
+        const float half = 0.5f * cell * float(grid);
+        glm::vec3 centre = camera;
+        for (int a = 0; a < 3; ++a) {
+            const float lo = scene.min[a] + half, hi = scene.max[a] - half;
+            centre[a] =
+                lo <= hi ? std::clamp(centre[a], lo, hi) : 0.5f * (scene.min[a] + scene.max[a]);
+        }
+        // Whole cells only: the grid moves in steps of its own cell size.
+        g.origin = (glm::floor(centre / cell) - glm::vec3(float(grid / 2))) * cell;
+        out.push_back(g);
+        cell *= 2.0f;
+    }
+    return out;
+}
+
+RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
+                 const eng::scene::Bounds& scene) {
+    const glm::vec3 l = glm::normalize(light_direction);
+    const glm::vec3 up = std::abs(l.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::mat4 view = glm::lookAt(glm::vec3(0.0f), l, up);
+    // The cube's footprint in light space: its size depends only on the light direction, so the
+    // VPL density does not change as the camera moves.
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner =
+            cascade.origin + cascade.extent() * glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+        const glm::vec3 p = glm::vec3(view * glm::vec4(corner, 1.0f));
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const float side = std::max(hi.x - lo.x, hi.y - lo.y);
+    const float texel = side / float(rsm_size);
+    glm::vec2 centre = (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
+    centre = glm::floor(centre / texel) * texel;  // whole texels: no VPL swimming
+    const float half = side * 0.5f + texel;       // one texel of margin for the snap
+    // Depth: the cube, and every scene caster between it and the sun.
+    glm::vec3 slo = lo, shi = hi;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner =
+            glm::mix(scene.min, scene.max, glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+        const glm::vec3 p = glm::vec3(view * glm::vec4(corner, 1.0f));
+        slo = glm::min(slo, p);
+        shi = glm::max(shi, p);
+    }
+    const float z_near = -shi.z - texel, z_far = -lo.z + texel;
+    const glm::mat4 proj = glm::ortho(centre.x - half, centre.x + half, centre.y - half,
+                                      centre.y + half, std::min(z_near, -hi.z), z_far);
+    RsmView v;
+    v.view_proj = proj * view;
+    v.inv_view_proj = glm::inverse(v.view_proj);
+    const float rsm_texel = 2.0f * half / float(rsm_size);
+    v.texel_area = rsm_texel * rsm_texel;
+    return v;
+}
+
+}  // namespace lpv

@@ -1,0 +1,191 @@
+// lpv.propagate.compute-gather and lpv.propagate.compute-scatter: the iterations as passes of one
+// node, each pass one dispatch over every cell of every cascade (lavapipe splits a dispatch over
+// its threads: one big dispatch keeps every core busy).
+#include "engine/graph/node_context.hpp"
+#include "engine/util/error.hpp"
+#include "lpv/lpv_module.hpp"
+
+namespace lpv {
+
+using eng::rg::BufferHandle;
+using eng::rg::ImageHandle;
+using eng::rg::Usage;
+
+namespace {
+
+struct Volume {
+    ImageHandle c[3];
+};
+
+Volume blackboard_volume(const eng::rg::Blackboard& bb, const char* const names[3]) {
+    return {{bb.image(names[0]), bb.image(names[1]), bb.image(names[2])}};
+}
+
+void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
+    for (int i = 0; i < 3; ++i) bb.put(names::kAccum[i], v.c[i]);
+}
+
+}  // namespace
+
+void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
+    auto& bb = graph.blackboard();
+    const Volume injected = blackboard_volume(bb, names::kInjected);
+    const uint32_t k_count = settings.propagations;
+    if (k_count == 0) {  // nothing propagates: the accumulation is the injected light
+        publish_accum(bb, injected);
+        return;
+    }
+    const uint32_t n = settings.grid, count = settings.cascades;
+    struct Data {
+        std::vector<Volume> src, dst, acc;  // per pass
+        ImageHandle gv;
+    };
+    const Data& data = graph.add_multipass_node<Data>(
+        "lpv.propagate.compute-gather", eng::rg::NodeKind::Compute, k_count,
+        [&](eng::rg::NodeBuilder& node, Data& d) {
+            Volume ping, pong, acc;
+            const char* ch = "rgb";
+            for (int i = 0; i < 3; ++i) {
+                ping.c[i] =
+                    graph.create_image(fmt::format("lpv.gather.a.{}", ch[i]), volume_info());
+                pong.c[i] =
+                    graph.create_image(fmt::format("lpv.gather.b.{}", ch[i]), volume_info());
+                acc.c[i] = graph.create_image(names::kAccum[i], volume_info());
+            }
+            d.gv = bb.image(names::kGv);
+            Volume src = injected;
+            for (uint32_t k = 0; k < k_count; ++k) {
+                eng::rg::NodeBuilder p = node.pass(k);
+                Volume& dst = (k % 2 == 0) ? ping : pong;
+                Volume s, t, a;
+                for (int i = 0; i < 3; ++i) {
+                    s.c[i] = p.read(src.c[i], Usage::StorageRead);
+                    t.c[i] = p.write(dst.c[i], Usage::StorageWrite);
+                    a.c[i] = k == 0 ? p.write(acc.c[i], Usage::StorageWrite)
+                                    : p.modify(acc.c[i], Usage::StorageReadWrite);
+                }
+                p.read(d.gv, Usage::StorageRead);
+                dst = t;
+                acc = a;
+                d.src.push_back(s);
+                d.dst.push_back(t);
+                d.acc.push_back(a);
+                src = t;
+            }
+        },
+        [this, n, count](const Data& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(uniforms_);
+            const auto& pipeline = ctx.compute_pipeline(std::string("lpv/propagate_gather.") +
+                                                        format_suffix() + ".comp");
+            for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
+                ctx.begin_pass(k);
+                const Volume &s = d.src[k], &t = d.dst[k], &a = d.acc[k];
+                ctx.bind(pipeline, {{0, uniforms},
+                                    {1, s.c[0]},
+                                    {2, s.c[1]},
+                                    {3, s.c[2]},
+                                    {4, d.gv},
+                                    {5, t.c[0]},
+                                    {6, t.c[1]},
+                                    {7, t.c[2]},
+                                    {8, a.c[0]},
+                                    {9, a.c[1]},
+                                    {10, a.c[2]}});
+                ctx.push(uint32_t(k == 0 ? 1 : 0));
+                ctx.dispatch_threads(n * count, n, n);
+                ctx.end_pass();
+            }
+        });
+    publish_accum(bb, data.acc.back());
+}
+
+void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
+    auto& bb = graph.blackboard();
+    const Volume injected = blackboard_volume(bb, names::kInjected);
+    const uint32_t k_count = settings.propagations;
+    if (k_count == 0) {
+        publish_accum(bb, injected);
+        return;
+    }
+    const uint32_t n = settings.grid, count = settings.cascades;
+    const VkDeviceSize bytes = VkDeviceSize(n) * n * n * count * 12 * 4;
+    // Passes: load, then per iteration clear + scatter, then pack.
+    const uint32_t passes = 2 * k_count + 2;
+    struct Data {
+        Volume injected, out;
+        ImageHandle gv;
+        std::vector<BufferHandle> cur, next;  // per iteration
+        BufferHandle load_cur, pack_cur, acc;
+    };
+    const std::string kind = float_atomics() ? "float." : "int.";
+    const std::string suffix = kind + format_suffix() + ".comp";
+    const Data& data = graph.add_multipass_node<Data>(
+        "lpv.propagate.compute-scatter", eng::rg::NodeKind::Compute, passes,
+        [&](eng::rg::NodeBuilder& node, Data& d) {
+            BufferHandle a = graph.create_buffer("lpv.scatter.a", {bytes});
+            BufferHandle b = graph.create_buffer("lpv.scatter.b", {bytes});
+            BufferHandle acc = graph.create_buffer("lpv.scatter.accum", {bytes});
+            d.gv = bb.image(names::kGv);
+            eng::rg::NodeBuilder load = node.pass(0);
+            for (int i = 0; i < 3; ++i)
+                d.injected.c[i] = load.read(injected.c[i], Usage::StorageRead);
+            a = load.write(a, Usage::StorageWrite);
+            acc = load.write(acc, Usage::StorageWrite);
+            d.load_cur = a;
+            for (uint32_t k = 0; k < k_count; ++k) {
+                BufferHandle& cur = (k % 2 == 0) ? a : b;
+                BufferHandle& next = (k % 2 == 0) ? b : a;
+                eng::rg::NodeBuilder clear = node.pass(1 + 2 * k);
+                next = clear.write(next, Usage::TransferDst);
+                eng::rg::NodeBuilder scatter = node.pass(2 + 2 * k);
+                scatter.read(cur, Usage::StorageRead);
+                scatter.read(d.gv, Usage::StorageRead);
+                next = scatter.modify(next, Usage::Atomic);
+                acc = scatter.modify(acc, Usage::StorageReadWrite);
+                d.cur.push_back(cur);
+                d.next.push_back(next);
+            }
+            eng::rg::NodeBuilder pack = node.pass(passes - 1);
+            d.pack_cur = pack.read(k_count % 2 == 0 ? a : b, Usage::StorageRead);
+            d.acc = pack.read(acc, Usage::StorageRead);
+            for (int i = 0; i < 3; ++i) {
+                d.out.c[i] = pack.write(graph.create_image(names::kAccum[i], volume_info()),
+                                        Usage::StorageWrite);
+            }
+        },
+        [this, n, count, k_count, suffix](const Data& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(uniforms_);
+            ctx.begin_pass(0);
+            ctx.bind(ctx.compute_pipeline("lpv/scatter_load." + suffix), {{0, uniforms},
+                                                                          {1, d.injected.c[0]},
+                                                                          {2, d.injected.c[1]},
+                                                                          {3, d.injected.c[2]},
+                                                                          {4, d.load_cur},
+                                                                          {5, d.acc}});
+            ctx.dispatch_threads(n * count, n, n);
+            ctx.end_pass();
+            const auto& scatter = ctx.compute_pipeline("lpv/propagate_scatter." + suffix);
+            for (uint32_t k = 0; k < k_count; ++k) {
+                ctx.begin_pass(1 + 2 * k);
+                vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.next[k]), 0, VK_WHOLE_SIZE, 0);
+                ctx.end_pass();
+                ctx.begin_pass(2 + 2 * k);
+                ctx.bind(scatter,
+                         {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.next[k]}, {4, d.acc}});
+                ctx.dispatch_threads(n * count, n, n);
+                ctx.end_pass();
+            }
+            ctx.begin_pass(ctx.pass_count() - 1);
+            ctx.bind(ctx.compute_pipeline("lpv/scatter_pack." + suffix), {{0, uniforms},
+                                                                          {1, d.pack_cur},
+                                                                          {2, d.acc},
+                                                                          {3, d.out.c[0]},
+                                                                          {4, d.out.c[1]},
+                                                                          {5, d.out.c[2]}});
+            ctx.dispatch_threads(n * count, n, n);
+            ctx.end_pass();
+        });
+    publish_accum(bb, data.out);
+}
+
+}  // namespace lpv

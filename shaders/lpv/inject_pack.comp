@@ -1,0 +1,44 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/frame.glsl"
+// The compute injection's buffers as volumes: SH coefficients (float, or fixed point with
+// INTEGER_ATOMICS) into the three channel images, ordered uints into the geometry volume
+// (0: no surfel -> 0).
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+#ifdef INTEGER_ATOMICS
+layout(binding = 1, std430) readonly buffer Sh { int sh[]; };
+#else
+layout(binding = 1, std430) readonly buffer Sh { float sh[]; };
+#endif
+layout(binding = 2, std430) readonly buffer Gv { uint gv[]; };
+layout(binding = 3, LPV_FORMAT) uniform writeonly image3D out_r;
+layout(binding = 4, LPV_FORMAT) uniform writeonly image3D out_g;
+layout(binding = 5, LPV_FORMAT) uniform writeonly image3D out_b;
+layout(binding = 6, LPV_FORMAT) uniform writeonly image3D out_gv;
+
+float value(int at) {
+#ifdef INTEGER_ATOMICS
+    return float(sh[at]) / lpv.params.w;
+#else
+    return sh[at];
+#endif
+}
+
+void main() {
+    ivec3 t = ivec3(gl_GlobalInvocationID);
+    if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
+    int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t));
+    vec4 r, g, b, o;
+    for (int k = 0; k < 4; ++k) {
+        r[k] = value(i * 12 + k);
+        g[k] = value(i * 12 + 4 + k);
+        b[k] = value(i * 12 + 8 + k);
+        uint u = gv[i * 4 + k];
+        o[k] = u == 0u ? 0.0 : lpv_unordered(u);
+    }
+    imageStore(out_r, t, r);
+    imageStore(out_g, t, g);
+    imageStore(out_b, t, b);
+    imageStore(out_gv, t, o);
+}

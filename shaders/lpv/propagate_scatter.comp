@@ -1,0 +1,82 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_atomic_float : enable
+#include "lpv/frame.glsl"
+#include "lpv/lpv_math.h"
+// One propagation iteration, scatter form: every source cell (one dispatch over all cascades)
+// adds what it sends through its 6 neighbours' faces into them with atomics (float atomics, or
+// fixed point with INTEGER_ATOMICS where the device has no float atomics), and adds itself to
+// the accumulation (its own cell: no atomics).
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(binding = 1, LPV_FORMAT) uniform readonly image3D gv;
+#ifdef INTEGER_ATOMICS
+layout(binding = 2, std430) readonly buffer Cur { int cur[]; };
+layout(binding = 3, std430) buffer Next { int next[]; };
+#else
+layout(binding = 2, std430) readonly buffer Cur { float cur[]; };
+layout(binding = 3, std430) buffer Next { float next[]; };
+#endif
+layout(binding = 4, std430) buffer Acc { float acc[]; };
+
+float load(int at) {
+#ifdef INTEGER_ATOMICS
+    return float(cur[at]) / lpv.params.w;
+#else
+    return cur[at];
+#endif
+}
+
+void add(int at, float v) {
+#ifdef INTEGER_ATOMICS
+    atomicAdd(next[at], int(round(v * lpv.params.w)));
+#else
+    atomicAdd(next[at], v);
+#endif
+}
+
+vec4 gv_fetch(int c, ivec3 corner) {
+    return lpv_inside(corner) ? lpv_gv_value(imageLoad(gv, lpv_texel(c, corner))) : vec4(0.0);
+}
+
+vec4 gv_at_face(int c, ivec3 dst, int i) {
+    int axis = i / 2;
+    ivec3 corner = dst;
+    corner[axis] += (i % 2 == 0) ? 0 : 1;
+    ivec3 a1 = ivec3(0), a2 = ivec3(0);
+    a1[(axis + 1) % 3] = 1;
+    a2[(axis + 2) % 3] = 1;
+    return 0.25 * (gv_fetch(c, corner) + gv_fetch(c, corner + a1) + gv_fetch(c, corner + a2) +
+                   gv_fetch(c, corner + a1 + a2));
+}
+
+void main() {
+    ivec3 t = ivec3(gl_GlobalInvocationID);
+    if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
+    int c = lpv_cascade_of(t);
+    ivec3 cell = lpv_cell_of(t);
+    int i = lpv_index(c, cell) * 12;
+    vec4 r, g, b;
+    for (int k = 0; k < 4; ++k) {
+        r[k] = load(i + k);
+        g[k] = load(i + 4 + k);
+        b[k] = load(i + 8 + k);
+        acc[i + k] += r[k];
+        acc[i + 4 + k] += g[k];
+        acc[i + 8 + k] += b[k];
+    }
+    if (all(equal(r, vec4(0.0))) && all(equal(g, vec4(0.0))) && all(equal(b, vec4(0.0)))) return;
+    bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
+    for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
+        ivec3 dst = cell + neighbour_offset(nb);
+        if (!lpv_inside(dst)) continue;
+        vec4 face_gv = occlusion ? gv_at_face(c, dst, nb) : vec4(0.0);
+        ShRgb o = propagate_neighbour(nb, r, g, b, face_gv);
+        int d = lpv_index(c, dst) * 12;
+        for (int k = 0; k < 4; ++k) {
+            add(d + k, o.r[k]);
+            add(d + 4 + k, o.g[k]);
+            add(d + 8 + k, o.b[k]);
+        }
+    }
+}

@@ -1,0 +1,31 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/frame.glsl"
+// Reflective shadow maps of every cascade in one instanced draw: instance c renders cascade c's
+// light view into tile c of one wide texture, clipped to its tile.
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 0) out vec3 v_normal;
+layout(location = 1) out vec2 v_uv;
+layout(location = 2) out flat int v_cascade;
+
+out gl_PerVertex {
+    vec4 gl_Position;
+    float gl_ClipDistance[4];
+};
+
+void main() {
+    int c = gl_InstanceIndex;
+    vec4 clip = lpv.cascade[c].rsm_view_proj * vec4(in_position, 1.0);  // orthographic: w = 1
+    gl_ClipDistance[0] = clip.x + 1.0;
+    gl_ClipDistance[1] = 1.0 - clip.x;
+    gl_ClipDistance[2] = clip.y + 1.0;
+    gl_ClipDistance[3] = 1.0 - clip.y;
+    clip.x = (clip.x + 1.0 + 2.0 * float(c)) / float(lpv_cascades()) - 1.0;
+    gl_Position = clip;
+    v_normal = in_normal;
+    v_uv = in_uv;
+    v_cascade = c;
+}

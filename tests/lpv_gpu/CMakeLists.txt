@@ -1,0 +1,4 @@
+engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
+    lpv_gpu_util.cpp
+    propagation_gpu_test.cpp
+    LIBS eng::lpv lpv_core sample_common)

@@ -1,0 +1,37 @@
+#pragma once
+// Helpers for LPV tests on the device: random volumes made with the CPU reference, uploads of
+// CPU grids into images the propagation nodes read, readbacks of what they wrote.
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/graph/executor.hpp"
+#include "engine/graph/readback.hpp"
+#include "engine/module/registry.hpp"
+#include "lpv/cpu_reference.hpp"
+#include "lpv/lpv_module.hpp"
+
+namespace eng::test {
+
+// Random VPLs and surfels injected by the CPU reference into one n^3 cascade at the origin.
+struct RandomVolume {
+    lpv::ShGrid injected;
+    lpv::GvGrid gv;
+};
+RandomVolume random_volume(int n, uint32_t seed, int vpls = 3000, int surfels = 3000);
+
+// An RGBA32F layered 3D image holding a CPU grid channel, usable by every variant.
+vk::Image upload_volume(vk::Context& context, const std::vector<glm::vec4>& cells, int n,
+                        const std::string& name);
+
+// Runs one propagation node of `module` (set up for one cascade at the origin) on volumes
+// uploaded from `v`, and returns the accumulated grid.
+lpv::ShGrid run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
+                            lpv::LpvModule& module, mod::Registry& registry,
+                            const std::string& variant, const RandomVolume& v);
+
+// max |a - b| over all coefficients, divided by max |b| (the reference's largest coefficient).
+double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b);
+
+}  // namespace eng::test

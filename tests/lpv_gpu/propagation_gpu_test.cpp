@@ -1,0 +1,70 @@
+// Every propagation variant against the CPU reference on a 32^3 volume with random VPLs and a
+// random geometry volume, after 1, 8 and 32 iterations.
+//
+// Tolerance: relative to the volume's largest coefficient, 1e-4. Both sides compute in single
+// precision; the GPU sums the same terms in another order (and with atomics in a varying one), so
+// each addition may round differently: ~1e-7 relative per add, a few hundred adds per cell per
+// iteration, errors that partly cancel, and 32 iterations that feed each one into the next give a
+// worst case of a few 1e-5. Any mistake in the maths (a face, a solid angle, a GV corner, a
+// missing iteration) shows as an error of 1e-2 or more. Measured on lavapipe: 5e-8 to 3e-7.
+//
+// The fixed-point path (no float atomics) rounds every add to a step of
+// 0.34 F 1.141^K / 2^30 (F: the cascade's total flux; the scale keeps a provable 2x headroom for
+// K iterations, see LpvModule::set_frame). Relative to this volume's largest coefficient (~F/1500)
+// that is 2e-7 per add for K = 8 and 3e-5 for K = 32, and a cell sums 30 rounded adds per
+// iteration, fed forward through the iterations: the bound is 1e-3 at K <= 8 (measured 3e-5) and
+// 2e-2 at K = 32 (measured 7e-3).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "gpu_fixture.hpp"
+#include "lpv_gpu_util.hpp"
+
+namespace eng::test {
+namespace {
+
+class Propagation : public GpuTest,
+                    public ::testing::WithParamInterface<std::tuple<std::string, int>> {};
+
+TEST_P(Propagation, MatchesTheCpuReference) {
+    const auto& [variant, iterations] = GetParam();
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = uint32_t(iterations);
+    const RandomVolume v = random_volume(32, 7);
+    // "compute-scatter-int": the fixed-point path of devices without float atomics.
+    std::string node = variant;
+    if (variant == "compute-scatter-int") {
+        node = "compute-scatter";
+        module.settings.integer_atomics = true;
+        const glm::vec3 f = lpv::total_flux(v.injected);
+        module.settings.max_flux = std::max({f.r, f.g, f.b});
+    }
+    const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
+    const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
+    const double error = relative_error(gpu, cpu);
+    RecordProperty("relative_error", std::to_string(error));
+    std::printf("%s, %d iterations: relative error %.3g\n", variant.c_str(), iterations, error);
+    const double tolerance = variant != "compute-scatter-int" ? 1e-4
+                             : iterations <= 8                ? 1e-3
+                                                              : 2e-2;
+    EXPECT_LT(error, tolerance) << variant << " after " << iterations << " iterations";
+    // The volume really holds propagated light (not only the injected one).
+    EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(v.injected).r);
+}
+
+std::string name(const ::testing::TestParamInfo<std::tuple<std::string, int>>& info) {
+    std::string variant = std::get<0>(info.param);
+    std::replace(variant.begin(), variant.end(), '-', '_');
+    return variant + "_" + std::to_string(std::get<1>(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, Propagation,
+                         ::testing::Combine(::testing::Values("compute-gather", "compute-scatter",
+                                                              "compute-scatter-int"),
+                                            ::testing::Values(1, 8, 32)),
+                         name);
+
+}  // namespace
+}  // namespace eng::test
