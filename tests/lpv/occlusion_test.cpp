@@ -1,9 +1,5 @@
-// Occlusion by the geometry volume: a wall between a light and a receiver region, and a doorway.
-//
-// Scene (cell size 1, 24^3 cells): a VPL with normal +X in cell (5, 12, 12); a wall of surfels of
-// area s^2 facing the VPL (normal -X) on the GV plane x = 8, i.e. on the faces between LPV cells
-// x = 7 and x = 8, covering the whole grid cross-section; the receiver region is every cell with
-// x >= 8, behind the wall. 8 iterations with occlusion.
+// Occlusion by the geometry volume: a wall between a light and a receiver region, and a doorway
+// (scene in occlusion_scene.hpp).
 #include <lpv/cpu_reference.hpp>
 
 #include <gtest/gtest.h>
@@ -11,6 +7,8 @@
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include "occlusion_scene.hpp"
 
 namespace {
 
@@ -20,46 +18,18 @@ using lpv::ShGrid;
 using lpv::Surfel;
 using lpv::Vpl;
 
-constexpr int grid_n = 24;
-constexpr int wall_x = 8;
-constexpr int iterations = 8;
-const glm::ivec3 source_cell(5, 12, 12);
-
-struct Hole {
-    int lo = 0, hi = -1;  // GV indices [lo, hi] left open on both in-plane axes
-};
+using lpv::test::Hole;
+using lpv::test::kWallX;
+using lpv::test::region_flux;
+constexpr int wall_x = kWallX;
 
 GvGrid wall(Hole hole = {}) {
-    GvGrid gv(grid_n, 1.0f, glm::vec3(0.0f));
-    std::vector<Surfel> surfels;
-    for (int k = 0; k < grid_n; ++k) {
-        for (int j = 0; j < grid_n; ++j) {
-            const bool open = j >= hole.lo && j <= hole.hi && k >= hole.lo && k <= hole.hi;
-            if (open) continue;
-            surfels.push_back(
-                {gv.cell_centre(glm::ivec3(wall_x, j, k)), glm::vec3(-1, 0, 0), 1.0f});
-        }
-    }
-    lpv::inject_geometry(gv, surfels);
-    return gv;
+    return lpv::test::occlusion_wall(hole);
 }
 
 ShGrid lit_scene(const GvGrid& gv, bool occlusion) {
-    ShGrid injected(grid_n, 1.0f, glm::vec3(0.0f));
-    const glm::vec3 n(1, 0, 0);
-    const Vpl vpl{injected.cell_centre(source_cell) - 0.25f * n, n, glm::vec3(1.0f)};
-    lpv::inject_vpls(injected, std::span<const Vpl>(&vpl, 1));
-    return lpv::propagate(injected, gv, iterations, occlusion);
-}
-
-// Flux (red channel) in the cells with x >= x_min and both other indices in [lo, hi].
-double region_flux(const ShGrid& g, int x_min, int lo = 0, int hi = grid_n - 1) {
-    double sum = 0.0;
-    for (int k = lo; k <= hi; ++k)
-        for (int j = lo; j <= hi; ++j)
-            for (int i = x_min; i < g.n; ++i)
-                sum += sh::cell_flux(g.r[g.index(glm::ivec3(i, j, k))]);
-    return sum;
+    return lpv::propagate(lpv::test::occlusion_source(), gv, lpv::test::kOcclusionIterations,
+                          occlusion);
 }
 
 TEST(Occlusion, FullBlockerFacingTheLightPassesOnlyTheTwoBandRemainder) {

@@ -108,12 +108,16 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
 }
 
 eng::img::Image Renderer::layer(const std::string& name) const {
+    return readback(name).image();
+}
+
+const eng::rg::ImageReadback& Renderer::readback(const std::string& name) const {
     auto it = readbacks_.find(name);
     if (it == readbacks_.end() ||
         std::find(captured_.begin(), captured_.end(), name) == captured_.end()) {
         eng::fail("layer '{}' was not captured in the last frame", name);
     }
-    return it->second->image();
+    return *it->second;
 }
 
 std::vector<NodeTime> Renderer::timings() const {

@@ -72,6 +72,8 @@ public:
 
     // After the frame finished: a captured layer as linear RGBA (throws if not captured).
     eng::img::Image layer(const std::string& name) const;
+    // The raw texels of a captured layer (3D volumes: all slices, x fastest).
+    const eng::rg::ImageReadback& readback(const std::string& name) const;
     std::vector<NodeTime> timings() const;
     // Text dump of the last compiled graph with the last GPU times.
     std::string dump_text() const;

@@ -1,0 +1,78 @@
+// Placement of the LPV cascades and their RSM views (CPU side of the module).
+#include <gtest/gtest.h>
+
+#include "engine/util/error.hpp"
+#include "lpv/cascades.hpp"
+
+namespace {
+
+const eng::scene::Bounds kScene{{-50, -50, -50}, {50, 50, 50}};
+
+TEST(CascadePlacement, EachCascadeDoublesTheCellAndIsCentredOnTheCamera) {
+    const auto c = lpv::place_cascades(glm::vec3(1.3f, -2.1f, 0.4f), 0.5f, 4, 32, kScene);
+    ASSERT_EQ(c.size(), 4u);
+    for (size_t i = 0; i < c.size(); ++i) {
+        EXPECT_FLOAT_EQ(c[i].cell_size, 0.5f * float(1 << i));
+        const glm::vec3 offset = glm::vec3(1.3f, -2.1f, 0.4f) - c[i].centre();
+        EXPECT_LE(glm::length(offset), std::sqrt(3.0f) * c[i].cell_size) << i;
+        // Origins on whole cells of the cascade's own size.
+        const glm::vec3 q = c[i].origin / c[i].cell_size;
+        EXPECT_EQ(q, glm::round(q)) << i;
+    }
+}
+
+TEST(CascadePlacement, SubCellMovesKeepTheGridWholeCellMovesShiftIt) {
+    const glm::vec3 camera(0.1f, 0.1f, 0.1f);
+    const auto a = lpv::place_cascades(camera, 0.5f, 4, 32, kScene);
+    const auto b =
+        lpv::place_cascades(camera + glm::vec3(0.35f, 0.0f, -0.05f), 0.5f, 4, 32, kScene);
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].origin, b[i].origin) << i;
+    const auto s = lpv::place_cascades(camera + glm::vec3(1.0f, 0.0f, 0.0f), 0.5f, 4, 32, kScene);
+    EXPECT_EQ(s[0].origin, a[0].origin + glm::vec3(1.0f, 0, 0));  // 2 cells of 0.5
+    EXPECT_EQ(s[1].origin, a[1].origin + glm::vec3(1.0f, 0, 0));  // 1 cell of 1
+    EXPECT_EQ(s[2].origin, a[2].origin);                          // half a cell of 2
+}
+
+TEST(CascadePlacement, ACameraOutsideTheSceneStillGetsCascadesOverIt) {
+    const eng::scene::Bounds box{{-0.3f, 0, -0.6f}, {0.3f, 0.55f, 0}};
+    const auto c = lpv::place_cascades(glm::vec3(0, 0.27f, 0.8f), 0.01f, 2, 32, box);
+    // Cascade 0 (0.32 m) is pulled back into the box along Z, cascade 1 (0.64 m) centres on it.
+    EXPECT_LE(c[0].origin.z + c[0].extent().z, box.max.z + c[0].cell_size);
+    EXPECT_NEAR(c[1].centre().z, box.center().z, c[1].cell_size);
+}
+
+TEST(CascadePlacement, TheRsmViewCoversTheCubeWithWholeTexels) {
+    lpv::CascadeGrid g{glm::vec3(-4.0f), 0.25f, 32};
+    const glm::vec3 sun = glm::normalize(glm::vec3(0.3f, -0.9f, 0.2f));
+    const auto view = lpv::rsm_view(g, sun, 64, kScene);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner =
+            g.origin + g.extent() * glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+        const glm::vec4 clip = view.view_proj * glm::vec4(corner, 1.0f);
+        EXPECT_LE(std::abs(clip.x), 1.0f);
+        EXPECT_LE(std::abs(clip.y), 1.0f);
+        EXPECT_GE(clip.z, 0.0f);
+        EXPECT_LE(clip.z, 1.0f);
+    }
+    EXPECT_GT(view.texel_area, 0.0f);
+}
+
+TEST(CascadePlacement, AbsurdSettingsAreRefusedByName) {
+    lpv::Settings s;
+    s.grid = 1000;
+    EXPECT_THROW(lpv::validate(s), eng::Error);
+    s = {};
+    s.variant = "magic";
+    try {
+        lpv::validate(s);
+        FAIL();
+    } catch (const eng::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("compute-gather"), std::string::npos);
+    }
+    s = {};
+    s.cell_size = -1.0f;
+    EXPECT_THROW(lpv::validate(s), eng::Error);
+    EXPECT_THROW(lpv::place_cascades(glm::vec3(0), 0.0f, 4, 32, kScene), eng::Error);
+}
+
+}  // namespace

@@ -1,0 +1,266 @@
+// The LPV on the device: flux invariants, occlusion, cascades and what it does to real scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "../lpv/occlusion_scene.hpp"
+#include "engine/scene/builtin.hpp"
+#include "engine/scene/gltf.hpp"
+#include "gpu_fixture.hpp"
+#include "image_compare.hpp"
+#include "lpv_gpu_util.hpp"
+#include "samples/renderer.hpp"
+
+namespace eng::test {
+namespace {
+
+class Gi : public GpuTest {};
+
+// Total flux per channel of a captured 3D SH volume (f32): 2 sqrt(pi) * sum of DC coefficients.
+double volume_flux(const rg::ImageReadback& rb) {
+    const size_t cells = rb.size() / sizeof(glm::vec4);
+    std::vector<glm::vec4> v(cells);
+    std::memcpy(v.data(), rb.data(), rb.size());
+    double dc = 0;
+    for (const auto& c : v) dc += c.x;
+    return dc * lpv::shared::LPV_DC_TO_FLUX;
+}
+
+samples::RenderSettings cornell_settings(uint32_t w = 160, uint32_t h = 120) {
+    samples::RenderSettings s;
+    s.width = w;
+    s.height = h;
+    s.lpv.format = lpv::VolumeFormat::Float32;
+    return s;
+}
+
+TEST_F(Gi, InjectedFluxDoesNotDependOnTheRsmSize) {
+    // Flux per RSM texel is albedo x irradiance x texel area, so the total is the sunlight the
+    // scene reflects whatever the RSM resolution; what the resolution changes is how finely the
+    // borders of sunlit areas are sampled. One cascade holds the whole atrium, so no VPL is lost.
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context(), atrium);
+    r.settings = cornell_settings();
+    r.settings.lpv.cascades = 1;
+    r.settings.lpv.cell_size = 1.0f;
+    r.settings.lpv.propagations = 0;
+    std::vector<double> flux;
+    for (uint32_t size : {32u, 64u, 128u, 256u, 512u}) {
+        r.settings.lpv.rsm_size = size;
+        r.render(atrium.cameras[0], atrium.lights[0], {"lpv.injected.r"});
+        flux.push_back(volume_flux(r.readback("lpv.injected.r")));
+        std::printf("RSM %3u^2: injected flux (red) %.4f W\n", size, flux.back());
+    }
+    // At 32^2 a texel is 1 m of the atrium: the borders of sunlit areas are sampled to within
+    // half a texel, and those errors mostly cancel along the long shadow edges (measured: 0.3 %
+    // between 32^2 and 512^2). 1 % covers that; a resolution-dependent flux (forgetting the
+    // texel area, or counting texels) would be off by 4x per step.
+    for (size_t i = 0; i < flux.size(); ++i) EXPECT_NEAR(flux[i] / flux.back(), 1.0, 0.01) << i;
+    // Order of magnitude: irradiance pi on a few hundred m^2 of albedo ~0.5.
+    EXPECT_GT(flux.back(), 100.0);
+    EXPECT_LT(flux.back(), 5000.0);
+}
+
+TEST_F(Gi, OneStepInAnOpenVolumeKeepsTheFluxWithinTheTwoBandBound) {
+    // Derivation in tests/lpv/propagation_test.cpp: one step emits the 30-face quadrature of the
+    // clamped 2-band lobe, between 1.11362 and 1.14091 times the VPL's flux for any normal.
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = 1;
+    module.settings.occlusion = false;
+    for (const glm::vec3 n : {glm::vec3(0, 1, 0), glm::normalize(glm::vec3(1, 2, -3)),
+                              glm::normalize(glm::vec3(-1, -1, 1))}) {
+        RandomVolume v{lpv::ShGrid(32, 1.0f, glm::vec3(0.0f)),
+                       lpv::GvGrid(32, 1.0f, glm::vec3(0.0f))};
+        const lpv::Vpl vpl{glm::vec3(16.0f), n, glm::vec3(1.0f)};
+        lpv::inject_vpls(v.injected, std::span(&vpl, 1));
+        const lpv::ShGrid acc =
+            run_propagation(context(), pipelines(), module, registry, "compute-gather", v);
+        const double step = lpv::total_flux(acc).r - 1.0;  // accumulation = injected (1 W) + step
+        EXPECT_GE(step, 1.11362 - 1e-4) << n.x << "," << n.y << "," << n.z;
+        EXPECT_LE(step, 1.14091 + 1e-4) << n.x << "," << n.y << "," << n.z;
+    }
+}
+
+TEST_F(Gi, AWallBlocksMostLightAndADoorwayLetsItThrough) {
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = lpv::test::kOcclusionIterations;
+    auto run = [&](const lpv::GvGrid& gv, bool occlusion) {
+        module.settings.occlusion = occlusion;
+        return run_propagation(context(), pipelines(), module, registry, "compute-gather",
+                               RandomVolume{lpv::test::occlusion_source(), gv});
+    };
+    const lpv::test::Hole door{11, 14};
+    const double open =
+        lpv::test::region_flux(run(lpv::test::occlusion_wall(), false), lpv::test::kWallX);
+    const double solid =
+        lpv::test::region_flux(run(lpv::test::occlusion_wall(), true), lpv::test::kWallX);
+    const double doorway =
+        lpv::test::region_flux(run(lpv::test::occlusion_wall(door), true), lpv::test::kWallX);
+    std::printf("behind the wall: %.3f of the unoccluded flux; with a doorway %.3f\n", solid / open,
+                doorway / open);
+    EXPECT_LT(solid / open, 0.35);  // see tests/lpv/occlusion_test.cpp for why 0.35
+    EXPECT_GT(doorway, 2.5 * solid);
+}
+
+std::vector<glm::vec4> cells_of(const rg::ImageReadback& rb) {
+    std::vector<glm::vec4> v(rb.size() / sizeof(glm::vec4));
+    std::memcpy(v.data(), rb.data(), rb.size());
+    return v;
+}
+
+TEST_F(Gi, CascadesStayPutForSubCellMovesAndShiftByWholeCells) {
+    // Cells small enough that cascade 0 is not clamped into the scene along Z.
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context(), atrium);
+    r.settings = cornell_settings();
+    r.settings.lpv.cell_size = 0.25f;
+    r.settings.lpv.camera_gv = false;  // the camera's surfels move with it; the sun's do not
+    const uint32_t n = r.settings.lpv.grid, width = n * r.settings.lpv.cascades;
+    scene::Camera camera = atrium.cameras[0];
+    const float cell = r.settings.lpv.cell_size;
+    camera.position.z = 4.0f * cell + 0.1f * cell;  // well inside a cell
+    auto render = [&](float dz) {
+        scene::Camera c = camera;
+        c.position.z += dz;
+        r.render(c, atrium.lights[0], {"lpv.accum.r"});
+        return std::pair{cells_of(r.readback("lpv.accum.r")), r.lpv().cascades()};
+    };
+    const auto [a, cascades_a] = render(0.0f);
+    const auto [b, cascades_b] = render(0.7f * cell);  // less than one cell of cascade 0
+    for (size_t c = 0; c < cascades_a.size(); ++c)
+        EXPECT_EQ(cascades_a[c].origin, cascades_b[c].origin) << c;
+    size_t differ = 0;
+    for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+    EXPECT_EQ(differ, 0u) << "a sub-cell camera move changed the light volume";
+
+    const auto [s, cascades_s] = render(2.0f * cell);  // two whole cells of cascade 0
+    EXPECT_EQ(cascades_s[0].origin, cascades_a[0].origin + glm::vec3(0, 0, 2.0f * cell));
+    // Cascade 0's content moves with it: cell z of the shifted volume is cell z + 2 of the first.
+    // The RSM is resampled at the moved cube (not a whole number of its texels), so compare the
+    // overlap with a tolerance, and against the unshifted comparison it must beat.
+    double shifted = 0, unshifted = 0, scale = 0;
+    for (uint32_t z = 0; z + 2 < n; ++z) {
+        for (uint32_t y = 0; y < n; ++y) {
+            for (uint32_t x = 0; x < n; ++x) {
+                const size_t moved = x + size_t(width) * (y + size_t(n) * z);
+                const size_t before = x + size_t(width) * (y + size_t(n) * (z + 2));
+                shifted += std::abs(s[moved].x - a[before].x);
+                unshifted += std::abs(s[moved].x - a[moved].x);
+                scale += std::abs(a[before].x);
+            }
+        }
+    }
+    std::printf(
+        "cascade 0 after a 2-cell move: shifted difference %.3f, unshifted %.3f (relative L1)\n",
+        shifted / scale, unshifted / scale);
+    EXPECT_LT(shifted / scale, 0.1);
+    EXPECT_LT(shifted, 0.5 * unshifted);
+}
+
+TEST_F(Gi, CornellFloorIsRedderByTheRedWallAndGiBrightensTheShadows) {
+    const scene::Scene cornell = scene::cornell_box();
+    samples::Renderer r(context(), cornell);
+    r.settings = cornell_settings(160, 120);
+    r.render(cornell.cameras[0], cornell.lights[0], {"indirect", "direct", "final"});
+    const img::Image indirect = r.layer("indirect"), direct = r.layer("direct"),
+                     final = r.layer("final");
+    img::write_png(output_dir() / "cornell_indirect.png", indirect, {8.0f, img::ToneMap::Clamp});
+    // Floor points near the red (left, x < 0) and green (right) walls, from the reference
+    // tracer's camera: mean colour of the floor pixels within 8 cm of each wall.
+    const auto m = scene::camera_matrices(cornell.cameras[0], 160.0f / 120.0f);
+    double red_side[3] = {0, 0, 0}, green_side[3] = {0, 0, 0};
+    int red_n = 0, green_n = 0;
+    const float half = 0.278f;
+    for (uint32_t y = 0; y < 120; ++y) {
+        for (uint32_t x = 0; x < 160; ++x) {
+            // Intersect the pixel's ray with the floor plane y = 0.
+            const glm::vec2 ndc((x + 0.5f) / 160 * 2 - 1, (y + 0.5f) / 120 * 2 - 1);
+            const glm::vec4 far = m.inv_view_proj * glm::vec4(ndc, 1, 1);
+            const glm::vec3 d = glm::normalize(glm::vec3(far) / far.w - m.position);
+            if (d.y >= -1e-3f) continue;
+            const glm::vec3 p = m.position + d * (-m.position.y / d.y);
+            if (p.z > -0.05f || p.z < -0.5f) continue;
+            const float* px = indirect.at(x, y);
+            if (p.x < -half + 0.08f && p.x > -half) {
+                for (int c = 0; c < 3; ++c) red_side[c] += px[c];
+                ++red_n;
+            } else if (p.x > half - 0.08f && p.x < half) {
+                for (int c = 0; c < 3; ++c) green_side[c] += px[c];
+                ++green_n;
+            }
+        }
+    }
+    ASSERT_GT(red_n, 10);
+    ASSERT_GT(green_n, 10);
+    const double red_ratio = red_side[0] / std::max(red_side[1], 1e-12);
+    const double green_ratio = green_side[0] / std::max(green_side[1], 1e-12);
+    std::printf("floor red/green ratio: by the red wall %.3f, by the green wall %.3f\n", red_ratio,
+                green_ratio);
+    EXPECT_GT(red_ratio, 1.2 * green_ratio);
+    // GI brightens what direct light leaves in shadow: pixels with (almost) no direct light get
+    // indirect light.
+    double shadow_final = 0, shadow_direct = 0;
+    int shadow_n = 0;
+    for (size_t i = 0; i < direct.pixels.size() / 4; ++i) {
+        if (direct.pixels[i * 4] < 1e-4f && final.pixels[i * 4] > 0.0f) {
+            shadow_final += final.pixels[i * 4];
+            shadow_direct += direct.pixels[i * 4];
+            ++shadow_n;
+        }
+    }
+    ASSERT_GT(shadow_n, 1000);
+    EXPECT_GT(shadow_final / shadow_n, shadow_direct / shadow_n + 1e-3);
+}
+
+TEST_F(Gi, IndirectLightOfTheBlenderCornellBoxMatchesCyclesWithinHalfToDouble) {
+    const auto dir = shared_dir();
+    const auto gltf = dir / "scenes/blender-cornell-sun/cornell.gltf";
+    const auto truth_path = dir / "scenes/blender-cornell-sun/truth/indirect.exr";
+    if (dir.empty() || !std::filesystem::exists(gltf) || !std::filesystem::exists(truth_path)) {
+        GTEST_SKIP() << "../shared/scenes/blender-cornell-sun is not present";
+    }
+    const scene::Scene s = scene::load_gltf(gltf);
+    const img::Image truth = img::read_exr(truth_path);
+    samples::Renderer r(context(), s);
+    r.settings.width = truth.width;
+    r.settings.height =
+        truth.height;  // the engine's defaults otherwise: nothing chosen for this scene
+    r.render(s.cameras[0], s.lights[0], {"indirect"});
+    const img::Image ours = r.layer("indirect");
+    img::write_exr(output_dir() / "blender_cornell_indirect.exr", ours);
+    img::write_png(output_dir() / "blender_cornell_indirect.png", ours,
+                   {8.0f, img::ToneMap::Clamp});
+    const img::Mean a = img::mean(ours), t = img::mean(truth);
+    const double ratio = (a.r + a.g + a.b) / (t.r + t.g + t.b);
+    // Per-pixel correlation of the luminance.
+    double sa = 0, st = 0, saa = 0, stt = 0, sat = 0;
+    const size_t n = size_t(truth.width) * truth.height;
+    for (size_t i = 0; i < n; ++i) {
+        const double x = ours.pixels[i * 4] + ours.pixels[i * 4 + 1] + ours.pixels[i * 4 + 2];
+        const double y = truth.pixels[i * 4] + truth.pixels[i * 4 + 1] + truth.pixels[i * 4 + 2];
+        sa += x;
+        st += y;
+        saa += x * x;
+        stt += y * y;
+        sat += x * y;
+    }
+    const double cov = sat / n - sa / n * st / n;
+    const double correlation =
+        cov / std::sqrt((saa / n - sa * sa / n / n) * (stt / n - st * st / n / n));
+    std::printf(
+        "indirect mean: ours %.5f %.5f %.5f, Cycles %.5f %.5f %.5f; ratio %.3f; per-pixel "
+        "correlation %.3f\n",
+        a.r, a.g, a.b, t.r, t.g, t.b, ratio, correlation);
+    RecordProperty("mean_ratio", std::to_string(ratio));
+    RecordProperty("correlation", std::to_string(correlation));
+    EXPECT_GE(ratio, 0.67);
+    EXPECT_LE(ratio, 1.5);
+    EXPECT_GT(correlation, 0.5);
+}
+
+}  // namespace
+}  // namespace eng::test
