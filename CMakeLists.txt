@@ -30,6 +30,7 @@ find_package(OpenEXR 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)
 find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Every compiled shader lands here; the runtime finds SPIR-V by name under this folder.
 set(ENGINE_SHADER_OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders CACHE INTERNAL "")

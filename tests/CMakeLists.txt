@@ -13,13 +13,19 @@ engine_set_warnings(test_support)
 # engine_add_test(<name> LABELS <labels> SOURCES <files> [LIBS <libs>])
 # Each test case runs as its own ctest test (gtest_discover_tests), labelled for selection:
 #   unit - no GPU (null backend, CPU maths)      gpu - runs on the Vulkan device (lavapipe)
+# RESOURCE_LOCK: tests that must not run at the same time (two xvfb-run -a can pick the same
+# display).
 function(engine_add_test name)
-    cmake_parse_arguments(ARG "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "" "RESOURCE_LOCK" "LABELS;SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE test_support GTest::gtest_main ${ARG_LIBS})
     engine_set_warnings(${name})
+    set(lock "")
+    if(ARG_RESOURCE_LOCK)
+        set(lock RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+    endif()
     gtest_discover_tests(${name}
-        PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp"
+        PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" ${lock}
         DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -12,7 +12,9 @@ add_library(module_lpv STATIC
     src/cascades.cpp
     src/lpv_module.cpp
     src/node_inject_compute.cpp
+    src/node_inject_graphics.cpp
     src/node_propagate_compute.cpp
+    src/node_propagate_graphics.cpp
     src/node_resolve.cpp
     src/node_rsm.cpp)
 add_library(eng::lpv ALIAS module_lpv)

@@ -1,3 +1,3 @@
-engine_add_test(app_tests LABELS "gpu;app" SOURCES app_test.cpp)
+engine_add_test(app_tests LABELS "gpu;app" RESOURCE_LOCK xvfb SOURCES app_test.cpp)
 target_compile_definitions(app_tests PRIVATE LPV_SCENES_EXE="$<TARGET_FILE:lpv_scenes>")
 add_dependencies(app_tests lpv_scenes)

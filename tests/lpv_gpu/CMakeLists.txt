@@ -1,5 +1,6 @@
 engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     lpv_gpu_util.cpp
     propagation_gpu_test.cpp
+    injection_gpu_test.cpp
     gi_test.cpp
     LIBS eng::lpv lpv_core sample_common)

@@ -60,11 +60,12 @@ std::string name(const ::testing::TestParamInfo<std::tuple<std::string, int>>& i
     return variant + "_" + std::to_string(std::get<1>(info.param));
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, Propagation,
-                         ::testing::Combine(::testing::Values("compute-gather", "compute-scatter",
-                                                              "compute-scatter-int"),
-                                            ::testing::Values(1, 8, 32)),
-                         name);
+INSTANTIATE_TEST_SUITE_P(
+    Variants, Propagation,
+    ::testing::Combine(::testing::Values("compute-gather", "compute-scatter", "compute-scatter-int",
+                                         "graphics-gather", "graphics-scatter"),
+                       ::testing::Values(1, 8, 32)),
+    name);
 
 }  // namespace
 }  // namespace eng::test

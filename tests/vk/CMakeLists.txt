@@ -15,7 +15,8 @@ if(XVFB_RUN)
     add_test(NAME Window.PresentsFramesAndSurvivesAResize
              COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_tests>)
     set_tests_properties(Window.PresentsFramesAndSurvivesAResize PROPERTIES
-        LABELS "gpu;window" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 120)
+        LABELS "gpu;window" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 120
+        RESOURCE_LOCK xvfb)
 else()
     message(WARNING "xvfb-run not found: the windowed-mode test is not registered (bash .ci/setup installs xvfb)")
 endif()

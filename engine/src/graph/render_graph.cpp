@@ -131,8 +131,11 @@ BufferHandle NodeBuilder::modify(BufferHandle h, Usage usage, VkPipelineStageFla
 }
 
 ImageHandle NodeBuilder::color(ImageHandle h, const Attachment& attachment) {
-    const bool reads = attachment.load == LoadOp::Load || attachment.blend;
-    const Usage usage = reads ? Usage::ColorAttachmentBlend : Usage::ColorAttachment;
+    // Blending reads the target within the pass (its access includes reads), but only a loaded
+    // target depends on what an earlier node wrote: a cleared one that is blended into is new.
+    const bool reads = attachment.load == LoadOp::Load;
+    const Usage usage =
+        reads || attachment.blend ? Usage::ColorAttachmentBlend : Usage::ColorAttachment;
     return {h.index, access(h.index, ResourceKind::Image, h.version, usage, 0, reads, true,
                             attachment, "render")};
 }

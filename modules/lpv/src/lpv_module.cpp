@@ -92,6 +92,17 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
     registry.add_node({"lpv.propagate.compute-scatter", injected, accum,
                        [this](RenderGraph& g) { add_propagate_compute_scatter(g); },
                        "compute: every cell adds into its 6 neighbours with atomics"});
+    registry.add_node({"lpv.inject.graphics",
+                       {kRsmFlux, kRsmNormal, kRsmDepth, dn::kNormal, dn::kDepth},
+                       injected,
+                       [this](RenderGraph& g) { add_inject_graphics(g); },
+                       "VPLs and geometry into the volumes as points with blending"});
+    registry.add_node({"lpv.propagate.graphics-gather", injected, accum,
+                       [this](RenderGraph& g) { add_propagate_graphics_gather(g); },
+                       "graphics: a layered full-screen pass per iteration, every cell gathers"});
+    registry.add_node({"lpv.propagate.graphics-scatter", injected, accum,
+                       [this](RenderGraph& g) { add_propagate_graphics_scatter(g); },
+                       "graphics: a point per cell per iteration, scattered with blending"});
     registry.add_variant(
         {"gi",
          "compute-gather",
@@ -102,6 +113,16 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
          "compute-scatter",
          {"lpv.rsm", "lpv.inject.compute", "lpv.propagate.compute-scatter", "lpv.resolve"},
          "LPV, compute injection and atomic scatter propagation"});
+    registry.add_variant(
+        {"gi",
+         "graphics-gather",
+         {"lpv.rsm", "lpv.inject.graphics", "lpv.propagate.graphics-gather", "lpv.resolve"},
+         "LPV, graphics injection and layered gather propagation"});
+    registry.add_variant(
+        {"gi",
+         "graphics-scatter",
+         {"lpv.rsm", "lpv.inject.graphics", "lpv.propagate.graphics-scatter", "lpv.resolve"},
+         "LPV, graphics injection and point scatter propagation"});
 }
 
 void LpvModule::set_frame(const FrameInputs& inputs) {

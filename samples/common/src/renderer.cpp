@@ -65,6 +65,12 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
         lpv_->set_frame({gpu_scene_.get(), matrices, sun, size, {}});
         registry_.build(*graph, "gi", settings.lpv.variant);
     }
+    for (const std::string& node : settings.extra_nodes) {
+        registry_.build_node(*graph, node);
+        for (const std::string& output : registry_.node(node).outputs) {
+            graph->mark_output(graph->blackboard().image(output));
+        }
+    }
     if (target) {
         graph->blackboard().put(names::kFrameTarget,
                                 graph->import_image("frame.target", target->image));

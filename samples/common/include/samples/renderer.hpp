@@ -31,6 +31,9 @@ struct RenderSettings {
     direct::ToneMapSettings tonemap;
     bool gi = true;
     lpv::Settings lpv;
+    // Node factories built after the GI stage whose outputs are kept although nothing reads
+    // them (the benchmark times compute and graphics injection in one frame this way).
+    std::vector<std::string> extra_nodes;
 };
 
 struct NodeTime {

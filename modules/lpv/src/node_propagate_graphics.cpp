@@ -1,0 +1,167 @@
+// lpv.propagate.graphics-gather and lpv.propagate.graphics-scatter: the paper's "GS" propagation.
+// Each iteration is one graphics pass of a multi-pass node (a CPU loop of render passes) that
+// renders into the 2D-array views of layered 3D volumes (cascades side by side along X, one layer
+// per slice), ping-ponging two volume sets.
+//
+// Reads lpv.injected.r/g/b (the first iteration's source) and lpv.gv as sampled textures
+// (texelFetch). Writes lpv.accum.r/g/b: the injected light plus every iteration's result.
+//
+// Per pass k, 6 colour targets: 0-2 the next volume's R, G, B (cleared), 3-5 the accumulation's
+// R, G, B (additive blending; cleared by pass 0, loaded by the later passes).
+//   gather:  N instances of one full-screen triangle, the geometry shader routes instance i to
+//            layer i; each fragment is a destination cell gathering from its 6 neighbours (pass 0
+//            writes injected + step into the accumulation).
+//   scatter: one point per source cell of every cascade (N^3 * cascades, no vertex buffer); the
+//            geometry shader emits a point per neighbour inside the cascade carrying its
+//            contribution, additively blended into the next volume and the accumulation (pass 0
+//            also emits a point at the source carrying the injected light, to the accumulation
+//            only).
+#include "engine/graph/node_context.hpp"
+#include "engine/util/error.hpp"
+#include "lpv/lpv_module.hpp"
+
+namespace lpv {
+
+using eng::rg::Attachment;
+using eng::rg::ImageHandle;
+
+namespace {
+
+struct Volume {
+    ImageHandle c[3];
+};
+
+Volume blackboard_volume(const eng::rg::Blackboard& bb, const char* const names[3]) {
+    return {{bb.image(names[0]), bb.image(names[1]), bb.image(names[2])}};
+}
+
+void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
+    for (int i = 0; i < 3; ++i) bb.put(names::kAccum[i], v.c[i]);
+}
+
+// What every pass of both forms reads and renders: sources as textures, the next volume and the
+// accumulation as the 6 colour targets, in slot order.
+struct GraphicsPropagation {
+    std::vector<Volume> src;  // per pass
+    ImageHandle gv;
+    Volume acc;  // the last pass's accumulation
+};
+
+// Declares the K passes of a graphics propagation node. Blended targets are declared as cleared
+// where a pass clears them: a cleared target does not read its previous contents, blending or
+// not (Attachment::blended would declare a read of a version that, for a fresh transient, nobody
+// wrote).
+void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, GraphicsPropagation& d,
+                    const Volume& injected, ImageHandle gv, const eng::rg::ImageInfo& info,
+                    uint32_t k_count, const char* prefix) {
+    Volume ping, pong, acc;
+    const char* ch = "rgb";
+    for (int i = 0; i < 3; ++i) {
+        ping.c[i] = graph.create_image(fmt::format("{}.a.{}", prefix, ch[i]), info);
+        pong.c[i] = graph.create_image(fmt::format("{}.b.{}", prefix, ch[i]), info);
+        acc.c[i] = graph.create_image(names::kAccum[i], info);
+    }
+    d.gv = gv;
+    Volume src = injected;
+    for (uint32_t k = 0; k < k_count; ++k) {
+        eng::rg::NodeBuilder p = node.pass(k);
+        Volume& dst = (k % 2 == 0) ? ping : pong;
+        Volume s;
+        for (int i = 0; i < 3; ++i) s.c[i] = p.read(src.c[i]);
+        p.read(d.gv);
+        for (int i = 0; i < 3; ++i) dst.c[i] = p.color(dst.c[i], Attachment::cleared());
+        for (int i = 0; i < 3; ++i) {
+            acc.c[i] = p.color(acc.c[i], k == 0 ? Attachment::cleared() : Attachment::blended());
+        }
+        d.src.push_back(s);
+        src = dst;
+    }
+    d.acc = acc;
+}
+
+}  // namespace
+
+void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
+    auto& bb = graph.blackboard();
+    const Volume injected = blackboard_volume(bb, names::kInjected);
+    const uint32_t k_count = settings.propagations;
+    if (k_count == 0) {  // nothing propagates: the accumulation is the injected light
+        publish_accum(bb, injected);
+        return;
+    }
+    const uint32_t n = settings.grid;
+    const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
+        "lpv.propagate.graphics-gather", eng::rg::NodeKind::Graphics, k_count,
+        [&](eng::rg::NodeBuilder& node, GraphicsPropagation& d) {
+            declare_passes(graph, node, d, injected, bb.image(names::kGv), volume_info(), k_count,
+                           "lpv.gather.gs");
+        },
+        [this, n](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(uniforms_);
+            const VkSampler point = point_.handle();
+            eng::vk::GraphicsPipelineDesc desc;
+            desc.vertex = "lpv/layer.vert";
+            desc.geometry = "lpv/layer.geom";
+            desc.fragment = "lpv/propagate_gather.frag";
+            // Every fragment overwrites its cell of the next volume and adds to the accumulation.
+            desc.blend = {eng::vk::blend_disabled(), eng::vk::blend_disabled(),
+                          eng::vk::blend_disabled(), eng::vk::blend_additive(),
+                          eng::vk::blend_additive(), eng::vk::blend_additive()};
+            for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
+                ctx.begin_pass(k);
+                const Volume& s = d.src[k];
+                ctx.bind(ctx.graphics_pipeline(desc), {{0, uniforms},
+                                                       {1, s.c[0], point},
+                                                       {2, s.c[1], point},
+                                                       {3, s.c[2], point},
+                                                       {4, d.gv, point}});
+                ctx.push(uint32_t(k == 0 ? 1 : 0));
+                ctx.draw(3, n);  // one full-screen triangle per slice
+                ctx.end_pass();
+            }
+        });
+    publish_accum(bb, data.acc);
+}
+
+void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
+    auto& bb = graph.blackboard();
+    const Volume injected = blackboard_volume(bb, names::kInjected);
+    const uint32_t k_count = settings.propagations;
+    if (k_count == 0) {
+        publish_accum(bb, injected);
+        return;
+    }
+    const uint32_t n = settings.grid, count = settings.cascades;
+    const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
+        "lpv.propagate.graphics-scatter", eng::rg::NodeKind::Graphics, k_count,
+        [&](eng::rg::NodeBuilder& node, GraphicsPropagation& d) {
+            declare_passes(graph, node, d, injected, bb.image(names::kGv), volume_info(), k_count,
+                           "lpv.scatter.gs");
+        },
+        [this, n, count](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(uniforms_);
+            const VkSampler point = point_.handle();
+            eng::vk::GraphicsPipelineDesc desc;
+            desc.vertex = "lpv/propagate_scatter.vert";
+            desc.geometry = "lpv/propagate_scatter.geom";
+            desc.fragment = "lpv/propagate_scatter.frag";
+            desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+            // Several sources write one destination: blending sums them (in primitive order).
+            desc.blend.assign(6, eng::vk::blend_additive());
+            for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
+                ctx.begin_pass(k);
+                const Volume& s = d.src[k];
+                ctx.bind(ctx.graphics_pipeline(desc), {{0, uniforms},
+                                                       {1, s.c[0], point},
+                                                       {2, s.c[1], point},
+                                                       {3, s.c[2], point},
+                                                       {4, d.gv, point}});
+                ctx.push(uint32_t(k == 0 ? 1 : 0));
+                ctx.draw(n * n * n * count);  // one point per source cell
+                ctx.end_pass();
+            }
+        });
+    publish_accum(bb, data.acc);
+}
+
+}  // namespace lpv

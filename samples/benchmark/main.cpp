@@ -1,0 +1,474 @@
+// lpv_bench: reproduces the paper's tables 1-3 and figures 3-4 on the current Vulkan device,
+// derives per-cell costs and fits, and measures how far each propagation variant is from the
+// device's roofline. Writes Markdown, CSV, JSON and PNG plots to --out. See --help.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "engine/scene/builtin.hpp"
+#include "engine/scene/gltf.hpp"
+#include "engine/util/error.hpp"
+#include "engine/vk/context.hpp"
+#include "figures.hpp"
+#include "paper.hpp"
+#include "probes.hpp"
+#include "report.hpp"
+#include "samples/cli.hpp"
+#include "samples/renderer.hpp"
+#include "samples/timing_stats.hpp"
+
+namespace {
+
+using nlohmann::json;
+using samples::Summary;
+
+const std::vector<std::string> kVariants{"graphics-gather", "graphics-scatter", "compute-gather",
+                                         "compute-scatter"};
+
+struct Options {
+    bool quick = false;
+    std::filesystem::path out = "out/bench";
+    uint32_t warmup = 2, frames = 7;
+    uint32_t width = 1280, height = 720;
+    std::string scene = "atrium";
+    std::string device;
+    bool validation = false;
+    std::vector<int> rsm_sizes{32, 64, 128, 256, 512};
+    std::vector<int> propagations{1, 2, 4, 8, 16, 32};
+    std::vector<int> lpv_sizes{8, 16, 32, 64};
+    std::vector<int> figure_propagations{2, 8, 32};
+};
+
+// Per-cell-iteration costs of one propagation pass, from the shaders: the fewest bytes it must
+// move if every datum were touched once (texel = 8 bytes in f16), and its arithmetic
+// (6 neighbours x 5 faces: basis, 3 channel dot products, visibility, reprojection).
+struct PassModel {
+    double bytes;
+    double flops;
+    std::string note;
+};
+
+PassModel pass_model(const std::string& variant) {
+    constexpr double texel = 8.0, flops = 2100.0;
+    if (variant == "compute-gather" || variant == "graphics-gather") {
+        // src 3 texels + GV 1 + next 3 written + accumulation 3 read and 3 written
+        return {13 * texel, flops, "src 3 + GV 1 + dst 3 + accum 3 RMW (f16 texels)"};
+    }
+    if (variant == "compute-scatter") {
+        // float buffers: current 12 floats read, next cleared + written, accumulation RMW, GV 1
+        return {48 + 48 + 48 + 96 + texel, flops,
+                "cur 48 B + next clear 48 + write 48 + accum RMW 96 + GV 8"};
+    }
+    // graphics scatter: src 3 texels read, 6 points each blending into next (3) and accum (3)
+    return {3 * texel + texel + 6 * 6 * 2 * texel, flops,
+            "src 3 + GV 1 + 6 points x 6 blended texels (RMW)"};
+}
+
+struct Bench {
+    Options o;
+    eng::vk::Context& context;
+    const eng::scene::Scene& scene;
+    samples::Renderer renderer;
+    samples::RenderSettings base;
+
+    Bench(const Options& options, eng::vk::Context& c, const eng::scene::Scene& s)
+        : o(options), context(c), scene(s), renderer(c, s) {
+        base.width = o.width;
+        base.height = o.height;
+        if (o.quick) {
+            base.shadows.resolution = 256;
+        }
+    }
+
+    // Median and spread per node over o.frames frames after o.warmup.
+    std::map<std::string, Summary> measure(const samples::RenderSettings& s) {
+        renderer.settings = s;
+        const auto& camera =
+            scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
+        eng::scene::DirectionalLight sun =
+            scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
+        samples::TimingStats stats;
+        for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
+            renderer.render(camera, sun);
+            if (f < o.warmup) continue;
+            for (const auto& t : renderer.timings()) stats.add(t.name, t.ms);
+        }
+        std::map<std::string, Summary> out;
+        for (const auto& n : stats.nodes()) out[n] = stats.node(n);
+        return out;
+    }
+};
+
+std::vector<int> parse_ints(const std::string& option, const std::string& value) {
+    std::vector<int> out;
+    size_t start = 0;
+    while (start < value.size()) {
+        const size_t comma = value.find(',', start);
+        out.push_back(
+            int(samples::Cli::to_uint(option, value.substr(start, comma - start), 1, 4096)));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
+}
+
+json summary_json(const Summary& s) {
+    return {{"median_ms", s.median},
+            {"mad_ms", s.mad},
+            {"min_ms", s.min},
+            {"max_ms", s.max},
+            {"samples", s.samples}};
+}
+
+int run(const Options& o) {
+    eng::vk::ContextDesc desc;
+    desc.app_name = "lpv_bench";
+    desc.device = o.device;
+    desc.validation = o.validation;
+    desc.requirements = samples::Renderer::requirements();
+    eng::vk::Context context(desc);
+    const eng::scene::Scene scene = [&] {
+        for (const auto& n : eng::scene::builtin_scene_names()) {
+            if (n == o.scene) return eng::scene::make_builtin_scene(n);
+        }
+        return eng::scene::load_gltf(o.scene);
+    }();
+    std::filesystem::create_directories(o.out);
+    const auto start = std::chrono::steady_clock::now();
+    Bench bench(o, context, scene);
+    json results;
+    results["device"] = {{"name", context.info().name},
+                         {"driver", context.info().driver},
+                         {"type", eng::vk::device_type_name(context.info().type)}};
+    results["setup"] = {
+        {"scene", scene.name},
+        {"resolution", {o.width, o.height}},
+        {"csm", fmt::format("{} cascades of {}^2", bench.base.shadows.cascades,
+                            bench.base.shadows.resolution)},
+        {"lpv", "4 cascades of 32^3, RSM 64^2 per cascade, 8 propagations unless varied"},
+        {"warmup_frames", o.warmup},
+        {"measured_frames", o.frames},
+        {"quick", o.quick}};
+    std::string markdown = fmt::format(
+        "# LPV benchmark on {} ({})\n\nScene {}, {}x{}, {}; warm-up {} frames, "
+        "median ± median absolute deviation of {} frames, GPU timestamps per node.\n"
+        "Paper: GeForce GTX 960.\n\n",
+        context.info().name, context.info().driver, scene.name, o.width, o.height,
+        results["setup"]["csm"].get<std::string>(), o.warmup, o.frames);
+    std::printf("device: %s (%s)\n", context.info().name.c_str(), context.info().driver.c_str());
+
+    // --- Table 1: RSM size -> RSM draw, graphics injection, compute injection ---------------
+    bench::Table t1{"Table 1: RSM size vs time (ms)",
+                    {"RSM", "paper draw", "paper inject GS", "paper inject CS", "RSM draw",
+                     "inject graphics", "inject compute"},
+                    {}};
+    bench::Plot p1{
+        "Table 1: RSM size vs time",
+        "RSM size per cascade (texels per side)",
+        "ms",
+        true,
+        true,
+        {"RSM draw", "inject graphics", "inject compute", "paper draw", "paper GS", "paper CS"},
+        {false, false, false, true, true, true},
+        {}};
+    json j1 = json::array();
+    for (int rsm : o.rsm_sizes) {
+        samples::RenderSettings s = bench.base;
+        s.lpv.rsm_size = uint32_t(rsm);
+        s.lpv.variant = "graphics-gather";
+        s.extra_nodes = {"lpv.inject.compute"};
+        auto m = bench.measure(s);
+        const auto paper = std::find_if(bench::paper_table1().begin(), bench::paper_table1().end(),
+                                        [&](const auto& r) { return r.rsm == rsm; });
+        const bool has_paper = paper != bench::paper_table1().end();
+        auto pv = [&](double v) { return has_paper ? fmt::format("{:.2f}", v) : std::string("-"); };
+        const Summary draw = m["lpv.rsm"], gs = m["lpv.inject.graphics"],
+                      cs = m["lpv.inject.compute"];
+        t1.rows.push_back({fmt::format("{}²", rsm), pv(has_paper ? paper->draw : 0),
+                           pv(has_paper ? paper->inject_gs : 0),
+                           pv(has_paper ? paper->inject_cs : 0),
+                           bench::fmt_ms(draw.median, draw.mad), bench::fmt_ms(gs.median, gs.mad),
+                           bench::fmt_ms(cs.median, cs.mad)});
+        p1.rows.push_back({double(rsm), draw.median, gs.median, cs.median,
+                           has_paper ? paper->draw : NAN, has_paper ? paper->inject_gs : NAN,
+                           has_paper ? paper->inject_cs : NAN});
+        j1.push_back({{"rsm", rsm},
+                      {"rsm_draw", summary_json(draw)},
+                      {"inject_graphics", summary_json(gs)},
+                      {"inject_compute", summary_json(cs)},
+                      {"paper", has_paper ? json{{"draw", paper->draw},
+                                                 {"inject_gs", paper->inject_gs},
+                                                 {"inject_cs", paper->inject_cs}}
+                                          : json()}});
+        std::printf("table 1: RSM %d^2 done\n", rsm);
+    }
+    results["table1"] = j1;
+
+    // --- Tables 2 and 3: propagation time per variant ------------------------------------
+    auto variant_table = [&](const char* title, const char* key_name, const std::vector<int>& keys,
+                             const std::vector<bench::PaperVariantRow>& paper_rows,
+                             bool vary_grid) {
+        bench::Table t{title, {key_name}, {}};
+        for (const auto& v : kVariants) t.header.push_back("paper " + v);
+        for (const auto& v : kVariants) t.header.push_back(v);
+        json j = json::array();
+        std::vector<std::vector<double>> medians;
+        for (int key : keys) {
+            samples::RenderSettings s = bench.base;
+            if (vary_grid) {
+                s.lpv.grid = uint32_t(key);
+            } else {
+                s.lpv.propagations = uint32_t(key);
+            }
+            const auto paper = std::find_if(paper_rows.begin(), paper_rows.end(),
+                                            [&](const auto& r) { return r.key == key; });
+            std::vector<std::string> row{vary_grid ? fmt::format("{}³", key) : std::to_string(key)};
+            for (const auto& v : kVariants) {
+                row.push_back(paper != paper_rows.end()
+                                  ? fmt::format("{:.2f}", bench::paper_value(*paper, v))
+                                  : "-");
+            }
+            json entry{{key_name, key}};
+            std::vector<double> line{double(key)};
+            for (const auto& v : kVariants) {
+                s.lpv.variant = v;
+                auto m = bench.measure(s);
+                const Summary p = m["lpv.propagate." + v];
+                row.push_back(bench::fmt_ms(p.median, p.mad));
+                entry[v] = summary_json(p);
+                if (paper != paper_rows.end()) entry["paper"][v] = bench::paper_value(*paper, v);
+                line.push_back(p.median);
+            }
+            for (const auto& v : kVariants) {
+                line.push_back(paper != paper_rows.end() ? bench::paper_value(*paper, v) : NAN);
+            }
+            t.rows.push_back(row);
+            j.push_back(entry);
+            medians.push_back(line);
+            std::printf("%s: %d done\n", title, key);
+        }
+        return std::tuple{t, j, medians};
+    };
+    auto [t2, j2, m2] = variant_table("Table 2: propagations vs propagation time (ms)",
+                                      "propagations", o.propagations, bench::paper_table2(), false);
+    auto [t3, j3, m3] = variant_table("Table 3: LPV size vs propagation time (ms), 8 propagations",
+                                      "lpv", o.lpv_sizes, bench::paper_table3(), true);
+    results["table2"] = j2;
+    results["table3"] = j3;
+    std::vector<std::string> series;
+    std::vector<bool> dashed;
+    for (const auto& v : kVariants) series.push_back(v), dashed.push_back(false);
+    for (const auto& v : kVariants) series.push_back("paper " + v), dashed.push_back(true);
+    bench::Plot p2{
+        "Table 2: propagations vs time", "propagations", "ms", true, true, series, dashed, m2};
+    bench::Plot p3{"Table 3: LPV size vs time (8 propagations)",
+                   "LPV cells per axis",
+                   "ms",
+                   true,
+                   true,
+                   series,
+                   dashed,
+                   m3};
+
+    // --- Derived figures ---------------------------------------------------------------
+    const uint32_t cascades = bench.base.lpv.cascades;
+    bench::Table derived{
+        "Derived: time per cell per iteration (ns) and its growth; fit of time vs iterations",
+        {"variant"},
+        {}};
+    for (int n : o.lpv_sizes) derived.header.push_back(fmt::format("ns/cell-iter {}³", n));
+    derived.header.insert(derived.header.end(),
+                          {"growth 16³→64³", "fit: ms fixed", "fit: ms per iteration", "fit R²"});
+    json jd = json::object();
+    for (size_t vi = 0; vi < kVariants.size(); ++vi) {
+        const std::string& v = kVariants[vi];
+        std::vector<std::string> row{v};
+        std::map<int, double> per_cell;
+        for (size_t k = 0; k < o.lpv_sizes.size(); ++k) {
+            const double cells =
+                double(o.lpv_sizes[k]) * o.lpv_sizes[k] * o.lpv_sizes[k] * cascades;
+            const double ns = m3[k][vi + 1] * 1e6 / (cells * 8.0);
+            per_cell[o.lpv_sizes[k]] = ns;
+            row.push_back(fmt::format("{:.1f}", ns));
+            jd[v]["ns_per_cell_iteration"][std::to_string(o.lpv_sizes[k])] = ns;
+        }
+        const bool growth_known = per_cell.count(16) && per_cell.count(64);
+        const double growth = growth_known ? per_cell[64] / per_cell[16] : NAN;
+        row.push_back(growth_known ? fmt::format("{:.2f}x", growth) : "-");
+        // Least squares t = a + b k over table 2.
+        double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+        const double n = double(m2.size());
+        for (const auto& line : m2) {
+            const double x = line[0], y = line[vi + 1];
+            sx += x, sy += y, sxx += x * x, sxy += x * y, syy += y * y;
+        }
+        const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n;
+        const double r = (n * sxy - sx * sy) / std::sqrt((n * sxx - sx * sx) * (n * syy - sy * sy));
+        row.push_back(fmt::format("{:.2f}", a));
+        row.push_back(fmt::format("{:.3f}", b));
+        row.push_back(fmt::format("{:.4f}", r * r));
+        jd[v]["growth_16_to_64"] = growth_known ? json(growth) : json();
+        jd[v]["fit"] = {{"fixed_ms", a}, {"ms_per_iteration", b}, {"r2", r * r}};
+        derived.rows.push_back(row);
+    }
+    results["derived"] = jd;
+
+    // --- Roofline -------------------------------------------------------------------------
+    const bench::DeviceLimits limits = bench::probe_device(
+        context, bench.renderer.pipelines(), o.quick ? (32u << 20) : (256u << 20), o.quick ? 2 : 5);
+    bench::Table roof{
+        fmt::format(
+            "Roofline: compute copy {:.1f} GB/s, transfer copy {:.1f} GB/s, FMA {:.1f} GFLOP/s",
+            limits.compute_copy_gbps, limits.transfer_copy_gbps, limits.alu_gflops),
+        {"variant", "bytes/cell-iter (min)", "flops/cell-iter", "bound", "roofline ms/iter (32³×4)",
+         "measured ms/iter", "achieved"},
+        {}};
+    json jr{{"compute_copy_gbps", limits.compute_copy_gbps},
+            {"transfer_copy_gbps", limits.transfer_copy_gbps},
+            {"alu_gflops", limits.alu_gflops},
+            {"probe_bytes", limits.bytes}};
+    const double cells32 = 32.0 * 32 * 32 * cascades;
+    for (size_t vi = 0; vi < kVariants.size(); ++vi) {
+        const auto model = pass_model(kVariants[vi]);
+        // The best bandwidth either copy reached is what the memory system can do.
+        const double bandwidth = std::max(limits.compute_copy_gbps, limits.transfer_copy_gbps);
+        const double t_mem = model.bytes * cells32 / (bandwidth * 1e9) * 1e3;
+        const double t_alu = model.flops * cells32 / (limits.alu_gflops * 1e9) * 1e3;
+        const double roofline = std::max(t_mem, t_alu);
+        // Measured per iteration: the slope of the fit over table 2 (fixed costs excluded).
+        const double measured = jd[kVariants[vi]]["fit"]["ms_per_iteration"].get<double>();
+        const double fraction = measured > 0 ? roofline / measured : NAN;
+        roof.rows.push_back(
+            {kVariants[vi], fmt::format("{:.0f}", model.bytes), fmt::format("{:.0f}", model.flops),
+             t_mem > t_alu ? "memory" : "arithmetic", fmt::format("{:.3f}", roofline),
+             fmt::format("{:.3f}", measured), fmt::format("{:.1f} %", 100.0 * fraction)});
+        jr["variants"][kVariants[vi]] = {{"bytes_per_cell_iteration", model.bytes},
+                                         {"bytes_model", model.note},
+                                         {"flops_per_cell_iteration", model.flops},
+                                         {"roofline_ms_per_iteration", roofline},
+                                         {"memory_bound_ms", t_mem},
+                                         {"arithmetic_bound_ms", t_alu},
+                                         {"measured_ms_per_iteration", measured},
+                                         {"achieved_fraction", fraction}};
+    }
+    results["roofline"] = jr;
+
+    // --- Figures 3 and 4 ----------------------------------------------------------------------
+    auto frame = [&](samples::RenderSettings s) {
+        bench.renderer.settings = s;
+        const auto& camera =
+            scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
+        bench.renderer.render(
+            camera, scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0],
+            {"ldr"});
+        return bench.renderer.layer("ldr");
+    };
+    std::vector<bench::Panel> fig3;
+    {
+        samples::RenderSettings s = bench.base;
+        s.gi = false;
+        fig3.push_back({"direct light only", frame(s)});
+        for (int k : o.figure_propagations) {
+            s = bench.base;
+            s.lpv.propagations = uint32_t(k);
+            fig3.push_back({fmt::format("GI, {} propagations", k), frame(s)});
+        }
+    }
+    std::vector<bench::Panel> fig4;
+    for (const auto& v : kVariants) {
+        samples::RenderSettings s = bench.base;
+        s.lpv.variant = v;
+        fig4.push_back({v, frame(s)});
+    }
+    eng::img::write_png(o.out / "figure3.png", bench::montage(fig3, 2));
+    eng::img::write_png(o.out / "figure4.png", bench::montage(fig4, 2));
+
+    // --- Output -----------------------------------------------------------------------------
+    markdown += t1.markdown() + "\n" + t2.markdown() + "\n" + t3.markdown() + "\n" +
+                derived.markdown() + "\n" + roof.markdown() + "\n";
+    std::fputs(("\n" + markdown).c_str(), stdout);
+    bench::write_text(o.out / "tables.md", markdown);
+    bench::write_text(o.out / "table1.csv", t1.csv());
+    bench::write_text(o.out / "table2.csv", t2.csv());
+    bench::write_text(o.out / "table3.csv", t3.csv());
+    bench::write_text(o.out / "derived.csv", derived.csv());
+    bench::write_text(o.out / "roofline.csv", roof.csv());
+    bench::write_text(o.out / "table1.json", j1.dump(2));
+    bench::write_text(o.out / "table2.json", j2.dump(2));
+    bench::write_text(o.out / "table3.json", j3.dump(2));
+    results["seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    bench::write_text(o.out / "results.json", results.dump(2));
+    bool plots = bench::plot(o.out / "table1", p1);
+    plots = bench::plot(o.out / "table2", p2) && plots;
+    plots = bench::plot(o.out / "table3", p3) && plots;
+    std::printf(
+        "\nwritten to %s: tables.md, table{1,2,3}.{csv,json}, derived.csv, roofline.csv, "
+        "results.json, "
+        "figure3.png, figure4.png%s (%.0f s)\n",
+        o.out.string().c_str(), plots ? ", table{1,2,3}.png" : " (plots failed)",
+        results["seconds"].get<double>());
+    if (context.validation_enabled() && context.validation().errors() > 0) return 3;
+    return plots ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        Options o;
+        samples::Cli cli(
+            "lpv_bench",
+            "Reproduces the paper's tables 1-3 (RSM size, propagation count and LPV size against "
+            "GPU\n"
+            "time) and figures 3-4 on this device, with derived per-cell costs and a roofline.");
+        cli.flag("--quick",
+                 "small sizes and few frames: well under a minute on lavapipe (CI smoke test)",
+                 [&] {
+                     o.quick = true;
+                     o.warmup = 1;
+                     o.frames = 2;
+                     o.width = 256;
+                     o.height = 144;
+                     o.rsm_sizes = {32, 64};
+                     o.propagations = {1, 2};
+                     o.lpv_sizes = {8, 16};
+                     o.figure_propagations = {2, 8};
+                 });
+        cli.option("--out", "FOLDER", "output folder [out/bench]",
+                   [&](const std::string& v) { o.out = v; });
+        cli.option("--warmup", "N", "frames before measuring [2]", [&](const std::string& v) {
+            o.warmup = samples::Cli::to_uint("--warmup", v, 0, 1000);
+        });
+        cli.option("--frames", "N", "measured frames per configuration [7]",
+                   [&](const std::string& v) {
+                       o.frames = samples::Cli::to_uint("--frames", v, 1, 10000);
+                   });
+        cli.option("--width", "PIXELS", "render width [1280]", [&](const std::string& v) {
+            o.width = samples::Cli::to_uint("--width", v, 16, 8192);
+        });
+        cli.option("--height", "PIXELS", "render height [720]", [&](const std::string& v) {
+            o.height = samples::Cli::to_uint("--height", v, 16, 8192);
+        });
+        cli.option("--scene", "NAME|FILE", "scene [atrium]",
+                   [&](const std::string& v) { o.scene = v; });
+        cli.option("--rsm-sizes", "LIST", "table 1 rows [32,64,128,256,512]",
+                   [&](const std::string& v) { o.rsm_sizes = parse_ints("--rsm-sizes", v); });
+        cli.option("--propagations", "LIST", "table 2 rows [1,2,4,8,16,32]",
+                   [&](const std::string& v) { o.propagations = parse_ints("--propagations", v); });
+        cli.option("--lpv-sizes", "LIST", "table 3 rows [8,16,32,64]",
+                   [&](const std::string& v) { o.lpv_sizes = parse_ints("--lpv-sizes", v); });
+        cli.option("--device", "NAME", "device whose name contains NAME",
+                   [&](const std::string& v) { o.device = v; });
+        cli.flag("--validation", "run under the Vulkan validation layers",
+                 [&] { o.validation = true; });
+        if (!cli.parse(argc, argv)) return 0;
+        return run(o);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "lpv_bench: error: %s\n", e.what());
+        return 1;
+    }
+}

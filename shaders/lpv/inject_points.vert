@@ -1,0 +1,9 @@
+#version 460
+// Graphics injection: one point per RSM texel or sampled G-buffer pixel, no vertex buffer; the
+// geometry shader (inject_rsm.geom / inject_camera.geom) reads its texel and places the points.
+layout(location = 0) out flat int v_index;
+
+void main() {
+    v_index = gl_VertexIndex;
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);  // placed by the geometry shader
+}
