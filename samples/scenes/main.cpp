@@ -3,6 +3,7 @@
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -421,10 +422,37 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
         target.panel.push_back(fmt::format(
             "shadows: {} cascades of {}^2, exposure {:.2f}", renderer.settings.shadows.cascades,
             renderer.settings.shadows.resolution, renderer.settings.tonemap.exposure));
+        const lpv::Settings& gi = renderer.settings.lpv;
+        target.panel.push_back(
+            renderer.settings.gi
+                ? fmt::format("GI: {}, {} cascades of {}^3, {} propagations, RSM {}^2", gi.variant,
+                              gi.cascades, gi.grid, gi.propagations, gi.rsm_size)
+                : std::string("GI: off"));
+        target.panel.push_back(fmt::format("    intensity {:.2f}, damping {}, occlusion {}",
+                                           gi.intensity, gi.damping ? "on" : "off",
+                                           gi.occlusion ? "on" : "off"));
         target.panel.push_back(
             "WASD/QE move, right mouse look, arrows: sun, +/-: exposure, Esc: quit");
+        target.panel.push_back(
+            "G: GI on/off, V: variant, [ ]: propagations, I/K: GI intensity, B: damping, "
+            "O: occlusion");
         if (window.key_pressed(GLFW_KEY_EQUAL)) renderer.settings.tonemap.exposure *= 1.25f;
         if (window.key_pressed(GLFW_KEY_MINUS)) renderer.settings.tonemap.exposure /= 1.25f;
+        lpv::Settings& change = renderer.settings.lpv;
+        if (window.key_pressed(GLFW_KEY_G)) renderer.settings.gi = !renderer.settings.gi;
+        if (window.key_pressed(GLFW_KEY_V)) {
+            const auto& names = lpv::variant_names();
+            const auto it = std::find(names.begin(), names.end(), change.variant);
+            change.variant = names[(size_t(it - names.begin()) + 1) % names.size()];
+        }
+        if (window.key_pressed(GLFW_KEY_RIGHT_BRACKET)) {
+            change.propagations = std::min(std::max(change.propagations * 2, 1u), 64u);
+        }
+        if (window.key_pressed(GLFW_KEY_LEFT_BRACKET)) change.propagations /= 2;
+        if (window.key_pressed(GLFW_KEY_I)) change.intensity *= 1.25f;
+        if (window.key_pressed(GLFW_KEY_K)) change.intensity /= 1.25f;
+        if (window.key_pressed(GLFW_KEY_B)) change.damping = !change.damping;
+        if (window.key_pressed(GLFW_KEY_O)) change.occlusion = !change.occlusion;
         const bool last_frame = o.frames_given && frames + 1 == o.frames;
         const bool shoot = !o.screenshot.empty() && last_frame;
         renderer.render(frame.camera, frame.sun,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 
 #include "../lpv/occlusion_scene.hpp"
 #include "engine/scene/builtin.hpp"
@@ -214,6 +215,45 @@ TEST_F(Gi, CornellFloorIsRedderByTheRedWallAndGiBrightensTheShadows) {
     }
     ASSERT_GT(shadow_n, 1000);
     EXPECT_GT(shadow_final / shadow_n, shadow_direct / shadow_n + 1e-3);
+}
+
+TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
+    // Same maths, different schedules: gather vs scatter sum the same terms in another order,
+    // the graphics forms round every blend to the f16 targets (the default format) where compute
+    // rounds once per pass. Stated tolerance: no pixel of the final frame differs by more than
+    // 1 % of the frame's brightest value (measured at most 0.36 %), and the indirect layers'
+    // means agree within 1.5 % (measured: compute scatter +0.24 %, which keeps its iterations
+    // in f32 buffers; graphics scatter -0.94 %, which blends 6 small contributions per cell and
+    // iteration into f16 targets, where adds below half an ulp of the accumulation are lost).
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context(), atrium);
+    r.settings.width = 160;
+    r.settings.height = 90;
+    std::map<std::string, std::pair<img::Image, img::Image>> frames;
+    for (const char* v :
+         {"compute-gather", "compute-scatter", "graphics-gather", "graphics-scatter"}) {
+        r.settings.lpv.variant = v;
+        r.render(atrium.cameras[0], atrium.lights[0], {"final", "indirect"});
+        frames[v] = {r.layer("final"), r.layer("indirect")};
+        img::write_png(output_dir() / (std::string(v) + ".png"), frames[v].first);
+    }
+    const auto& [ref_final, ref_indirect] = frames["compute-gather"];
+    float peak = 0;
+    for (size_t i = 0; i < ref_final.pixels.size(); ++i) {
+        if (i % 4 != 3) peak = std::max(peak, ref_final.pixels[i]);
+    }
+    const img::Mean ref_mean = img::mean(ref_indirect);
+    for (const auto& [name, images] : frames) {
+        const img::Difference d = img::compare(images.first, ref_final, 0.01f * peak);
+        const img::Mean m = img::mean(images.second);
+        std::printf(
+            "%-16s vs compute-gather: max difference %.2e (%.4f %% of peak), indirect mean %.6f vs "
+            "%.6f\n",
+            name.c_str(), d.max_abs, 100.0 * d.max_abs / peak, m.g, ref_mean.g);
+        EXPECT_TRUE(images_match(images.first, ref_final, 0.01f * peak, 0.0, "variant_" + name))
+            << name;
+        EXPECT_NEAR(m.g / ref_mean.g, 1.0, 0.015) << name;
+    }
 }
 
 TEST_F(Gi, IndirectLightOfTheBlenderCornellBoxMatchesCyclesWithinHalfToDouble) {

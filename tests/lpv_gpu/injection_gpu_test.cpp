@@ -128,6 +128,28 @@ TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     EXPECT_GT(differ, 10u);
 }
 
+TEST_F(Injection, FixedPointAtomicsInjectLikeFloatAtomics) {
+    // The path of devices without float atomics: every add is rounded to the fixed-point step,
+    // max_flux / 2^29 per coefficient at most (LpvModule::set_frame), while a cell's largest
+    // coefficient is a good fraction of the flux of the VPLs it holds: relative to the largest,
+    // far below 1e-4 per add, and a few hundred adds per cell.
+    const scene::Scene cornell = scene::cornell_box();
+    samples::Renderer r(context(), cornell);
+    r.settings.width = 160;
+    r.settings.height = 120;
+    r.settings.lpv.format = lpv::VolumeFormat::Float32;
+    const Frame floats = render(r, cornell, "compute-scatter");
+    r.settings.lpv.integer_atomics = true;
+    const Frame fixed = render(r, cornell, "compute-scatter");
+    const double sh = relative_error(fixed.sh, floats.sh, 3);
+    const double accum = relative_error(fixed.accum, floats.accum, 3);
+    std::printf("fixed point vs float atomics: injected %.3g, accumulated %.3g (relative)\n", sh,
+                accum);
+    EXPECT_LT(sh, 1e-4);
+    EXPECT_LT(accum, 1e-3);
+    EXPECT_EQ(fixed.gv, floats.gv);  // the GV's max never used float atomics
+}
+
 TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
     // The whole graphics GI (injection + propagation) against the compute one, on the frame.
     const scene::Scene cornell = scene::cornell_box();
