@@ -42,9 +42,11 @@ struct Options {
     std::vector<int> figure_propagations{2, 8, 32};
 };
 
-// Per-cell-iteration costs of one propagation pass, from the shaders: the fewest bytes it must
-// move if every datum were touched once (texel = 8 bytes in f16), and its arithmetic
-// (6 neighbours x 5 faces: basis, 3 channel dot products, visibility, reprojection).
+// Per-cell-iteration costs of one propagation pass, from the shaders (lpv/propagate.glsl): the
+// fewest bytes it must move if every datum were touched once (texel = 8 bytes in f16), and its
+// arithmetic: per face (30) 3 channel dot products (21 flops), the GV visibility (~10), scaling
+// and adding into its axis (6) = ~37; plus the 6 face averages of the 8 corner GVs (~100), the
+// expansion of the 18 axis fluxes (~36) and the accumulation (12): ~1260 flops.
 struct PassModel {
     double bytes;
     double flops;
@@ -52,7 +54,7 @@ struct PassModel {
 };
 
 PassModel pass_model(const std::string& variant) {
-    constexpr double texel = 8.0, flops = 2100.0;
+    constexpr double texel = 8.0, flops = 1260.0;
     if (variant == "compute-gather" || variant == "graphics-gather") {
         // src 3 texels + GV 1 + next 3 written + accumulation 3 read and 3 written
         return {13 * texel, flops, "src 3 + GV 1 + dst 3 + accum 3 RMW (f16 texels)"};

@@ -5,7 +5,7 @@
 // INTEGER_ATOMICS) into the three channel images, ordered uints into the geometry volume
 // (0: no surfel -> 0).
 
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 #ifdef INTEGER_ATOMICS
 layout(binding = 1, std430) readonly buffer Sh { int sh[]; };
 #else

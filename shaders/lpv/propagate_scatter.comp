@@ -8,7 +8,7 @@
 // fixed point with INTEGER_ATOMICS where the device has no float atomics), and adds itself to
 // the accumulation (its own cell: no atomics).
 
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 layout(binding = 1, LPV_FORMAT) uniform readonly image3D gv;
 #ifdef INTEGER_ATOMICS
 layout(binding = 2, std430) readonly buffer Cur { int cur[]; };
@@ -35,20 +35,8 @@ void add(int at, float v) {
 #endif
 }
 
-vec4 gv_fetch(int c, ivec3 corner) {
-    return lpv_inside(corner) ? lpv_gv_value(imageLoad(gv, lpv_texel(c, corner))) : vec4(0.0);
-}
-
-vec4 gv_at_face(int c, ivec3 dst, int i) {
-    int axis = i / 2;
-    ivec3 corner = dst;
-    corner[axis] += (i % 2 == 0) ? 0 : 1;
-    ivec3 a1 = ivec3(0), a2 = ivec3(0);
-    a1[(axis + 1) % 3] = 1;
-    a2[(axis + 2) % 3] = 1;
-    return 0.25 * (gv_fetch(c, corner) + gv_fetch(c, corner + a1) + gv_fetch(c, corner + a2) +
-                   gv_fetch(c, corner + a1 + a2));
-}
+vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
+#include "lpv/propagate.glsl"
 
 void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
@@ -67,16 +55,16 @@ void main() {
     }
     if (all(equal(r, vec4(0.0))) && all(equal(g, vec4(0.0))) && all(equal(b, vec4(0.0)))) return;
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
+    CellCorners k = cell_corners(c, cell, occlusion);
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
-        vec4 face_gv = occlusion ? gv_at_face(c, dst, nb) : vec4(0.0);
-        ShRgb o = propagate_neighbour(nb, r, g, b, face_gv);
+        ShRgb o = scatter_to(k, nb, r, g, b);
         int d = lpv_index(c, dst) * 12;
-        for (int k = 0; k < 4; ++k) {
-            add(d + k, o.r[k]);
-            add(d + 4 + k, o.g[k]);
-            add(d + 8 + k, o.b[k]);
+        for (int q = 0; q < 4; ++q) {
+            add(d + q, o.r[q]);
+            add(d + 4 + q, o.g[q]);
+            add(d + 8 + q, o.b[q]);
         }
     }
 }

@@ -3,8 +3,8 @@
 #include "lpv/frame.glsl"
 #include "lpv/lpv_math.h"
 // Graphics scatter: a source cell emits one point per neighbour inside its cascade, at the
-// neighbour's pixel in layer z, carrying what it sends there (propagate_neighbour, GV at the face
-// they share: the maths of propagate_scatter.comp); the fragment adds it into the next volume and
+// neighbour's pixel in layer z, carrying what it sends there (lpv/propagate.glsl, shared with
+// propagate_scatter.comp); the fragment adds it into the next volume and
 // the accumulation. The first iteration also emits a point at the source itself carrying the
 // injected light into the accumulation only. Empty sources emit nothing.
 // gl_PointSize is not written: without shaderTessellationAndGeometryPointSize it must not be, and
@@ -50,11 +50,11 @@ void main() {
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
+    CellCorners k = cell_corners(c, cell, occlusion);
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
-        vec4 face_gv = occlusion ? gv_at_face(c, dst, nb) : vec4(0.0);
-        ShRgb o = propagate_neighbour(nb, r, g, b, face_gv);
+        ShRgb o = scatter_to(k, nb, r, g, b);
         emit(lpv_texel(c, dst), o.r, o.g, o.b, 1.0);
     }
 }

@@ -4,7 +4,7 @@
 // Compute scatter, start: the injected volumes into the "current" buffer (float, or fixed point
 // with INTEGER_ATOMICS); the accumulation buffer starts at zero.
 
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 layout(binding = 1, LPV_FORMAT) uniform readonly image3D in_r;
 layout(binding = 2, LPV_FORMAT) uniform readonly image3D in_g;
 layout(binding = 3, LPV_FORMAT) uniform readonly image3D in_b;

@@ -3,7 +3,7 @@
 #include "lpv/frame.glsl"
 // Compute scatter, end: accumulation + the last iteration's volume into the accumulated images.
 
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 #ifdef INTEGER_ATOMICS
 layout(binding = 1, std430) readonly buffer Cur { int cur[]; };
 #else
