@@ -4,7 +4,8 @@ engine_add_test(vk_tests LABELS gpu SOURCES
     graphics_test.cpp
     layered_test.cpp
     timestamps_test.cpp
-    allocator_test.cpp)
+    allocator_test.cpp
+    persistent_test.cpp)
 
 # Windowed mode needs a display: ctest runs it under a virtual X server.
 find_program(XVFB_RUN xvfb-run)

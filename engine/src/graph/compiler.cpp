@@ -120,6 +120,16 @@ void validate(const RenderGraph& graph) {
                 is_depth(res.image.format)) {
                 fail("node '{}' uses depth image '{}' as a colour attachment", node.name, res.name);
             }
+            const VkFlags created = res.imported_image    ? res.imported_image->usage
+                                    : res.imported_buffer ? res.imported_buffer->usage
+                                                          : 0;
+            const VkFlags needed = image ? info.image_usage : info.buffer_usage;
+            if (created != 0 && (created & needed) != needed) {
+                fail(
+                    "node '{}' uses imported {} '{}' as {}, but it was created without the "
+                    "usage flag 0x{:x} that needs; create it with that usage",
+                    node.name, image ? "image" : "buffer", res.name, info.name, needed & ~created);
+            }
             if (a.attachment) {
                 const uint32_t layers = res.image.layer_count();
                 const uint32_t count =

@@ -86,6 +86,7 @@ void Swapchain::create(VkExtent2D wanted) {
     // Transfer source: screenshots of what was presented.
     info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
                       (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    usage_ = info.imageUsage;
     info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
     info.preTransform = caps.currentTransform;
     info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -168,6 +169,7 @@ rg::ImportedImage Swapchain::import_desc(const SwapchainImage& image) const {
     imp.image = image.image;
     imp.view = image.view;
     imp.info = rg::ImageInfo::image_2d(image.format, image.extent.width, image.extent.height);
+    imp.usage = usage_;
     imp.initial = {VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                    VK_ACCESS_2_NONE};
     imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_NONE,

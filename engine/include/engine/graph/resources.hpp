@@ -70,6 +70,9 @@ struct ImportedImage {
     VkImageView view = VK_NULL_HANDLE;
     VkImageView layered_view = VK_NULL_HANDLE;  // 2D-array view, for layered rendering
     ImageInfo info;
+    // The usage the image was created with; when given, every declared access is checked
+    // against it (0: not checked).
+    VkImageUsageFlags usage = 0;
     ResourceState initial;
     std::optional<ResourceState> final;
 };
@@ -77,6 +80,7 @@ struct ImportedImage {
 struct ImportedBuffer {
     VkBuffer buffer = VK_NULL_HANDLE;
     BufferInfo info;
+    VkBufferUsageFlags usage = 0;  // as for ImportedImage::usage
     ResourceState initial;
     std::optional<ResourceState> final;
 };

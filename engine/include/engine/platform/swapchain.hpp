@@ -64,6 +64,7 @@ private:
     std::vector<VkSemaphore> acquired_;   // per slot
     std::vector<VkSemaphore> presented_;  // per image
     uint32_t recreations_ = 0;
+    VkImageUsageFlags usage_ = 0;
 };
 
 }  // namespace eng::platform
