@@ -85,22 +85,33 @@ struct Bench {
         }
     }
 
-    // Median and spread per node over o.frames frames after o.warmup.
-    std::map<std::string, Summary> measure(const samples::RenderSettings& s) {
-        renderer.settings = s;
+    // Median and spread per node over o.frames frames after o.warmup, for several
+    // configurations measured in interleaved frames (a, b, c, a, b, c, ...): a slowdown of the
+    // machine while they run (lavapipe shares the CPU with everything else) then hits them all
+    // alike instead of whichever happened to run at that moment.
+    std::vector<std::map<std::string, Summary>> measure(
+        const std::vector<samples::RenderSettings>& configs) {
         const auto& camera =
             scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
-        eng::scene::DirectionalLight sun =
+        const eng::scene::DirectionalLight sun =
             scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
-        samples::TimingStats stats;
+        std::vector<samples::TimingStats> stats(configs.size());
         for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
-            renderer.render(camera, sun);
-            if (f < o.warmup) continue;
-            for (const auto& t : renderer.timings()) stats.add(t.name, t.ms);
+            for (size_t c = 0; c < configs.size(); ++c) {
+                renderer.settings = configs[c];
+                renderer.render(camera, sun);
+                if (f < o.warmup) continue;
+                for (const auto& t : renderer.timings()) stats[c].add(t.name, t.ms);
+            }
         }
-        std::map<std::string, Summary> out;
-        for (const auto& n : stats.nodes()) out[n] = stats.node(n);
+        std::vector<std::map<std::string, Summary>> out(configs.size());
+        for (size_t c = 0; c < configs.size(); ++c) {
+            for (const auto& n : stats[c].nodes()) out[c][n] = stats[c].node(n);
+        }
         return out;
+    }
+    std::map<std::string, Summary> measure(const samples::RenderSettings& s) {
+        return measure(std::vector{s})[0];
     }
 };
 
@@ -132,12 +143,7 @@ int run(const Options& o) {
     desc.validation = o.validation;
     desc.requirements = samples::Renderer::requirements();
     eng::vk::Context context(desc);
-    const eng::scene::Scene scene = [&] {
-        for (const auto& n : eng::scene::builtin_scene_names()) {
-            if (n == o.scene) return eng::scene::make_builtin_scene(n);
-        }
-        return eng::scene::load_gltf(o.scene);
-    }();
+    const eng::scene::Scene scene = samples::load_scene(o.scene);
     std::filesystem::create_directories(o.out);
     const auto start = std::chrono::steady_clock::now();
     Bench bench(o, context, scene);
@@ -156,7 +162,8 @@ int run(const Options& o) {
         {"quick", o.quick}};
     std::string markdown = fmt::format(
         "# LPV benchmark on {} ({})\n\nScene {}, {}x{}, {}; warm-up {} frames, "
-        "median ± median absolute deviation of {} frames, GPU timestamps per node.\n"
+        "median ± median absolute deviation of {} frames (the variants of a row in interleaved "
+        "frames), GPU timestamps per node.\n"
         "Paper: GeForce GTX 960.\n\n",
         context.info().name, context.info().driver, scene.name, o.width, o.height,
         results["setup"]["csm"].get<std::string>(), o.warmup, o.frames);
@@ -235,9 +242,15 @@ int run(const Options& o) {
             }
             json entry{{key_name, key}};
             std::vector<double> line{double(key)};
+            std::vector<samples::RenderSettings> configs;
             for (const auto& v : kVariants) {
                 s.lpv.variant = v;
-                auto m = bench.measure(s);
+                configs.push_back(s);
+            }
+            const auto measured = bench.measure(configs);
+            for (size_t vi = 0; vi < kVariants.size(); ++vi) {
+                const std::string& v = kVariants[vi];
+                auto m = measured[vi];
                 const Summary p = m["lpv.propagate." + v];
                 row.push_back(bench::fmt_ms(p.median, p.mad));
                 entry[v] = summary_json(p);

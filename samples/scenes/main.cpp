@@ -211,17 +211,6 @@ Cli make_cli(Options& o) {
     return cli;
 }
 
-eng::scene::Scene load_scene(const std::string& name) {
-    for (const auto& n : eng::scene::builtin_scene_names()) {
-        if (n == name) return eng::scene::make_builtin_scene(name);
-    }
-    const std::filesystem::path p(name);
-    if (p.extension() == ".gltf" || p.extension() == ".glb" || std::filesystem::exists(p)) {
-        return eng::scene::load_gltf(p);
-    }
-    return eng::scene::make_builtin_scene(name);  // throws, listing the built-in names
-}
-
 void list_devices() {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.apiVersion = VK_API_VERSION_1_3;
@@ -493,7 +482,7 @@ int main(int argc, char** argv) {
         if (!o.render.gi) {
             std::erase(o.layers, std::string("indirect"));
         }
-        eng::scene::Scene scene = load_scene(o.scene);
+        eng::scene::Scene scene = samples::load_scene(o.scene);
         const bool window = o.mode == Mode::Window ||
                             (o.mode == Mode::Auto && eng::platform::Window::display_available());
         return window ? run_window(o, scene) : run_headless(o, scene);

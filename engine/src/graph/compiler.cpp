@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/util/error.hpp"
+#include "engine/vk/resources.hpp"
 
 namespace eng::rg {
 namespace {
@@ -14,19 +15,6 @@ constexpr VkAccessFlags2 kWriteAccess =
     VK_ACCESS_2_SHADER_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
     VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_HOST_WRITE_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-
-bool is_depth(VkFormat format) {
-    switch (format) {
-        case VK_FORMAT_D16_UNORM:
-        case VK_FORMAT_D32_SFLOAT:
-        case VK_FORMAT_D24_UNORM_S8_UINT:
-        case VK_FORMAT_D32_SFLOAT_S8_UINT:
-        case VK_FORMAT_X8_D24_UNORM_PACK32:
-            return true;
-        default:
-            return false;
-    }
-}
 
 std::string version_name(const ResourceDecl& r, uint32_t version) {
     return fmt::format("{}@{}", r.name, version);
@@ -109,7 +97,7 @@ void validate(const RenderGraph& graph) {
                     node.name, res.name, info.name);
             }
             if (image && (a.usage == Usage::DepthAttachment || a.usage == Usage::DepthRead) &&
-                !is_depth(res.image.format)) {
+                !vk::is_depth_format(res.image.format)) {
                 fail(
                     "node '{}' uses '{}' as a depth attachment, but its format is not a depth "
                     "format",
@@ -117,7 +105,7 @@ void validate(const RenderGraph& graph) {
             }
             if (image &&
                 (a.usage == Usage::ColorAttachment || a.usage == Usage::ColorAttachmentBlend) &&
-                is_depth(res.image.format)) {
+                vk::is_depth_format(res.image.format)) {
                 fail("node '{}' uses depth image '{}' as a colour attachment", node.name, res.name);
             }
             const VkFlags created = res.imported_image    ? res.imported_image->usage

@@ -2,6 +2,7 @@
 
 #include "engine/util/error.hpp"
 #include "engine/vk/context.hpp"
+#include "engine/vk/transfer.hpp"
 
 namespace eng::rg {
 
@@ -20,27 +21,18 @@ PersistentImage::PersistentImage(vk::Context& context, const ImageInfo& info, st
     image_ = vk::Image(context, desc);
     // Zeroed once, outside any frame: the first frame then reads defined contents.
     context.immediate([&](VkCommandBuffer cmd) {
-        VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        b.dstStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-        b.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-        b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-        b.newLayout = VK_IMAGE_LAYOUT_GENERAL;
-        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.image = image_.handle();
-        b.subresourceRange = {vk::aspect_of(info.format), 0, VK_REMAINING_MIP_LEVELS, 0,
-                              VK_REMAINING_ARRAY_LAYERS};
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.imageMemoryBarrierCount = 1;
-        dep.pImageMemoryBarriers = &b;
-        vkCmdPipelineBarrier2(cmd, &dep);
+        vk::image_barrier(cmd, image_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                          VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                          VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        const VkImageSubresourceRange all{vk::aspect_of(info.format), 0, VK_REMAINING_MIP_LEVELS, 0,
+                                          VK_REMAINING_ARRAY_LAYERS};
         if (vk::is_depth_format(info.format)) {
             const VkClearDepthStencilValue zero{0.0f, 0};
             vkCmdClearDepthStencilImage(cmd, image_.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1,
-                                        &b.subresourceRange);
+                                        &all);
         } else {
             const VkClearColorValue zero{};
-            vkCmdClearColorImage(cmd, image_.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1,
-                                 &b.subresourceRange);
+            vkCmdClearColorImage(cmd, image_.handle(), VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &all);
         }
     });
     state_ = {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT,

@@ -221,13 +221,7 @@ Context::Context(const ContextDesc& desc) : log_(std::make_unique<ValidationLog>
         pick_device(desc, requirements);
         create_device(requirements);
     } catch (...) {
-        if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
-        if (messenger_) {
-            auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-                vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
-            destroy(instance_, messenger_, nullptr);
-        }
-        if (instance_) vkDestroyInstance(instance_, nullptr);
+        destroy_instance();
         throw;
     }
 }
@@ -284,6 +278,10 @@ Context::~Context() {
     allocator_.reset();
     if (!owns_) return;
     if (device_) vkDestroyDevice(device_, nullptr);
+    destroy_instance();
+}
+
+void Context::destroy_instance() {
     if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
     if (messenger_) {
         auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
@@ -291,6 +289,9 @@ Context::~Context() {
         destroy(instance_, messenger_, nullptr);
     }
     if (instance_) vkDestroyInstance(instance_, nullptr);
+    surface_ = VK_NULL_HANDLE;
+    messenger_ = VK_NULL_HANDLE;
+    instance_ = VK_NULL_HANDLE;
 }
 
 void Context::create_instance(const ContextDesc& desc) {

@@ -17,6 +17,15 @@ VkDeviceSize image_bytes(const Image& image) {
     return VkDeviceSize(texel) * d.extent.width * d.extent.height * d.extent.depth * d.array_layers;
 }
 
+VkBufferImageCopy full_copy(const Image& image) {
+    VkBufferImageCopy region{};
+    region.imageSubresource = {aspect_of(image.format()), 0, 0, image.desc().array_layers};
+    region.imageExtent = image.extent();
+    return region;
+}
+
+}  // namespace
+
 void image_barrier(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
                    VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
@@ -36,15 +45,6 @@ void image_barrier(VkCommandBuffer cmd, const Image& image, VkImageLayout from, 
     dep.pImageMemoryBarriers = &b;
     vkCmdPipelineBarrier2(cmd, &dep);
 }
-
-VkBufferImageCopy full_copy(const Image& image) {
-    VkBufferImageCopy region{};
-    region.imageSubresource = {aspect_of(image.format()), 0, 0, image.desc().array_layers};
-    region.imageExtent = image.extent();
-    return region;
-}
-
-}  // namespace
 
 void upload_buffer(Context& context, const Buffer& buffer, std::span<const std::byte> data,
                    VkDeviceSize offset) {

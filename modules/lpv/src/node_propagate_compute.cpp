@@ -4,28 +4,13 @@
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "lpv/lpv_module.hpp"
+#include "volumes.hpp"
 
 namespace lpv {
 
 using eng::rg::BufferHandle;
 using eng::rg::ImageHandle;
 using eng::rg::Usage;
-
-namespace {
-
-struct Volume {
-    ImageHandle c[3];
-};
-
-Volume blackboard_volume(const eng::rg::Blackboard& bb, const char* const names[3]) {
-    return {{bb.image(names[0]), bb.image(names[1]), bb.image(names[2])}};
-}
-
-void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
-    for (int i = 0; i < 3; ++i) bb.put(names::kAccum[i], v.c[i]);
-}
-
-}  // namespace
 
 void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();

@@ -19,6 +19,7 @@
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "lpv/lpv_module.hpp"
+#include "volumes.hpp"
 
 namespace lpv {
 
@@ -26,18 +27,6 @@ using eng::rg::Attachment;
 using eng::rg::ImageHandle;
 
 namespace {
-
-struct Volume {
-    ImageHandle c[3];
-};
-
-Volume blackboard_volume(const eng::rg::Blackboard& bb, const char* const names[3]) {
-    return {{bb.image(names[0]), bb.image(names[1]), bb.image(names[2])}};
-}
-
-void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
-    for (int i = 0; i < 3; ++i) bb.put(names::kAccum[i], v.c[i]);
-}
 
 // What every pass of both forms reads and renders: sources as textures, the next volume and the
 // accumulation as the 6 colour targets, in slot order.
@@ -79,6 +68,25 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
     d.acc = acc;
 }
 
+// Records the K passes: the sources and the GV as textures, `first` set on pass 0.
+void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d,
+                   const eng::vk::GraphicsPipelineDesc& desc, VkSampler point,
+                   const Uniforms& uniforms, uint32_t vertices, uint32_t instances) {
+    const auto block = ctx.uniform(uniforms);
+    for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
+        ctx.begin_pass(k);
+        const Volume& s = d.src[k];
+        ctx.bind(ctx.graphics_pipeline(desc), {{0, block},
+                                               {1, s.c[0], point},
+                                               {2, s.c[1], point},
+                                               {3, s.c[2], point},
+                                               {4, d.gv, point}});
+        ctx.push(uint32_t(k == 0 ? 1 : 0));
+        ctx.draw(vertices, instances);
+        ctx.end_pass();
+    }
+}
+
 }  // namespace
 
 void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
@@ -97,8 +105,6 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
                            "lpv.gather.gs");
         },
         [this, n](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
-            const auto uniforms = ctx.uniform(uniforms_);
-            const VkSampler point = point_.handle();
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/layer.vert";
             desc.geometry = "lpv/layer.geom";
@@ -107,18 +113,7 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
             desc.blend = {eng::vk::blend_disabled(), eng::vk::blend_disabled(),
                           eng::vk::blend_disabled(), eng::vk::blend_additive(),
                           eng::vk::blend_additive(), eng::vk::blend_additive()};
-            for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
-                ctx.begin_pass(k);
-                const Volume& s = d.src[k];
-                ctx.bind(ctx.graphics_pipeline(desc), {{0, uniforms},
-                                                       {1, s.c[0], point},
-                                                       {2, s.c[1], point},
-                                                       {3, s.c[2], point},
-                                                       {4, d.gv, point}});
-                ctx.push(uint32_t(k == 0 ? 1 : 0));
-                ctx.draw(3, n);  // one full-screen triangle per slice
-                ctx.end_pass();
-            }
+            record_passes(ctx, d, desc, point_.handle(), uniforms_, 3, n);  // a triangle per slice
         });
     publish_accum(bb, data.acc);
 }
@@ -139,8 +134,6 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
                            "lpv.scatter.gs");
         },
         [this, n, count](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
-            const auto uniforms = ctx.uniform(uniforms_);
-            const VkSampler point = point_.handle();
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/propagate_scatter.vert";
             desc.geometry = "lpv/propagate_scatter.geom";
@@ -148,18 +141,8 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             // Several sources write one destination: blending sums them (in primitive order).
             desc.blend.assign(6, eng::vk::blend_additive());
-            for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
-                ctx.begin_pass(k);
-                const Volume& s = d.src[k];
-                ctx.bind(ctx.graphics_pipeline(desc), {{0, uniforms},
-                                                       {1, s.c[0], point},
-                                                       {2, s.c[1], point},
-                                                       {3, s.c[2], point},
-                                                       {4, d.gv, point}});
-                ctx.push(uint32_t(k == 0 ? 1 : 0));
-                ctx.draw(n * n * n * count);  // one point per source cell
-                ctx.end_pass();
-            }
+            record_passes(ctx, d, desc, point_.handle(), uniforms_, n * n * n * count,
+                          1);  // a point per source cell
         });
     publish_accum(bb, data.acc);
 }

@@ -3,12 +3,25 @@
 #include <algorithm>
 
 #include "engine/graph/compiler.hpp"
+#include "engine/scene/builtin.hpp"
+#include "engine/scene/gltf.hpp"
 #include "engine/util/error.hpp"
 #include "samples/overlay.hpp"
 
 namespace samples {
 
 namespace names = direct::names;
+
+eng::scene::Scene load_scene(const std::string& name) {
+    for (const auto& n : eng::scene::builtin_scene_names()) {
+        if (n == name) return eng::scene::make_builtin_scene(name);
+    }
+    const std::filesystem::path p(name);
+    if (p.extension() == ".gltf" || p.extension() == ".glb" || std::filesystem::exists(p)) {
+        return eng::scene::load_gltf(p);
+    }
+    return eng::scene::make_builtin_scene(name);  // throws, listing the built-in names
+}
 
 const std::vector<std::string>& layer_names() {
     static const std::vector<std::string> layers{"final",  "ldr",    "direct", "indirect",

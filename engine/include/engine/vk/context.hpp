@@ -134,6 +134,7 @@ private:
     void pick_device(const ContextDesc& desc, const DeviceRequirements& requirements);
     void create_device(const DeviceRequirements& requirements);
     void load_functions();
+    void destroy_instance();  // surface, messenger and instance (owned contexts)
 
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

@@ -24,6 +24,11 @@ void upload_image(Context& context, const Image& image, std::span<const std::byt
 // Reads mip 0 of every layer / slice, tightly packed; the image is in `layout` before and after.
 std::vector<std::byte> read_image(Context& context, const Image& image, VkImageLayout layout);
 
+// A whole-image barrier, for work outside the render graph (uploads, one-time clears).
+void image_barrier(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                   VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+
 template <typename T>
 std::span<const std::byte> as_bytes(const std::vector<T>& v) {
     return std::as_bytes(std::span<const T>(v));

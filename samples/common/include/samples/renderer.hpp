@@ -21,6 +21,9 @@ namespace samples {
 
 // Layers that can be captured: name -> blackboard resource.
 //   direct, indirect, albedo, normal, depth, final (HDR), ldr (tone-mapped, 8-bit sRGB)
+// A built-in scene by name, else a .gltf/.glb file (errors name the built-ins and the file).
+eng::scene::Scene load_scene(const std::string& name);
+
 const std::vector<std::string>& layer_names();
 const char* layer_resource(const std::string& layer);
 
