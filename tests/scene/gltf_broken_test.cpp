@@ -16,14 +16,7 @@ namespace fs = std::filesystem;
 using eng::test::error_of;
 using eng::test::GltfWriter;
 
-// A folder of its own per test under the build's test output.
-fs::path temp_dir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = eng::test::output_dir() / info->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using eng::test::temp_dir;
 
 // One triangle; the caller may spoil any part.
 struct Triangle {

@@ -14,13 +14,7 @@ namespace fs = std::filesystem;
 using eng::scene::Scene;
 using eng::test::GltfWriter;
 
-fs::path temp_dir() {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = eng::test::output_dir() / info->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using eng::test::temp_dir;
 
 void expect_vec3_near(glm::vec3 actual, glm::vec3 expected, float tolerance = 1e-5f) {
     EXPECT_NEAR(actual.x, expected.x, tolerance);

@@ -15,6 +15,7 @@
 
 #include "engine/scene/scene.hpp"
 #include "engine/util/error.hpp"
+#include "gpu_fixture.hpp"
 
 // Message checks that print the whole message when they fail.
 #define EXPECT_CONTAINS(text, fragment)                            \
@@ -25,6 +26,15 @@
         << "expected \"" << (prefix) << "\" at the start of: " << (text)
 
 namespace eng::test {
+
+// A folder of its own per test under the build's test output.
+inline std::filesystem::path temp_dir() {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    const std::filesystem::path dir = output_dir() / info->name();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
 
 // Indices in range, draws covering valid ranges, unit normals, finite positions and, where
 // `check_winding`, every triangle's geometric normal agreeing with its vertex normals (CCW front

@@ -16,10 +16,7 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, names::kInjected);
     const uint32_t k_count = settings.propagations;
-    if (k_count == 0) {  // nothing propagates: the accumulation is the injected light
-        publish_accum(bb, injected);
-        return;
-    }
+    if (nothing_to_propagate(bb, k_count)) return;
     const uint32_t n = settings.grid, count = settings.cascades;
     struct Data {
         std::vector<Volume> src, dst, acc;  // per pass
@@ -88,10 +85,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, names::kInjected);
     const uint32_t k_count = settings.propagations;
-    if (k_count == 0) {
-        publish_accum(bb, injected);
-        return;
-    }
+    if (nothing_to_propagate(bb, k_count)) return;
     const uint32_t n = settings.grid, count = settings.cascades;
     const VkDeviceSize bytes = VkDeviceSize(n) * n * n * count * 12 * 4;
     // Passes: load, then per iteration clear + scatter, then pack.

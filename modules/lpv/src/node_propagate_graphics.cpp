@@ -93,10 +93,7 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, names::kInjected);
     const uint32_t k_count = settings.propagations;
-    if (k_count == 0) {  // nothing propagates: the accumulation is the injected light
-        publish_accum(bb, injected);
-        return;
-    }
+    if (nothing_to_propagate(bb, k_count)) return;
     const uint32_t n = settings.grid;
     const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
         "lpv.propagate.graphics-gather", eng::rg::NodeKind::Graphics, k_count,
@@ -122,10 +119,7 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, names::kInjected);
     const uint32_t k_count = settings.propagations;
-    if (k_count == 0) {
-        publish_accum(bb, injected);
-        return;
-    }
+    if (nothing_to_propagate(bb, k_count)) return;
     const uint32_t n = settings.grid, count = settings.cascades;
     const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
         "lpv.propagate.graphics-scatter", eng::rg::NodeKind::Graphics, k_count,

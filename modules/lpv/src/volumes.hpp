@@ -16,4 +16,12 @@ inline void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
     for (int i = 0; i < 3; ++i) bb.put(names::kAccum[i], v.c[i]);
 }
 
+// With no propagation the accumulation is the injected light: publishes it and returns true, so
+// that a propagation node adds nothing.
+inline bool nothing_to_propagate(eng::rg::Blackboard& bb, uint32_t propagations) {
+    if (propagations > 0) return false;
+    publish_accum(bb, blackboard_volume(bb, names::kInjected));
+    return true;
+}
+
 }  // namespace lpv
