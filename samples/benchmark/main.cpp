@@ -25,8 +25,22 @@ namespace {
 using nlohmann::json;
 using samples::Summary;
 
+// The paper's four variants (its columns, and figure 4's panels)...
 const std::vector<std::string> kVariants{"graphics-gather", "graphics-scatter", "compute-gather",
                                          "compute-scatter"};
+// ...and what tables 2 and 3 measure: those, plus compute scatter without atomics.
+const std::vector<std::string> kColumns{"graphics-gather", "graphics-scatter", "compute-gather",
+                                        "compute-scatter", "compute-scatter-slots"};
+
+void configure(samples::RenderSettings& s, const std::string& column) {
+    s.lpv.scatter_slots = column == "compute-scatter-slots";
+    s.lpv.variant = s.lpv.scatter_slots ? "compute-scatter" : column;
+}
+
+std::string propagation_node(const std::string& column) {
+    return column == "compute-scatter-slots" ? "lpv.propagate.compute-scatter"
+                                             : "lpv.propagate." + column;
+}
 
 struct Options {
     bool quick = false;
@@ -58,6 +72,11 @@ PassModel pass_model(const std::string& variant) {
     if (variant == "compute-gather" || variant == "graphics-gather") {
         // src 3 texels + GV 1 + next 3 written + accumulation 3 read and 3 written
         return {13 * texel, flops, "src 3 + GV 1 + dst 3 + accum 3 RMW (f16 texels)"};
+    }
+    if (variant == "compute-scatter-slots") {
+        // current 48 B read, 6 slots x 48 B written and read back, next 48 written, accum RMW, GV
+        return {48 + 2 * 288 + 48 + 96 + texel, flops,
+                "cur 48 B + slots 288 W + 288 R + next 48 + accum RMW 96 + GV 8"};
     }
     if (variant == "compute-scatter") {
         // float buffers: current 12 floats read, next cleared + written, accumulation RMW, GV 1
@@ -222,7 +241,7 @@ int run(const Options& o) {
                              bool vary_grid) {
         bench::Table t{title, {key_name}, {}};
         for (const auto& v : kVariants) t.header.push_back("paper " + v);
-        for (const auto& v : kVariants) t.header.push_back(v);
+        for (const auto& v : kColumns) t.header.push_back(v);
         json j = json::array();
         std::vector<std::vector<double>> medians;
         for (int key : keys) {
@@ -243,15 +262,15 @@ int run(const Options& o) {
             json entry{{key_name, key}};
             std::vector<double> line{double(key)};
             std::vector<samples::RenderSettings> configs;
-            for (const auto& v : kVariants) {
-                s.lpv.variant = v;
+            for (const auto& v : kColumns) {
+                configure(s, v);
                 configs.push_back(s);
             }
             const auto measured = bench.measure(configs);
-            for (size_t vi = 0; vi < kVariants.size(); ++vi) {
-                const std::string& v = kVariants[vi];
+            for (size_t vi = 0; vi < kColumns.size(); ++vi) {
+                const std::string& v = kColumns[vi];
                 auto m = measured[vi];
-                const Summary p = m["lpv.propagate." + v];
+                const Summary p = m[propagation_node(v)];
                 row.push_back(bench::fmt_ms(p.median, p.mad));
                 entry[v] = summary_json(p);
                 if (paper != paper_rows.end()) entry["paper"][v] = bench::paper_value(*paper, v);
@@ -275,7 +294,7 @@ int run(const Options& o) {
     results["table3"] = j3;
     std::vector<std::string> series;
     std::vector<bool> dashed;
-    for (const auto& v : kVariants) series.push_back(v), dashed.push_back(false);
+    for (const auto& v : kColumns) series.push_back(v), dashed.push_back(false);
     for (const auto& v : kVariants) series.push_back("paper " + v), dashed.push_back(true);
     bench::Plot p2{
         "Table 2: propagations vs time", "propagations", "ms", true, true, series, dashed, m2};
@@ -298,8 +317,8 @@ int run(const Options& o) {
     derived.header.insert(derived.header.end(),
                           {"growth 16³→64³", "fit: ms fixed", "fit: ms per iteration", "fit R²"});
     json jd = json::object();
-    for (size_t vi = 0; vi < kVariants.size(); ++vi) {
-        const std::string& v = kVariants[vi];
+    for (size_t vi = 0; vi < kColumns.size(); ++vi) {
+        const std::string& v = kColumns[vi];
         std::vector<std::string> row{v};
         std::map<int, double> per_cell;
         for (size_t k = 0; k < o.lpv_sizes.size(); ++k) {
@@ -346,28 +365,28 @@ int run(const Options& o) {
             {"alu_gflops", limits.alu_gflops},
             {"probe_bytes", limits.bytes}};
     const double cells32 = 32.0 * 32 * 32 * cascades;
-    for (size_t vi = 0; vi < kVariants.size(); ++vi) {
-        const auto model = pass_model(kVariants[vi]);
+    for (size_t vi = 0; vi < kColumns.size(); ++vi) {
+        const auto model = pass_model(kColumns[vi]);
         // The best bandwidth either copy reached is what the memory system can do.
         const double bandwidth = std::max(limits.compute_copy_gbps, limits.transfer_copy_gbps);
         const double t_mem = model.bytes * cells32 / (bandwidth * 1e9) * 1e3;
         const double t_alu = model.flops * cells32 / (limits.alu_gflops * 1e9) * 1e3;
         const double roofline = std::max(t_mem, t_alu);
         // Measured per iteration: the slope of the fit over table 2 (fixed costs excluded).
-        const double measured = jd[kVariants[vi]]["fit"]["ms_per_iteration"].get<double>();
+        const double measured = jd[kColumns[vi]]["fit"]["ms_per_iteration"].get<double>();
         const double fraction = measured > 0 ? roofline / measured : NAN;
         roof.rows.push_back(
-            {kVariants[vi], fmt::format("{:.0f}", model.bytes), fmt::format("{:.0f}", model.flops),
+            {kColumns[vi], fmt::format("{:.0f}", model.bytes), fmt::format("{:.0f}", model.flops),
              t_mem > t_alu ? "memory" : "arithmetic", fmt::format("{:.3f}", roofline),
              fmt::format("{:.3f}", measured), fmt::format("{:.1f} %", 100.0 * fraction)});
-        jr["variants"][kVariants[vi]] = {{"bytes_per_cell_iteration", model.bytes},
-                                         {"bytes_model", model.note},
-                                         {"flops_per_cell_iteration", model.flops},
-                                         {"roofline_ms_per_iteration", roofline},
-                                         {"memory_bound_ms", t_mem},
-                                         {"arithmetic_bound_ms", t_alu},
-                                         {"measured_ms_per_iteration", measured},
-                                         {"achieved_fraction", fraction}};
+        jr["variants"][kColumns[vi]] = {{"bytes_per_cell_iteration", model.bytes},
+                                        {"bytes_model", model.note},
+                                        {"flops_per_cell_iteration", model.flops},
+                                        {"roofline_ms_per_iteration", roofline},
+                                        {"memory_bound_ms", t_mem},
+                                        {"arithmetic_bound_ms", t_alu},
+                                        {"measured_ms_per_iteration", measured},
+                                        {"achieved_fraction", fraction}};
     }
     results["roofline"] = jr;
 

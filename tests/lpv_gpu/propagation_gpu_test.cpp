@@ -40,6 +40,9 @@ TEST_P(Propagation, MatchesTheCpuReference) {
         module.settings.integer_atomics = true;
         const glm::vec3 f = lpv::total_flux(v.injected);
         module.settings.max_flux = std::max({f.r, f.g, f.b});
+    } else if (variant == "compute-scatter-slots") {
+        node = "compute-scatter";
+        module.settings.scatter_slots = true;
     }
     const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
     const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
@@ -63,7 +66,8 @@ std::string name(const ::testing::TestParamInfo<std::tuple<std::string, int>>& i
 INSTANTIATE_TEST_SUITE_P(
     Variants, Propagation,
     ::testing::Combine(::testing::Values("compute-gather", "compute-scatter", "compute-scatter-int",
-                                         "graphics-gather", "graphics-scatter"),
+                                         "compute-scatter-slots", "graphics-gather",
+                                         "graphics-scatter"),
                        ::testing::Values(1, 8, 32)),
     name);
 

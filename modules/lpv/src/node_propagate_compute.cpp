@@ -87,16 +87,19 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
     const uint32_t k_count = settings.propagations;
     if (nothing_to_propagate(bb, k_count)) return;
     const uint32_t n = settings.grid, count = settings.cascades;
-    const VkDeviceSize bytes = VkDeviceSize(n) * n * n * count * 12 * 4;
-    // Passes: load, then per iteration clear + scatter, then pack.
+    const VkDeviceSize cells = VkDeviceSize(n) * n * n * count, bytes = cells * 12 * 4;
+    // Passes: load, then per iteration two (atomics: clear the next volume, scatter into it;
+    // slots: scatter into per-source slots, sum them per destination), then pack.
+    const bool slots = settings.scatter_slots;
     const uint32_t passes = 2 * k_count + 2;
     struct Data {
         Volume injected, out;
         ImageHandle gv;
         std::vector<BufferHandle> cur, next;  // per iteration
-        BufferHandle load_cur, pack_cur, acc;
+        BufferHandle load_cur, pack_cur, acc, slots;
     };
-    const std::string kind = float_atomics() ? "float." : "int.";
+    // The slot form never uses atomics: float buffers whatever the device has.
+    const std::string kind = slots || float_atomics() ? "float." : "int.";
     const std::string suffix = kind + format_suffix() + ".comp";
     const Data& data = graph.add_multipass_node<Data>(
         "lpv.propagate.compute-scatter", eng::rg::NodeKind::Compute, passes,
@@ -104,6 +107,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
             BufferHandle a = graph.create_buffer("lpv.scatter.a", {bytes});
             BufferHandle b = graph.create_buffer("lpv.scatter.b", {bytes});
             BufferHandle acc = graph.create_buffer("lpv.scatter.accum", {bytes});
+            BufferHandle slot =
+                slots ? graph.create_buffer("lpv.scatter.slots", {bytes * 6}) : BufferHandle{};
             d.gv = bb.image(names::kGv);
             eng::rg::NodeBuilder load = node.pass(0);
             for (int i = 0; i < 3; ++i)
@@ -114,16 +119,26 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
             for (uint32_t k = 0; k < k_count; ++k) {
                 BufferHandle& cur = (k % 2 == 0) ? a : b;
                 BufferHandle& next = (k % 2 == 0) ? b : a;
-                eng::rg::NodeBuilder clear = node.pass(1 + 2 * k);
-                next = clear.write(next, Usage::TransferDst);
-                eng::rg::NodeBuilder scatter = node.pass(2 + 2 * k);
-                scatter.read(cur, Usage::StorageRead);
-                scatter.read(d.gv, Usage::StorageRead);
-                next = scatter.modify(next, Usage::Atomic);
-                acc = scatter.modify(acc, Usage::StorageReadWrite);
+                eng::rg::NodeBuilder first = node.pass(1 + 2 * k);
+                eng::rg::NodeBuilder second = node.pass(2 + 2 * k);
+                if (slots) {
+                    first.read(cur, Usage::StorageRead);
+                    first.read(d.gv, Usage::StorageRead);
+                    slot = first.write(slot, Usage::StorageWrite);
+                    acc = first.modify(acc, Usage::StorageReadWrite);
+                    second.read(slot, Usage::StorageRead);
+                    next = second.write(next, Usage::StorageWrite);
+                } else {
+                    next = first.write(next, Usage::TransferDst);
+                    second.read(cur, Usage::StorageRead);
+                    second.read(d.gv, Usage::StorageRead);
+                    next = second.modify(next, Usage::Atomic);
+                    acc = second.modify(acc, Usage::StorageReadWrite);
+                }
                 d.cur.push_back(cur);
                 d.next.push_back(next);
             }
+            d.slots = slot;
             eng::rg::NodeBuilder pack = node.pass(passes - 1);
             d.pack_cur = pack.read(k_count % 2 == 0 ? a : b, Usage::StorageRead);
             d.acc = pack.read(acc, Usage::StorageRead);
@@ -132,7 +147,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
                                         Usage::StorageWrite);
             }
         },
-        [this, n, count, k_count, suffix](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, n, count, k_count, suffix, slots](const Data& d, eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(uniforms_);
             ctx.begin_pass(0);
             ctx.bind(ctx.compute_pipeline("lpv/scatter_load." + suffix), {{0, uniforms},
@@ -143,14 +158,25 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
                                                                           {5, d.acc}});
             ctx.dispatch_threads(n * count, n, n);
             ctx.end_pass();
-            const auto& scatter = ctx.compute_pipeline("lpv/propagate_scatter." + suffix);
             for (uint32_t k = 0; k < k_count; ++k) {
                 ctx.begin_pass(1 + 2 * k);
-                vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.next[k]), 0, VK_WHOLE_SIZE, 0);
+                if (slots) {
+                    ctx.bind(ctx.compute_pipeline(std::string("lpv/scatter_slots.") +
+                                                  format_suffix() + ".comp"),
+                             {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.slots}, {4, d.acc}});
+                    ctx.dispatch_threads(n * count, n, n);
+                } else {
+                    vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.next[k]), 0, VK_WHOLE_SIZE, 0);
+                }
                 ctx.end_pass();
                 ctx.begin_pass(2 + 2 * k);
-                ctx.bind(scatter,
-                         {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.next[k]}, {4, d.acc}});
+                if (slots) {
+                    ctx.bind(ctx.compute_pipeline("lpv/scatter_sum.comp"),
+                             {{0, uniforms}, {1, d.slots}, {2, d.next[k]}});
+                } else {
+                    ctx.bind(ctx.compute_pipeline("lpv/propagate_scatter." + suffix),
+                             {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.next[k]}, {4, d.acc}});
+                }
                 ctx.dispatch_threads(n * count, n, n);
                 ctx.end_pass();
             }

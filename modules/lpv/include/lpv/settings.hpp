@@ -21,6 +21,9 @@ struct Settings {
     bool camera_gv = true;   // the camera's G-buffer also fills the geometry volume
     VolumeFormat format = VolumeFormat::Float16;
     bool integer_atomics = false;  // compute paths: force the fixed-point path
+    // compute-scatter without atomics: each source writes its 6 contributions into slots of its
+    // own, a second pass sums each cell's 6 incoming slots.
+    bool scatter_slots = false;
     // Fixed point: the most flux one cascade can hold; 0: what the sun can put into its RSM.
     float max_flux = 0.0f;
     std::string variant = "compute-gather";

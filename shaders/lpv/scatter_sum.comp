@@ -1,0 +1,29 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/frame.glsl"
+#include "lpv/lpv_math.h"
+// Scatter without atomics, second half: each cell adds the slots its 6 neighbours wrote for it
+// (source = cell - d(i); slot (i, coefficient, source), see scatter_slots.comp) into the next
+// volume.
+
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+layout(binding = 1, std430) readonly buffer Slots { float slots[]; };
+layout(binding = 2, std430) writeonly buffer Next { float next[]; };
+
+void main() {
+    ivec3 t = ivec3(gl_GlobalInvocationID);
+    if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
+    int c = lpv_cascade_of(t);
+    ivec3 cell = lpv_cell_of(t);
+    float sum[12];
+    for (int k = 0; k < 12; ++k) sum[k] = 0.0;
+    for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
+        ivec3 source = cell - neighbour_offset(nb);
+        if (!lpv_inside(source)) continue;
+        int cells = lpv_n() * lpv_n() * lpv_n() * lpv_cascades();
+        int s = nb * 12 * cells + lpv_index(c, source);
+        for (int k = 0; k < 12; ++k) sum[k] += slots[s + k * cells];
+    }
+    int d = lpv_index(c, cell) * 12;
+    for (int k = 0; k < 12; ++k) next[d + k] = sum[k];
+}
