@@ -189,6 +189,11 @@ Cli make_cli(Options& o) {
         else
             eng::fail("--volume-format: '{}' is not f16 or f32", v);
     });
+    cli.option("--scatter-slots", "on|off",
+               "compute-scatter without atomics: per-source slots summed per cell [off]",
+               [&](const std::string& v) {
+                   o.render.lpv.scatter_slots = Cli::to_bool("--scatter-slots", v);
+               });
     cli.option("--integer-atomics", "on|off",
                "compute paths: fixed point instead of float atomics [off]",
                [&](const std::string& v) {
