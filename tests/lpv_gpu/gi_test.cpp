@@ -257,10 +257,9 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
 }
 
 TEST_F(Gi, IndirectLightOfTheBlenderCornellBoxMatchesCyclesWithinHalfToDouble) {
-    const auto dir = shared_dir();
-    const auto gltf = dir / "scenes/blender-cornell-sun/cornell.gltf";
-    const auto truth_path = dir / "scenes/blender-cornell-sun/truth/indirect.exr";
-    if (dir.empty() || !std::filesystem::exists(gltf) || !std::filesystem::exists(truth_path)) {
+    const auto gltf = shared_scene("blender-cornell-sun/cornell.gltf");
+    const auto truth_path = shared_scene("blender-cornell-sun/truth/indirect.exr");
+    if (gltf.empty() || truth_path.empty()) {
         GTEST_SKIP() << "../shared/scenes/blender-cornell-sun is not present";
     }
     const scene::Scene s = scene::load_gltf(gltf);

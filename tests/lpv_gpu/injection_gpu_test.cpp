@@ -75,14 +75,19 @@ bool gv_empty(const glm::vec4& v) {
     return v.x <= -16384.0f;
 }
 
+// A 160x120 frame with volumes in `format`.
+void small_frame(samples::Renderer& r, lpv::VolumeFormat format) {
+    r.settings.width = 160;
+    r.settings.height = 120;
+    r.settings.lpv.format = format;
+}
+
 class Injection : public GpuTest {};
 
 TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
-    r.settings.width = 160;
-    r.settings.height = 120;
-    r.settings.lpv.format = lpv::VolumeFormat::Float32;
+    small_frame(r, lpv::VolumeFormat::Float32);
     const Frame compute = render(r, cornell, "compute-gather");
     const Frame graphics = render(r, cornell, "graphics-gather");
 
@@ -135,9 +140,7 @@ TEST_F(Injection, FixedPointAtomicsInjectLikeFloatAtomics) {
     // far below 1e-4 per add, and a few hundred adds per cell.
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
-    r.settings.width = 160;
-    r.settings.height = 120;
-    r.settings.lpv.format = lpv::VolumeFormat::Float32;
+    small_frame(r, lpv::VolumeFormat::Float32);
     const Frame floats = render(r, cornell, "compute-scatter");
     r.settings.lpv.integer_atomics = true;
     const Frame fixed = render(r, cornell, "compute-scatter");
@@ -154,9 +157,7 @@ TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
     // The whole graphics GI (injection + propagation) against the compute one, on the frame.
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
-    r.settings.width = 160;
-    r.settings.height = 120;
-    r.settings.lpv.format = lpv::VolumeFormat::Float32;
+    small_frame(r, lpv::VolumeFormat::Float32);
     const Frame compute = render(r, cornell, "compute-gather");
     for (const std::string variant : {"graphics-gather", "graphics-scatter"}) {
         const Frame graphics = render(r, cornell, variant);
@@ -175,9 +176,7 @@ TEST_F(Injection, HalfFloatVolumesAreBlendedWithinHalfPrecision) {
     // lost or doubled VPL.
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
-    r.settings.width = 160;
-    r.settings.height = 120;
-    r.settings.lpv.format = lpv::VolumeFormat::Float16;
+    small_frame(r, lpv::VolumeFormat::Float16);
     std::vector<std::string> capture = kSh;
     capture.push_back(kGv);
     auto half_frame = [&](const std::string& variant) {

@@ -230,10 +230,8 @@ std::map<std::string, std::vector<Key>> triangle_sets(const Scene& s, bool rever
 }
 
 TEST(BuiltinScenes, CornellMatchesSharedBlenderScene) {
-    const fs::path shared = eng::test::shared_dir();
-    const fs::path path =
-        shared.empty() ? fs::path{} : shared / "scenes" / "blender-cornell-sun" / "cornell.gltf";
-    if (path.empty() || !fs::exists(path)) {
+    const fs::path path = eng::test::shared_scene("blender-cornell-sun/cornell.gltf");
+    if (path.empty()) {
         GTEST_SKIP() << "../shared/scenes/blender-cornell-sun/cornell.gltf is absent; skipping";
     }
     const Scene ours = eng::scene::cornell_box();
@@ -271,10 +269,8 @@ TEST(BuiltinScenes, CornellMatchesSharedBlenderScene) {
 }
 
 TEST(BuiltinScenes, CornellFaceNormalsMatchSharedBlenderScene) {
-    const fs::path shared = eng::test::shared_dir();
-    const fs::path path =
-        shared.empty() ? fs::path{} : shared / "scenes" / "blender-cornell-sun" / "cornell.gltf";
-    if (path.empty() || !fs::exists(path)) {
+    const fs::path path = eng::test::shared_scene("blender-cornell-sun/cornell.gltf");
+    if (path.empty()) {
         GTEST_SKIP() << "../shared/scenes/blender-cornell-sun/cornell.gltf is absent; skipping";
     }
     const Scene ours = eng::scene::cornell_box();

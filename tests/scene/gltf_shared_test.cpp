@@ -19,13 +19,7 @@ struct Expected {
     size_t meshes, primitives, materials, nodes, cameras, lights;
 };
 
-// Skips (saying why) when the shared folder or the file is absent.
-fs::path shared_scene(const char* relative) {
-    const fs::path shared = eng::test::shared_dir();
-    if (shared.empty()) return {};
-    const fs::path path = shared / "scenes" / relative;
-    return fs::exists(path) ? path : fs::path{};
-}
+using eng::test::shared_scene;
 
 #define SKIP_IF_ABSENT(path, relative)                                                  \
     if ((path).empty()) {                                                               \

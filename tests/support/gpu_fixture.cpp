@@ -37,6 +37,13 @@ std::filesystem::path shared_dir() {
                                                   : std::filesystem::path{};
 }
 
+std::filesystem::path shared_scene(const std::string& relative) {
+    const std::filesystem::path dir = shared_dir();
+    if (dir.empty()) return {};
+    const std::filesystem::path path = dir / "scenes" / relative;
+    return std::filesystem::exists(path) ? path : std::filesystem::path{};
+}
+
 void GpuTest::SetUp() {
     errors_before_ = gpu().context->validation().errors();
 }

@@ -28,6 +28,8 @@ Gpu& gpu(const vk::DeviceRequirements& requirements = {});
 std::filesystem::path output_dir();
 // ../shared next to the checkout (scenes, truth images), or empty when absent.
 std::filesystem::path shared_dir();
+// A file under ../shared/scenes/, or empty when it (or ../shared) is absent: tests then skip.
+std::filesystem::path shared_scene(const std::string& relative);
 
 class GpuTest : public ::testing::Test {
 protected:
