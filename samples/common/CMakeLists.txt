@@ -1,7 +1,7 @@
 # Shared by the sample programs and the image tests: the frame renderer (which modules run in
 # which order), layer capture and image output.
 add_library(sample_common STATIC
-    src/cli.cpp src/output.cpp src/overlay.cpp src/renderer.cpp src/timing_stats.cpp)
+    src/cli.cpp src/gi_options.cpp src/output.cpp src/overlay.cpp src/renderer.cpp src/timing_stats.cpp)
 target_include_directories(sample_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sample_common PUBLIC eng::engine eng::direct eng::lpv PRIVATE PkgConfig::stb)
 engine_set_warnings(sample_common)

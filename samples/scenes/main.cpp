@@ -19,6 +19,7 @@
 #include "engine/vk/check.hpp"
 #include "engine/vk/context.hpp"
 #include "samples/cli.hpp"
+#include "samples/gi_options.hpp"
 #include "samples/output.hpp"
 #include "samples/renderer.hpp"
 #include "samples/timing_stats.hpp"
@@ -150,55 +151,7 @@ Cli make_cli(Options& o) {
     cli.option("--pcf-radius", "TEXELS", "shadow filter radius [1]", [&](const std::string& v) {
         o.render.shadows.pcf_radius = Cli::to_float("--pcf-radius", v, 0, 8);
     });
-    cli.section("Global illumination (Light Propagation Volumes)");
-    cli.option("--gi", "on|off", "indirect light from the LPV [on]",
-               [&](const std::string& v) { o.render.gi = Cli::to_bool("--gi", v); });
-    cli.option("--variant", "NAME",
-               "propagation: compute-gather, compute-scatter, graphics-gather, graphics-scatter "
-               "[compute-gather]",
-               [&](const std::string& v) { o.render.lpv.variant = v; });
-    cli.option(
-        "--cascades", "N", "LPV cascades, each twice the cell size of the last [4]",
-        [&](const std::string& v) { o.render.lpv.cascades = Cli::to_uint("--cascades", v, 1, 8); });
-    cli.option("--grid", "N", "cells per axis of every cascade [32]", [&](const std::string& v) {
-        o.render.lpv.grid = Cli::to_uint("--grid", v, 4, 128);
-    });
-    cli.option("--propagations", "N", "propagation iterations [8]", [&](const std::string& v) {
-        o.render.lpv.propagations = Cli::to_uint("--propagations", v, 0, 256);
-    });
-    cli.option("--rsm", "N", "RSM size per cascade: N^2 VPLs [64]", [&](const std::string& v) {
-        o.render.lpv.rsm_size = Cli::to_uint("--rsm", v, 4, 2048);
-    });
-    cli.option("--cell-size", "METRES", "finest cascade's cell [from the scene's size]",
-               [&](const std::string& v) {
-                   o.render.lpv.cell_size = Cli::to_float("--cell-size", v, 1e-4f, 1e4f);
-               });
-    cli.option("--gi-intensity", "X", "scales the indirect light [1]", [&](const std::string& v) {
-        o.render.lpv.intensity = Cli::to_float("--gi-intensity", v, 0, 1e6f);
-    });
-    cli.option("--damping", "on|off", "light-bleeding damping at resolve [on]",
-               [&](const std::string& v) { o.render.lpv.damping = Cli::to_bool("--damping", v); });
-    cli.option(
-        "--occlusion", "on|off", "geometry volume blocks propagation [on]",
-        [&](const std::string& v) { o.render.lpv.occlusion = Cli::to_bool("--occlusion", v); });
-    cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {
-        if (v == "f16")
-            o.render.lpv.format = lpv::VolumeFormat::Float16;
-        else if (v == "f32")
-            o.render.lpv.format = lpv::VolumeFormat::Float32;
-        else
-            eng::fail("--volume-format: '{}' is not f16 or f32", v);
-    });
-    cli.option("--scatter-slots", "on|off",
-               "compute-scatter without atomics: per-source slots summed per cell [off]",
-               [&](const std::string& v) {
-                   o.render.lpv.scatter_slots = Cli::to_bool("--scatter-slots", v);
-               });
-    cli.option("--integer-atomics", "on|off",
-               "compute paths: fixed point instead of float atomics [off]",
-               [&](const std::string& v) {
-                   o.render.lpv.integer_atomics = Cli::to_bool("--integer-atomics", v);
-               });
+    samples::add_gi_options(cli, o.render);
     cli.section("Device");
     cli.option("--device", "NAME", "use the device whose name contains NAME (also ENGINE_DEVICE)",
                [&](const std::string& v) { o.device = v; });

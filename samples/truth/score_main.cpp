@@ -1,0 +1,151 @@
+// lpv_score: renders the truth kit's scenes with the engine (its defaults, or the GI options
+// given) and scores the indirect light against the Cycles truth. See --help and
+// tests/truth/README.md.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/scene/gltf.hpp"
+#include "engine/util/error.hpp"
+#include "engine/vk/context.hpp"
+#include "samples/cli.hpp"
+#include "samples/gi_options.hpp"
+#include "samples/renderer.hpp"
+#include "truth/kit.hpp"
+#include "truth/score.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+    fs::path kit = truth::default_kit();
+    std::vector<std::string> scenes;  // kit names or folders in the shared layout
+    fs::path out = "out/score";
+    fs::path json;
+    std::string device;
+    bool validation = false;
+    samples::RenderSettings render;
+};
+
+std::vector<std::string> split(const std::string& s) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start <= s.size()) {
+        const size_t comma = s.find(',', start);
+        const std::string part =
+            s.substr(start, comma == std::string::npos ? comma : comma - start);
+        if (!part.empty()) out.push_back(part);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
+}
+
+truth::TruthScene load(const Options& o, const std::string& scene) {
+    if (fs::is_directory(scene)) {
+        return fs::is_regular_file(fs::path(scene) / "scene.json")
+                   ? truth::load_scene(fs::path(scene).parent_path(),
+                                       fs::path(scene).filename().string())
+                   : truth::load_shared_scene(scene);
+    }
+    return truth::load_scene(o.kit, scene);
+}
+
+nlohmann::json region_json(const truth::RegionScore& r) {
+    return {{"ours", r.ours}, {"truth", r.truth}, {"ratio", r.ratio()}, {"pixels", r.pixels}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        Options o;
+        samples::Cli cli("lpv_score",
+                         "Renders the truth kit's scenes (tests/truth) with the engine and scores "
+                         "the indirect light\nagainst Cycles: energy ratio, per-pixel correlation "
+                         "of luminance, sunlit and shadowed\nratios and region means; writes "
+                         "truth | ours | difference PNGs.");
+        cli.section("Truth");
+        cli.option("--kit", "FOLDER", "the truth kit [tests/truth of this source tree]",
+                   [&](const std::string& v) { o.kit = v; });
+        cli.option("--scenes", "LIST",
+                   "kit scene names or folders of truths in the shared layout [every kit scene]",
+                   [&](const std::string& v) { o.scenes = split(v); });
+        cli.option("--out", "FOLDER", "side-by-side images and our EXRs [out/score]",
+                   [&](const std::string& v) { o.out = v; });
+        cli.option("--json", "FILE", "also write the scores as JSON",
+                   [&](const std::string& v) { o.json = v; });
+        samples::add_gi_options(cli, o.render);
+        cli.section("Device");
+        cli.option("--device", "NAME", "use the device whose name contains NAME",
+                   [&](const std::string& v) { o.device = v; });
+        cli.flag("--validation", "enable the Vulkan validation layers",
+                 [&] { o.validation = true; });
+        if (!cli.parse(argc, argv)) return 0;
+        if (o.scenes.empty()) o.scenes = truth::scene_names(o.kit);
+        if (o.scenes.empty()) eng::fail("lpv_score: the kit {} has no scenes", o.kit.string());
+
+        eng::vk::ContextDesc desc;
+        desc.app_name = "lpv_score";
+        desc.validation = o.validation;
+        desc.device = o.device;
+        desc.requirements = samples::Renderer::requirements();
+        eng::vk::Context context(desc);
+        fmt::print("device: {}\n", context.info().name);
+        fmt::print("{:<12} {:>7} {:>7} {:>7} {:>7} {:>8}\n", "scene", "energy", "corr", "sunlit",
+                   "shadow", "direct");
+        nlohmann::json all = nlohmann::json::object();
+        for (const std::string& name : o.scenes) {
+            const truth::TruthScene t = load(o, name);
+            const eng::scene::Scene scene = eng::scene::load_gltf(t.gltf);
+            if (scene.cameras.empty() || scene.lights.empty()) {
+                eng::fail("lpv_score: {} needs a camera and a sun", t.gltf.string());
+            }
+            samples::Renderer renderer(context, scene);
+            renderer.settings = o.render;
+            renderer.settings.width = t.width();
+            renderer.settings.height = t.height();
+            renderer.render(scene.cameras[0], scene.lights[0], {"indirect", "direct"});
+            const eng::img::Image ours = renderer.layer("indirect");
+            const truth::Score s = truth::score(ours, t);
+            // The direct light is scored too: it tells whether our frame lines up with the
+            // truth's at all (camera, units), before anything is read into the indirect numbers.
+            const truth::Score d = truth::score(renderer.layer("direct"), [&] {
+                truth::TruthScene direct = t;
+                direct.indirect = t.direct;
+                return direct;
+            }());
+            fmt::print("{:<12} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f}\n", t.name, s.energy,
+                       s.correlation, s.sunlit.ratio(), s.shadowed.ratio(), d.energy);
+            for (const auto& [region, r] : s.regions) {
+                fmt::print("    {:<16} ours {:10.5f}  truth {:10.5f}  ratio {:7.3f}  ({} px)\n",
+                           region, r.ours, r.truth, r.ratio(), r.pixels);
+            }
+            fs::create_directories(o.out);
+            truth::write_side_by_side(o.out / (t.name + ".png"), ours, t);
+            eng::img::write_exr(o.out / (t.name + ".indirect.exr"), ours);
+            nlohmann::json j = {{"energy", s.energy},
+                                {"correlation", s.correlation},
+                                {"sunlit", region_json(s.sunlit)},
+                                {"shadowed", region_json(s.shadowed)},
+                                {"direct_energy", d.energy},
+                                {"nonfinite", s.nonfinite},
+                                {"surface_pixels", s.surface_pixels}};
+            for (const auto& [region, r] : s.regions) j["regions"][region] = region_json(r);
+            all[t.name] = j;
+        }
+        fmt::print("images: {}\n", o.out.string());
+        if (!o.json.empty()) {
+            std::ofstream f(o.json);
+            if (!f) eng::fail("lpv_score: cannot write {}", o.json.string());
+            f << all.dump(2) << "\n";
+        }
+        return 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "lpv_score: %s\n", e.what());
+        return 1;
+    }
+}

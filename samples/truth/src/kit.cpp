@@ -1,0 +1,137 @@
+#include "truth/kit.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/util/error.hpp"
+
+namespace truth {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kRegenerate =
+    "regenerate it with: blender -b --factory-startup -P tests/truth/make_truth.py (see "
+    "tests/truth/README.md)";
+
+eng::img::Image read(const fs::path& folder, const char* file) {
+    const fs::path p = folder / file;
+    if (!fs::is_regular_file(p)) eng::fail("truth kit: {} is missing; {}", p.string(), kRegenerate);
+    return eng::img::read_exr(p);
+}
+
+}  // namespace
+
+fs::path default_kit() {
+    if (const char* env = std::getenv("LPV_TRUTH_KIT"); env && *env) return env;
+    return LPV_TRUTH_KIT_DIR;
+}
+
+std::vector<std::string> scene_names(const fs::path& kit) {
+    if (!fs::is_directory(kit)) {
+        eng::fail("truth kit: folder {} does not exist; pass --kit or set LPV_TRUTH_KIT",
+                  kit.string());
+    }
+    std::vector<std::string> out;
+    for (const auto& entry : fs::directory_iterator(kit)) {
+        if (entry.is_directory() && fs::is_regular_file(entry.path() / "scene.json")) {
+            out.push_back(entry.path().filename().string());
+        }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::vector<int> TruthScene::region_ids(const std::string& region) const {
+    if (auto it = regions.find(region); it != regions.end()) return {it->second};
+    if (auto it = groups.find(region); it != groups.end()) {
+        std::vector<int> ids;
+        for (const auto& r : it->second) {
+            const auto found = regions.find(r);
+            if (found == regions.end()) {
+                eng::fail("truth kit: group '{}' of scene '{}' names unknown region '{}'", region,
+                          name, r);
+            }
+            ids.push_back(found->second);
+        }
+        return ids;
+    }
+    std::string known;
+    for (const auto& [r, id] : regions) known += (known.empty() ? "" : ", ") + r;
+    for (const auto& [g, list] : groups) known += ", " + g;
+    eng::fail("truth kit: scene '{}' has no region or group '{}'; it has: {}", name, region, known);
+}
+
+TruthScene load_scene(const fs::path& kit, const std::string& name) {
+    TruthScene s;
+    s.name = name;
+    s.folder = kit / name;
+    const fs::path info_path = s.folder / "scene.json";
+    std::ifstream in(info_path);
+    if (!in) eng::fail("truth kit: {} is missing; {}", info_path.string(), kRegenerate);
+    nlohmann::json info;
+    try {
+        info = nlohmann::json::parse(in);
+        for (const auto& [region, id] : info.at("regions").items())
+            s.regions[region] = id.get<int>();
+        for (const auto& [group, list] : info.at("groups").items()) {
+            s.groups[group] = list.get<std::vector<std::string>>();
+        }
+        s.sun_irradiance = info.at("sun").at("irradiance_W_per_m2").get<float>();
+        s.gltf = s.folder / info.at("files").at("gltf").get<std::string>();
+    } catch (const nlohmann::json::exception& e) {
+        eng::fail("truth kit: {} is not a valid scene description ({}); {}", info_path.string(),
+                  e.what(), kRegenerate);
+    }
+    if (!fs::is_regular_file(s.gltf)) {
+        eng::fail("truth kit: {} is missing; {}", s.gltf.string(), kRegenerate);
+    }
+    s.direct = read(s.folder, "direct.exr");
+    s.indirect = read(s.folder, "indirect.exr");
+    s.albedo = read(s.folder, "albedo.exr");
+    s.normal = read(s.folder, "normal.exr");
+    s.index = read(s.folder, "index.exr");
+    for (const eng::img::Image* im : {&s.direct, &s.albedo, &s.normal, &s.index}) {
+        if (im->width != s.indirect.width || im->height != s.indirect.height) {
+            eng::fail("truth kit: the images of {} differ in size ({}x{} vs {}x{}); {}",
+                      s.folder.string(), im->width, im->height, s.indirect.width, s.indirect.height,
+                      kRegenerate);
+        }
+    }
+    return s;
+}
+
+TruthScene load_shared_scene(const fs::path& folder) {
+    TruthScene s;
+    s.name = folder.filename().string();
+    s.folder = folder;
+    if (!fs::is_directory(folder)) eng::fail("truth: folder {} does not exist", folder.string());
+    for (const auto& entry : fs::directory_iterator(folder)) {
+        if (entry.path().extension() == ".gltf") s.gltf = entry.path();
+    }
+    if (s.gltf.empty()) eng::fail("truth: {} holds no .gltf file", folder.string());
+    const fs::path info_path = folder / "scene_info.json";
+    std::ifstream in(info_path);
+    if (!in) eng::fail("truth: {} is missing", info_path.string());
+    try {
+        s.sun_irradiance = nlohmann::json::parse(in).at("sun").at("strength_W_per_m2").get<float>();
+    } catch (const nlohmann::json::exception& e) {
+        eng::fail("truth: {} has no sun.strength_W_per_m2 ({})", info_path.string(), e.what());
+    }
+    const fs::path t = folder / "truth";
+    s.direct = eng::img::read_exr(t / "direct.exr");
+    s.indirect = eng::img::read_exr(t / "indirect.exr");
+    s.albedo = eng::img::read_exr(t / "albedo.exr");
+    s.normal = eng::img::read_exr(t / "normal.exr");
+    s.index = eng::img::Image(s.normal.width, s.normal.height);
+    for (size_t i = 0; i < s.index.pixels.size() / 4; ++i) {
+        const float* n = &s.normal.pixels[i * 4];
+        s.index.pixels[i * 4] = n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.25f ? 1.0f : 0.0f;
+    }
+    s.regions["surface"] = 1;
+    return s;
+}
+
+}  // namespace truth
