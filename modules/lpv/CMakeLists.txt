@@ -16,7 +16,8 @@ add_library(module_lpv STATIC
     src/node_propagate_compute.cpp
     src/node_propagate_graphics.cpp
     src/node_resolve.cpp
-    src/node_rsm.cpp)
+    src/node_rsm.cpp
+    src/node_voxelize.cpp)
 add_library(eng::lpv ALIAS module_lpv)
 target_include_directories(module_lpv PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(module_lpv PUBLIC lpv_core eng::direct)

@@ -1,9 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
-// The compute injection's buffers as volumes: SH coefficients (float, or fixed point with
-// INTEGER_ATOMICS) into the three channel images, ordered uints into the geometry volume
-// (0: no surfel -> 0).
+// The compute injection's buffer as volumes: SH coefficients and emitter masks (float, or fixed
+// point with INTEGER_ATOMICS) into the R, G, B and mask images.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 #ifdef INTEGER_ATOMICS
@@ -11,11 +10,10 @@ layout(binding = 1, std430) readonly buffer Sh { int sh[]; };
 #else
 layout(binding = 1, std430) readonly buffer Sh { float sh[]; };
 #endif
-layout(binding = 2, std430) readonly buffer Gv { uint gv[]; };
-layout(binding = 3, LPV_FORMAT) uniform writeonly image3D out_r;
-layout(binding = 4, LPV_FORMAT) uniform writeonly image3D out_g;
-layout(binding = 5, LPV_FORMAT) uniform writeonly image3D out_b;
-layout(binding = 6, LPV_FORMAT) uniform writeonly image3D out_gv;
+layout(binding = 2, LPV_FORMAT) uniform writeonly image3D out_r;
+layout(binding = 3, LPV_FORMAT) uniform writeonly image3D out_g;
+layout(binding = 4, LPV_FORMAT) uniform writeonly image3D out_b;
+layout(binding = 5, LPV_FORMAT) uniform writeonly image3D out_m;
 
 float value(int at) {
 #ifdef INTEGER_ATOMICS
@@ -29,16 +27,15 @@ void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t));
-    vec4 r, g, b, o;
+    vec4 r, g, b, m;
     for (int k = 0; k < 4; ++k) {
-        r[k] = value(i * 12 + k);
-        g[k] = value(i * 12 + 4 + k);
-        b[k] = value(i * 12 + 8 + k);
-        uint u = gv[i * 4 + k];
-        o[k] = u == 0u ? 0.0 : lpv_unordered(u);
+        r[k] = value(i * LPV_CELL_FLOATS + k);
+        g[k] = value(i * LPV_CELL_FLOATS + 4 + k);
+        b[k] = value(i * LPV_CELL_FLOATS + 8 + k);
+        m[k] = value(i * LPV_CELL_FLOATS + 12 + k);
     }
     imageStore(out_r, t, r);
     imageStore(out_g, t, g);
     imageStore(out_b, t, b);
-    imageStore(out_gv, t, o);
+    imageStore(out_m, t, m);
 }

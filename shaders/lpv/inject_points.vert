@@ -1,6 +1,6 @@
 #version 460
-// Graphics injection: one point per RSM texel or sampled G-buffer pixel, no vertex buffer; the
-// geometry shader (inject_rsm.geom / inject_camera.geom) reads its texel and places the points.
+// Graphics injection: one point per RSM texel, no vertex buffer; the geometry shader
+// (inject_rsm.geom) reads its texel and places the VPL's point.
 layout(location = 0) out flat int v_index;
 
 void main() {

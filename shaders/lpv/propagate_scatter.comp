@@ -43,28 +43,28 @@ void main() {
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
-    int i = lpv_index(c, cell) * 12;
-    vec4 r, g, b;
+    int i = lpv_index(c, cell) * LPV_CELL_FLOATS;
+    LpvCell s;
     for (int k = 0; k < 4; ++k) {
-        r[k] = load(i + k);
-        g[k] = load(i + 4 + k);
-        b[k] = load(i + 8 + k);
-        acc[i + k] += r[k];
-        acc[i + 4 + k] += g[k];
-        acc[i + 8 + k] += b[k];
+        s.r[k] = load(i + k);
+        s.g[k] = load(i + 4 + k);
+        s.b[k] = load(i + 8 + k);
+        s.m[k] = load(i + 12 + k);
     }
-    if (all(equal(r, vec4(0.0))) && all(equal(g, vec4(0.0))) && all(equal(b, vec4(0.0)))) return;
+    for (int k = 0; k < LPV_CELL_FLOATS; ++k) acc[i + k] += load(i + k);
+    if (cell_is_dark(s)) return;
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
-    CellCorners k = cell_corners(c, cell, occlusion);
+    CellFaces k = cell_faces(c, cell, occlusion);
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
-        ShRgb o = scatter_to(k, nb, r, g, b);
-        int d = lpv_index(c, dst) * 12;
+        LpvCell o = scatter_to(k, nb, s);
+        int d = lpv_index(c, dst) * LPV_CELL_FLOATS;
         for (int q = 0; q < 4; ++q) {
             add(d + q, o.r[q]);
             add(d + 4 + q, o.g[q]);
             add(d + 8 + q, o.b[q]);
+            add(d + 12 + q, o.m[q]);
         }
     }
 }

@@ -2,11 +2,13 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
 #include "lpv/lpv_math.h"
-// Resolve: indirect diffuse light at every pixel. The accumulated LPV is sampled trilinearly at
-// the surface (in the finest cascade that holds it, blended into the next near its border),
-// evaluated against the clamped cosine lobe of the reversed normal and divided by the cell's
-// cross-section s^2 (intensity per cell -> irradiance, independent of the cell size); optionally
-// damped where the light grows against the normal (light bleeding through thin walls).
+// Resolve: indirect diffuse light at every pixel. The accumulated LPV is read half a cell in
+// front of the surface with trilinear weights that leave out the cells behind the surface's plane
+// (lpv_math.h, resolve_cell_coordinate), in the finest cascade that holds it, blended into the
+// next near its border; evaluated against the clamped cosine lobe of the reversed normal, masked
+// by the light's emitter normals (masked_irradiance): the volumes hold intensity per unit of the
+// cell's cross-section, so that is irradiance in W/m^2 whatever the cell size; optionally damped
+// where the light grows against the normal (light bleeding through thin walls).
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 1) uniform sampler2D gbuffer_albedo;
@@ -15,20 +17,23 @@ layout(binding = 3) uniform sampler2D gbuffer_depth;
 layout(binding = 4) uniform sampler3D acc_r;
 layout(binding = 5) uniform sampler3D acc_g;
 layout(binding = 6) uniform sampler3D acc_b;
-layout(binding = 7, rgba16f) uniform writeonly image2D out_indirect;
+layout(binding = 7) uniform sampler3D acc_m;
+layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 
 // Irradiance (W/m^2 per channel) from cascade c at world position p for normal n.
 vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
-    int count = lpv_cascades();
-    float size = float(lpv_n());
-    vec3 origin = lpv.cascade[c].origin_cell.xyz;
+    int size = lpv_n();
     float s = lpv.cascade[c].origin_cell.w;
-    // Cell units: cell k spans [k, k + 1) and its centre is texel k's centre.
-    vec3 q = clamp((p - origin) / s, vec3(0.5), vec3(size - 0.5));
-    vec3 uvw = vec3((float(c) * size + q.x) / (size * float(count)), q.y / size, q.z / size);
-    vec3 e = vec3(irradiance(texture(acc_r, uvw), n), irradiance(texture(acc_g, uvw), n),
-                  irradiance(texture(acc_b, uvw), n));
-    return e / (s * s);
+    vec3 q = resolve_cell_coordinate(p, n, lpv.cascade[c].origin_cell.xyz, s, size);
+    vec3 uvw = vec3((float(c * size) + q.x) / float(size * lpv_cascades()), q.y / float(size),
+                    q.z / float(size));
+    LpvCell v;
+    v.r = texture(acc_r, uvw);
+    v.g = texture(acc_g, uvw);
+    v.b = texture(acc_b, uvw);
+    v.m = texture(acc_m, uvw);
+    bool mask = (lpv.dims.w & LPV_FLAG_EMITTER_MASK) != 0u;
+    return cell_irradiance(v, n, mask);
 }
 
 // How far p is inside cascade c, in cells from its nearest face (negative: outside).

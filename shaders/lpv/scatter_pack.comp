@@ -13,6 +13,7 @@ layout(binding = 2, std430) readonly buffer Acc { float acc[]; };
 layout(binding = 3, LPV_FORMAT) uniform writeonly image3D out_r;
 layout(binding = 4, LPV_FORMAT) uniform writeonly image3D out_g;
 layout(binding = 5, LPV_FORMAT) uniform writeonly image3D out_b;
+layout(binding = 6, LPV_FORMAT) uniform writeonly image3D out_m;
 
 float load(int at) {
 #ifdef INTEGER_ATOMICS
@@ -25,14 +26,16 @@ float load(int at) {
 void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
-    int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t)) * 12;
-    vec4 r, g, b;
+    int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t)) * LPV_CELL_FLOATS;
+    vec4 r, g, b, m;
     for (int k = 0; k < 4; ++k) {
         r[k] = acc[i + k] + load(i + k);
         g[k] = acc[i + 4 + k] + load(i + 4 + k);
         b[k] = acc[i + 8 + k] + load(i + 8 + k);
+        m[k] = acc[i + 12 + k] + load(i + 12 + k);
     }
     imageStore(out_r, t, r);
     imageStore(out_g, t, g);
     imageStore(out_b, t, b);
+    imageStore(out_m, t, m);
 }

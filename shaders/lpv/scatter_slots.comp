@@ -24,33 +24,33 @@ void main() {
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
     int cell_index = lpv_index(c, cell);
-    int i = cell_index * 12;
-    vec4 r, g, b;
+    int i = cell_index * LPV_CELL_FLOATS;
+    LpvCell s;
     for (int k = 0; k < 4; ++k) {
-        r[k] = cur[i + k];
-        g[k] = cur[i + 4 + k];
-        b[k] = cur[i + 8 + k];
-        acc[i + k] += r[k];
-        acc[i + 4 + k] += g[k];
-        acc[i + 8 + k] += b[k];
+        s.r[k] = cur[i + k];
+        s.g[k] = cur[i + 4 + k];
+        s.b[k] = cur[i + 8 + k];
+        s.m[k] = cur[i + 12 + k];
     }
-    bool empty = all(equal(r, vec4(0.0))) && all(equal(g, vec4(0.0))) && all(equal(b, vec4(0.0)));
+    for (int k = 0; k < LPV_CELL_FLOATS; ++k) acc[i + k] += cur[i + k];
+    bool empty = cell_is_dark(s);
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
-    CellCorners corners = cell_corners(c, cell, occlusion && !empty);
+    CellFaces corners = cell_faces(c, cell, occlusion && !empty);
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         if (!lpv_inside(cell + neighbour_offset(nb))) continue;  // nobody reads that slot
-        ShRgb o;
+        LpvCell o;
         if (empty) {
-            o.r = o.g = o.b = vec4(0.0);
+            o.r = o.g = o.b = o.m = vec4(0.0);
         } else {
-            o = scatter_to(corners, nb, r, g, b);
+            o = scatter_to(corners, nb, s);
         }
         int cells = lpv_n() * lpv_n() * lpv_n() * lpv_cascades();
-        int s = nb * 12 * cells + cell_index;
+        int at = nb * LPV_CELL_FLOATS * cells + cell_index;
         for (int k = 0; k < 4; ++k) {
-            slots[s + k * cells] = o.r[k];
-            slots[s + (4 + k) * cells] = o.g[k];
-            slots[s + (8 + k) * cells] = o.b[k];
+            slots[at + k * cells] = o.r[k];
+            slots[at + (4 + k) * cells] = o.g[k];
+            slots[at + (8 + k) * cells] = o.b[k];
+            slots[at + (12 + k) * cells] = o.m[k];
         }
     }
 }

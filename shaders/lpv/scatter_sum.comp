@@ -15,15 +15,15 @@ void main() {
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
-    float sum[12];
-    for (int k = 0; k < 12; ++k) sum[k] = 0.0;
+    float sum[LPV_CELL_FLOATS];
+    for (int k = 0; k < LPV_CELL_FLOATS; ++k) sum[k] = 0.0;
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 source = cell - neighbour_offset(nb);
         if (!lpv_inside(source)) continue;
         int cells = lpv_n() * lpv_n() * lpv_n() * lpv_cascades();
-        int s = nb * 12 * cells + lpv_index(c, source);
-        for (int k = 0; k < 12; ++k) sum[k] += slots[s + k * cells];
+        int s = nb * LPV_CELL_FLOATS * cells + lpv_index(c, source);
+        for (int k = 0; k < LPV_CELL_FLOATS; ++k) sum[k] += slots[s + k * cells];
     }
-    int d = lpv_index(c, cell) * 12;
-    for (int k = 0; k < 12; ++k) next[d + k] = sum[k];
+    int d = lpv_index(c, cell) * LPV_CELL_FLOATS;
+    for (int k = 0; k < LPV_CELL_FLOATS; ++k) next[d + k] = sum[k];
 }

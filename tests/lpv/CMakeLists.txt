@@ -1,9 +1,11 @@
-# LPV maths and CPU reference (no GPU): SH constants, face table, injection, propagation, occlusion.
+# LPV maths and CPU reference (no GPU): SH constants, face table, injection, propagation, occlusion,
+# the emitter mask and the resolve.
 engine_add_test(lpv_math_tests LABELS unit SOURCES
     sh_basis_test.cpp
     face_table_test.cpp
     injection_test.cpp
     propagation_test.cpp
     occlusion_test.cpp
+    mask_test.cpp
     LIBS lpv_core)
 engine_add_test(lpv_module_unit_tests LABELS unit SOURCES cascade_placement_test.cpp LIBS eng::lpv)

@@ -72,13 +72,18 @@ TEST(Injection, VplLandsInCellHalfACellAlongItsNormal) {
     const Vpl vpl{glm::vec3(13.5f, 1.0f, 1.0f), glm::vec3(1, 0, 0), glm::vec3(1.0f, 2.0f, 3.0f)};
     lpv::inject_vpls(grid, std::span<const Vpl>(&vpl, 1));
     const std::size_t c = grid.index(glm::ivec3(2, 0, 0));
-    const glm::vec4 expected = sh::sh_cos(vpl.normal) / std::numbers::pi_v<float>;
+    // Per unit of the cell's cross-section: s^2 = 4.
+    const glm::vec4 expected = sh::sh_cos(vpl.normal) / (std::numbers::pi_v<float> * 4.0f);
     for (int k = 0; k < 4; ++k) {
         EXPECT_FLOAT_EQ(grid.r[c][k], expected[k]);
         EXPECT_FLOAT_EQ(grid.g[c][k], 2.0f * expected[k]);
         EXPECT_FLOAT_EQ(grid.b[c][k], 3.0f * expected[k]);
     }
     EXPECT_NEAR(lpv::total_flux(grid).g, 2.0f, 1e-6f);
+    // The mask: luminance flux per s^2 and the normal.
+    const float luminance = sh::luminance_of(vpl.flux) / 4.0f;
+    EXPECT_FLOAT_EQ(grid.m[c].w, luminance);
+    EXPECT_FLOAT_EQ(grid.m[c].x, luminance);
 }
 
 TEST(Injection, DropsVplsOutsideTheGridAndNonFiniteOnes) {
@@ -93,50 +98,58 @@ TEST(Injection, DropsVplsOutsideTheGridAndNonFiniteOnes) {
     EXPECT_EQ(lpv::total_flux(grid), glm::vec3(0.0f));
 }
 
-TEST(Injection, SurfelGoesToNearestGvCentreOnLpvCorners) {
+TEST(Injection, ASurfelCoversTheFaceOfEachAxisBetweenTheCellCentresAroundIt) {
     GvGrid gv(4, 1.0f, glm::vec3(0.0f));
-    // GV centres are at integer positions (LPV corners): (1.4, 2.6, 0.49) rounds to (1, 3, 0).
-    const Surfel s{glm::vec3(1.4f, 2.6f, 0.49f), glm::vec3(0, 0, 1), 0.5f};
+    // At (1.3, 2.6, 0.2): along X it lies between the centres of cells 0 and 1 (0.5 and 1.5), so
+    // it is on the face at x = 1 of cell (1, 2, 0); along Y between cells 2 and 3: the face at
+    // y = 3 of cell (1, 3, 0); it is parallel to Z's faces.
+    const glm::vec3 n = glm::normalize(glm::vec3(0.6f, 0.8f, 0.0f));
+    const Surfel s{glm::vec3(1.3f, 2.6f, 0.2f), n, 0.5f};
     lpv::inject_geometry(gv, std::span<const Surfel>(&s, 1));
-    EXPECT_EQ(gv.cell_centre(glm::ivec3(1, 3, 0)), glm::vec3(1.0f, 3.0f, 0.0f));
-    const glm::vec4 stored = gv.blocking[gv.index(glm::ivec3(1, 3, 0))];
-    const glm::vec4 expected = sh::sh_cos(s.normal) * 0.5f;
-    for (int k = 0; k < 4; ++k) EXPECT_FLOAT_EQ(stored[k], expected[k]);
+    EXPECT_FLOAT_EQ(gv.coverage[gv.index(glm::ivec3(1, 2, 0))].x, 0.5f * n.x);
+    EXPECT_FLOAT_EQ(gv.coverage[gv.index(glm::ivec3(1, 3, 0))].y, 0.5f * n.y);
+    float total = 0.0f;
+    for (const glm::vec4& c : gv.coverage) total += c.x + c.y + c.z + c.w;
+    EXPECT_FLOAT_EQ(total, 0.5f * (n.x + n.y));
     EXPECT_EQ(gv.at(glm::ivec3(-1, 0, 0)), glm::vec4(0.0f));
     EXPECT_EQ(gv.at(glm::ivec3(4, 0, 0)), glm::vec4(0.0f));
 }
 
-TEST(Injection, SurfelsInOneGvCellKeepPerCoefficientMaximum) {
+TEST(Injection, OneSourcesSurfelsAddUpAndAnotherSourceKeepsTheLarger) {
     GvGrid gv(4, 2.0f, glm::vec3(0.0f));
-    const std::vector<Surfel> surfels = {
-        {glm::vec3(2.1f, 2.0f, 2.0f), glm::vec3(1, 0, 0), 1.0f},
-        {glm::vec3(1.9f, 2.2f, 2.0f), glm::vec3(0, -1, 0), 2.0f},
-        {glm::vec3(2.0f, 2.0f, 1.8f), glm::vec3(0, 0, 1), 100.0f}};  // area clamps to s^2
-    lpv::inject_geometry(gv, surfels);
-    const glm::vec4 expected = glm::max(
-        glm::max(sh::sh_cos(glm::vec3(1, 0, 0)) * 0.25f, sh::sh_cos(glm::vec3(0, -1, 0)) * 0.5f),
-        sh::sh_cos(glm::vec3(0, 0, 1)));
-    const glm::vec4 stored = gv.blocking[gv.index(glm::ivec3(1, 1, 1))];
-    for (int k = 0; k < 4; ++k) EXPECT_FLOAT_EQ(stored[k], expected[k]);
-
-    // Independent of arrival order, as MAX blending / atomicMax are.
-    GvGrid reversed(4, 2.0f, glm::vec3(0.0f));
-    const std::vector<Surfel> back(surfels.rbegin(), surfels.rend());
-    lpv::inject_geometry(reversed, back);
-    EXPECT_EQ(reversed.blocking, gv.blocking);
+    // Two quarter-face surfels of one source on the face at x = 2 of cell (1, 1, 1): half covered.
+    const std::vector<Surfel> rsm = {{glm::vec3(2.1f, 2.5f, 2.5f), glm::vec3(1, 0, 0), 1.0f},
+                                     {glm::vec3(1.9f, 3.5f, 3.5f), glm::vec3(-1, 0, 0), 1.0f}};
+    lpv::inject_geometry(gv, rsm);
+    EXPECT_FLOAT_EQ(gv.coverage[gv.index(glm::ivec3(1, 1, 1))].x, 0.5f);
+    // A second source seeing the same surface: not counted twice.
+    const std::vector<Surfel> camera = {{glm::vec3(2.0f, 2.5f, 3.5f), glm::vec3(-1, 0, 0), 1.5f}};
+    lpv::inject_geometry(gv, camera);
+    EXPECT_FLOAT_EQ(gv.coverage[gv.index(glm::ivec3(1, 1, 1))].x, 0.5f);
+    // More than the face: covered, and no more.
+    const std::vector<Surfel> big = {{glm::vec3(2.0f, 2.5f, 3.5f), glm::vec3(1, 0, 0), 100.0f}};
+    lpv::inject_geometry(gv, big);
+    EXPECT_FLOAT_EQ(gv.coverage[gv.index(glm::ivec3(1, 1, 1))].x, 1.0f);
+    // Non-finite surfels are dropped.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const std::vector<Surfel> bad = {{glm::vec3(nan, 1.0f, 1.0f), glm::vec3(1, 0, 0), 1.0f},
+                                     {glm::vec3(1.0f, 1e30f, 1.0f), glm::vec3(0, 1, 0), 1.0f}};
+    const std::vector<glm::vec4> before = gv.coverage;
+    lpv::inject_geometry(gv, bad);
+    EXPECT_EQ(gv.coverage, before);
 }
 
-TEST(Injection, ALoneSurfelKeepsItsDirectionalCoefficients) {
-    // The maximum starts from "empty", not from zero: max(0, c) would drop the negative linear
-    // coefficient of an upward-facing floor surfel, making it block light isotropically.
+TEST(Injection, FaceVisibilityReadsTheFaceBetweenACellAndItsSource) {
     GvGrid gv(4, 1.0f, glm::vec3(0.0f));
-    const std::vector<Surfel> floor = {{glm::vec3(2.0f, 2.0f, 2.0f), glm::vec3(0, 1, 0), 1.0f}};
-    lpv::inject_geometry(gv, floor);
-    const glm::vec4 stored = gv.blocking[gv.index(glm::ivec3(2, 2, 2))];
-    EXPECT_FLOAT_EQ(stored.y, -sh::LPV_SH_COS_C1);
-    // Light falling onto the floor (travelling -Y) is blocked far more than light leaving it.
-    EXPECT_LT(sh::gv_visibility(stored, glm::vec3(0, -1, 0)), 0.3f);
-    EXPECT_GT(sh::gv_visibility(stored, glm::vec3(0, 1, 0)), 0.9f);
+    const glm::ivec3 dst(1, 2, 1);
+    gv.coverage[gv.index(dst)] = glm::vec4(0.1f, 0.2f, 0.3f, 0.0f);  // its lower faces
+    gv.coverage[gv.index(dst + glm::ivec3(1, 0, 0))].x = 0.4f;       // its upper faces
+    gv.coverage[gv.index(dst + glm::ivec3(0, 1, 0))].y = 0.5f;
+    gv.coverage[gv.index(dst + glm::ivec3(0, 0, 1))].z = 0.6f;
+    // Neighbour i's source is at dst - neighbour_dir(i): +X's source is below, on the lower face.
+    const float expected[6] = {0.9f, 0.6f, 0.8f, 0.5f, 0.7f, 0.4f};
+    for (int nb = 0; nb < 6; ++nb)
+        EXPECT_FLOAT_EQ(lpv::face_visibility(gv, dst, nb), expected[nb]) << nb;
 }
 
 TEST(LpvGrid, CellCentresAndLinearIndexFollowTheConvention) {
@@ -163,38 +176,6 @@ TEST(LpvGrid, RejectsAbsurdSizesAndCellSizes) {
     EXPECT_NO_THROW(ShGrid(1, 1e-3f, o));
 }
 
-TEST(LpvGrid, GvFaceTexcoordSamplesTheAverageOfTheFourFaceCorners) {
-    // A GPU-style trilinear fetch (texel centre k at (k + 0.5) / n, zero border) at the shared
-    // helper's coordinate must equal the reference's 4-corner average, for every neighbour.
-    std::mt19937 rng(17);
-    const int n = 6;
-    GvGrid gv(n, 1.0f, glm::vec3(0.0f));
-    for (glm::vec4& v : gv.blocking)
-        v = glm::vec4(uniform(rng, 0, 1), uniform(rng, -1, 1), uniform(rng, -1, 1),
-                      uniform(rng, -1, 1));
-    auto fetch = [&](glm::vec3 tc) {
-        const glm::vec3 u = tc * float(n) - 0.5f;
-        const glm::ivec3 i0(glm::floor(u));
-        const glm::vec3 t = u - glm::vec3(i0);
-        glm::vec4 sum(0.0f);
-        for (int c = 0; c < 8; ++c) {
-            const glm::ivec3 o(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-            const glm::vec3 w = glm::mix(glm::vec3(1.0f) - t, t, glm::vec3(o));
-            sum += w.x * w.y * w.z * gv.at(i0 + o);
-        }
-        return sum;
-    };
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (int nb = 0; nb < 6; ++nb) {
-                    const glm::ivec3 dst(i, j, k);
-                    const glm::vec4 a = fetch(sh::gv_face_texcoord(dst, nb, n));
-                    const glm::vec4 b = lpv::gv_at_face(gv, dst, nb);
-                    for (int c = 0; c < 4; ++c) ASSERT_NEAR(a[c], b[c], 1e-5f);
-                }
-}
-
 TEST(LpvResolve, TrilinearSampleIsExactAtCentresAndClampsAtEdges) {
     ShGrid grid(3, 2.0f, glm::vec3(0.0f));
     for (std::size_t c = 0; c < grid.cell_count(); ++c) {
@@ -204,15 +185,15 @@ TEST(LpvResolve, TrilinearSampleIsExactAtCentresAndClampsAtEdges) {
     }
     const glm::ivec3 cell(1, 2, 0);
     const std::size_t idx = grid.index(cell);
-    const lpv::ShRgb at = lpv::sample_trilinear(grid, grid.cell_centre(cell));
+    const lpv::LpvCell at = lpv::sample_trilinear(grid, grid.cell_centre(cell));
     EXPECT_FLOAT_EQ(at.r.x, float(idx));
     EXPECT_FLOAT_EQ(at.g.y, 2.0f * float(idx));
     EXPECT_FLOAT_EQ(at.b.w, -float(idx));
     // Midway between cells (0,0,0) and (1,0,0) along x.
-    const lpv::ShRgb mid = lpv::sample_trilinear(grid, glm::vec3(2.0f, 1.0f, 1.0f));
+    const lpv::LpvCell mid = lpv::sample_trilinear(grid, glm::vec3(2.0f, 1.0f, 1.0f));
     EXPECT_FLOAT_EQ(mid.r.x, 0.5f * (0.0f + 1.0f));
     // Outside the grid: clamped to the outermost centre.
-    const lpv::ShRgb out = lpv::sample_trilinear(grid, glm::vec3(-50.0f, 5.0f, 1.0f));
+    const lpv::LpvCell out = lpv::sample_trilinear(grid, glm::vec3(-50.0f, 5.0f, 1.0f));
     EXPECT_FLOAT_EQ(out.r.x, float(grid.index(glm::ivec3(0, 2, 0))));
 }
 
@@ -223,7 +204,7 @@ TEST(LpvResolve, SurfaceFacingTheLightReceivesItAndBackFacingOneDoesNot) {
     // <sh_cos(x), sh_cos(x)> / pi = (pi / 4 + pi / 3) / pi = 7 / 12.
     EXPECT_NEAR(facing, 7.0f / 12.0f, 1e-6f);
     EXPECT_EQ(lpv::irradiance(c, glm::vec3(1, 0, 0)), 0.0f);
-    lpv::ShRgb rgb{c, 2.0f * c, glm::vec4(0.0f)};
+    lpv::LpvCell rgb{c, 2.0f * c, glm::vec4(0.0f), glm::vec4(0.0f)};
     const glm::vec3 e = lpv::irradiance(rgb, glm::vec3(-1, 0, 0));
     EXPECT_NEAR(e.g, 2.0f * facing, 1e-6f);
     EXPECT_EQ(e.b, 0.0f);

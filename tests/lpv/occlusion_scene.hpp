@@ -2,7 +2,7 @@
 // The occlusion test scene, shared by the CPU reference test and the GPU variants' test.
 //
 // Cell size 1, 24^3 cells: a VPL with normal +X in cell (5, 12, 12); a wall of surfels of area s^2
-// facing the VPL (normal -X) on the GV plane x = 8, i.e. on the faces between LPV cells x = 7 and
+// facing the VPL (normal -X) on the plane x = 8, i.e. on the faces between LPV cells x = 7 and
 // x = 8, covering the whole grid cross-section (optionally with a square hole); the receiver
 // region is every cell with x >= 8, behind the wall. 8 iterations.
 #include <lpv/cpu_reference.hpp>
@@ -17,7 +17,7 @@ inline constexpr int kOcclusionIterations = 8;
 inline const glm::ivec3 kSourceCell(5, 12, 12);
 
 struct Hole {
-    int lo = 0, hi = -1;  // GV indices [lo, hi] left open on both in-plane axes
+    int lo = 0, hi = -1;  // cells [lo, hi] whose faces stay open, on both in-plane axes
 };
 
 inline GvGrid occlusion_wall(Hole hole = {}) {

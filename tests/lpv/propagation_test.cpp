@@ -38,14 +38,22 @@
 //    So one open-volume step multiplies a VPL's flux by a factor in [1.1136, 1.1410].
 //  - For any volume made of non-negative cosine lobes (all that injection and propagation
 //    produce), max(0, sum_k I_k) <= sum_k max(0, I_k), so every later step also multiplies the
-//    total by a factor in [1, 1.1410]: the 2-band clamp makes LPV light grow by at most 14% per
-//    step in the open, and absorption (GV, leaving the grid) is what keeps it bounded.
+//    total by a factor in [1, 1.1410]: the uncompensated 2-band clamp makes LPV light grow by up
+//    to 14% per step in the open.
+//  - That growth is taken back: every face flux of a source is multiplied by
+//    lpv_math.h's clamp_compensation, the inverse of the continuous clamped integral's gain for
+//    the source's own lobe ratio g (pi m (2 + g + 1/g) / (4 pi m) for g > 1; 9/8 for a VPL). What
+//    remains is the quadrature's error: one step from a VPL keeps [1.11362, 1.14091] * 8/9 =
+//    [0.9899, 1.0142] of its flux, and later steps change it by a few percent at most.
 #include <lpv/cpu_reference.hpp>
+#include <lpv/settings.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -64,12 +72,15 @@ constexpr double measured_min_ratio = 1.11362;
 constexpr double measured_max_ratio = 1.14091;
 
 // S(n) / F through the shared functions, with or without the clamp.
-double quadrature_ratio(glm::vec3 n, bool clamp) {
+// The paper's standard step evaluates the intensity at the face centres' directions, the
+// direction-preserving step over the faces (at their pencils).
+double quadrature_ratio(glm::vec3 n, bool clamp,
+                        lpv::PropagationMode mode = lpv::PropagationMode::standard) {
     const glm::vec4 c = sh::vpl_coeffs(n, 1.0f);
     double sum = 0.0;
     for (int i = 0; i < sh::LPV_NEIGHBOUR_COUNT; ++i) {
         for (int f = 0; f < sh::LPV_FACE_COUNT; ++f) {
-            const double intensity = glm::dot(c, sh::sh_dir(sh::face_dir(i, f)));
+            const double intensity = glm::dot(c, sh::sh_dir(sh::face_sample_dir(i, f, int(mode))));
             sum += sh::face_solid_angle(f) * (clamp ? std::max(0.0, intensity) : intensity);
         }
     }
@@ -86,8 +97,9 @@ ShGrid single_vpl(int n, glm::ivec3 cell, glm::vec3 normal, glm::vec3 flux) {
 
 TEST(Propagation, UnclampedFaceQuadratureConservesFluxExactly) {
     std::mt19937 rng(21);
-    for (int trial = 0; trial < 100; ++trial)
-        EXPECT_NEAR(quadrature_ratio(lpv::test::random_unit(rng), false), 1.0, 1e-6);
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving})
+        for (int trial = 0; trial < 100; ++trial)
+            EXPECT_NEAR(quadrature_ratio(lpv::test::random_unit(rng), false, mode), 1.0, 1e-6);
 }
 
 TEST(Propagation, QuadratureOfClampedLobeStaysWithinMeasuredBound) {
@@ -114,39 +126,134 @@ TEST(Propagation, QuadratureOfClampedLobeStaysWithinMeasuredBound) {
     EXPECT_NEAR(quadrature_ratio(glm::normalize(glm::vec3(1, 1, 1)), true), 1.12583, 1e-5);
 }
 
-TEST(Propagation, OneStepInOpenVolumeKeepsFluxWithinTwoBandBound) {
-    std::mt19937 rng(4);
-    const GvGrid open(32, 1.0f, glm::vec3(0.0f));
-    for (int trial = 0; trial < 12; ++trial) {
-        const glm::vec3 n = lpv::test::random_unit(rng);
-        const glm::vec3 flux(1.0f, 2.5f, 0.25f);
-        const ShGrid injected = single_vpl(32, glm::ivec3(16), n, flux);
-        ShGrid step;
-        lpv::propagate_step(injected, open, step);
-        const glm::vec3 ratio = lpv::total_flux(step) / flux;
-        for (int ch = 0; ch < 3; ++ch) {
-            EXPECT_GE(ratio[ch], measured_min_ratio - 1e-5);
-            EXPECT_LE(ratio[ch], measured_max_ratio + 1e-5);
-            EXPECT_NEAR(ratio[ch], quadrature_ratio(n, true), 2e-5);
-        }
+TEST(Propagation, ClampCompensationIsTheInverseGainOfTheClampedIntegral) {
+    // I(w) = m (1 + g cos t) clamped at zero: the integral over the sphere, divided by the
+    // unclamped flux 4 pi m, is what clamp_compensation undoes.
+    for (double g : {0.0, 0.5, 1.0, 1.2, 1.5, 2.0, 2.5, 2.99}) {
+        const double m = 0.37;
+        const glm::dvec3 d = glm::normalize(glm::dvec3(0.3, -0.8, 0.5));
+        const double clamped = lpv::test::integrate_sphere(
+            [&](glm::dvec3 w) { return std::max(0.0, m * (1.0 + g * glm::dot(d, w))); });
+        // Coefficients with mean intensity m and |band 1| g m / C1 along d, in the basis order.
+        const glm::dvec3 v = d * (g * m / sh::LPV_SH_C1);
+        const glm::vec4 c(float(m / sh::LPV_SH_C0), float(-v.y), float(v.z), float(-v.x));
+        EXPECT_NEAR(sh::clamp_compensation(c, sh::LPV_PROPAGATION_STANDARD),
+                    4.0 * std::numbers::pi * m / clamped, 2e-5)
+            << "g = " << g;
     }
+    // A VPL's cosine lobe (g = 2): the clamp adds 1/8 of its flux.
+    EXPECT_NEAR(sh::clamp_compensation(sh::vpl_coeffs(glm::vec3(0, 0, 1), 3.0f), 0), 8.0 / 9.0,
+                1e-6);
+    EXPECT_EQ(sh::clamp_compensation(glm::vec4(0.0f), 0), 1.0f);
+    EXPECT_EQ(sh::clamp_compensation(glm::vec4(-1.0f, 0.5f, 0.0f, 0.0f), 1), 1.0f);
 }
 
-TEST(Propagation, LaterOpenVolumeStepsGrowFluxByAtMostTheLobeBound) {
-    std::mt19937 rng(8);
+TEST(Propagation, OneCompensatedStepKeepsAVplsFluxToTheQuadratureError) {
+    // A VPL's lobe has g = 2, compensated by 8/9: one open step carries the clamped 30-face
+    // quadrature of the lobe times 8/9. For the standard step that is [0.9899, 1.0142] of the
+    // flux (the derivation's measured bounds times 8/9); the direction-preserving step's face
+    // averages clamp a little less, compensated with the pencil's length (measured below over
+    // random normals: 0.989 .. 1.012).
+    std::mt19937 rng(4);
     const GvGrid open(32, 1.0f, glm::vec3(0.0f));
-    ShGrid current = single_vpl(32, glm::ivec3(16), lpv::test::random_unit(rng), glm::vec3(1.0f));
-    float previous = lpv::total_flux(current).r;
-    // 8 steps from the centre stay 8 cells inside the boundary: nothing leaves the grid.
-    for (int it = 0; it < 8; ++it) {
-        ShGrid next;
-        lpv::propagate_step(current, open, next);
-        const float now = lpv::total_flux(next).r;
-        EXPECT_GE(now / previous, 1.0f - 1e-5f) << "iteration " << it + 1;
-        EXPECT_LE(now / previous, measured_max_ratio + 1e-5) << "iteration " << it + 1;
-        previous = now;
-        current = std::move(next);
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+        for (int trial = 0; trial < 12; ++trial) {
+            const glm::vec3 n = lpv::test::random_unit(rng);
+            const glm::vec3 flux(1.0f, 2.5f, 0.25f);
+            const ShGrid injected = single_vpl(32, glm::ivec3(16), n, flux);
+            ShGrid step;
+            lpv::propagate_step(injected, open, step, mode);
+            const glm::vec3 ratio = lpv::total_flux(step) / flux;
+            const double compensation =
+                sh::clamp_compensation(injected.r[injected.index(glm::ivec3(16))], int(mode));
+            for (int ch = 0; ch < 3; ++ch) {
+                EXPECT_NEAR(ratio[ch], quadrature_ratio(n, true, mode) * compensation, 2e-5);
+                if (mode == lpv::PropagationMode::standard) {
+                    EXPECT_GE(ratio[ch], measured_min_ratio * 8.0 / 9.0 - 1e-5);
+                    EXPECT_LE(ratio[ch], measured_max_ratio * 8.0 / 9.0 + 1e-5);
+                }
+            }
+        }
     }
+    double lo = 10.0, hi = 0.0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const glm::vec3 n = lpv::test::random_unit(rng);
+        const double r = quadrature_ratio(n, true, lpv::PropagationMode::direction_preserving) *
+                         sh::clamp_compensation(sh::vpl_coeffs(n, 1.0f),
+                                                sh::LPV_PROPAGATION_DIRECTION_PRESERVING);
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+    }
+    std::printf("direction-preserving step of a VPL: %.4f .. %.4f of its flux\n", lo, hi);
+    EXPECT_GE(lo, 0.985);
+    EXPECT_LE(hi, 1.015);
+}
+
+TEST(Propagation, LaterOpenStepsChangeTheFluxByLessThanTheFixedPointBound) {
+    // After the first step a cell holds a sum of lobes with any g; compensation is exact for the
+    // continuous clamped integral, so what is left is the 30-face quadrature's error. The
+    // fixed-point path sizes its headroom with lpv::kStepGrowth per step: it must bound it.
+    std::mt19937 rng(8);
+    const GvGrid open(40, 1.0f, glm::vec3(0.0f));
+    double lo = 10.0, hi = 0.0;
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+        for (int trial = 0; trial < 4; ++trial) {
+            ShGrid current =
+                single_vpl(40, glm::ivec3(20), lpv::test::random_unit(rng), glm::vec3(1.0f));
+            float previous = lpv::total_flux(current).r;
+            // 16 steps from the centre stay 4 cells inside the boundary: nothing leaves the grid.
+            for (int it = 0; it < 16; ++it) {
+                ShGrid next;
+                lpv::propagate_step(current, open, next, mode);
+                const float now = lpv::total_flux(next).r;
+                lo = std::min(lo, double(now / previous));
+                hi = std::max(hi, double(now / previous));
+                previous = now;
+                current = std::move(next);
+            }
+        }
+    }
+    std::printf("compensated open steps change the flux by a factor in [%.4f, %.4f]\n", lo, hi);
+    EXPECT_LE(hi, double(lpv::kStepGrowth));
+    EXPECT_GE(lo, 1.0 / double(lpv::kStepGrowth));
+}
+
+// Flux-weighted mean distance (in cells) of a volume's light from `from`.
+double mean_distance(const ShGrid& grid, glm::ivec3 from) {
+    double flux = 0.0, weighted = 0.0;
+    for (int k = 0; k < grid.n; ++k)
+        for (int j = 0; j < grid.n; ++j)
+            for (int i = 0; i < grid.n; ++i) {
+                const double f = grid.r[grid.index(glm::ivec3(i, j, k))].x;
+                flux += f;
+                weighted += f * glm::length(glm::vec3(glm::ivec3(i, j, k) - from));
+            }
+    return weighted / flux;
+}
+
+TEST(Propagation, DirectionPreservingLightTravelsOnWhereStandardLightDiffuses) {
+    // A VPL in the open, 16 steps: a ballistic beam would be 16 cells away. The standard step
+    // turns 4/5 of a beam's light sideways every step, so its light random-walks (mean distance
+    // ~ sqrt(steps)); the direction-preserving step keeps the direction it crossed a face in.
+    const GvGrid open(48, 1.0f, glm::vec3(0.0f));
+    const glm::ivec3 at(24, 24, 24);
+    std::map<lpv::PropagationMode, double> distance;
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+        ShGrid current = single_vpl(48, at, glm::normalize(glm::vec3(2, 1, 0)), glm::vec3(1.0f));
+        for (int it = 0; it < 16; ++it) {
+            ShGrid next;
+            lpv::propagate_step(current, open, next, mode);
+            current = std::move(next);
+        }
+        distance[mode] = mean_distance(current, at);
+        EXPECT_NEAR(lpv::total_flux(current).r, 1.0, 0.05);
+    }
+    const double standard = distance[lpv::PropagationMode::standard];
+    const double preserving = distance[lpv::PropagationMode::direction_preserving];
+    std::printf("mean distance after 16 steps: standard %.2f cells, direction-preserving %.2f\n",
+                standard, preserving);
+    EXPECT_LT(standard, 5.0);    // measured 4.3
+    EXPECT_GT(preserving, 7.5);  // measured 8.1
 }
 
 TEST(Propagation, LightMovesOneCellPerStepAndNotBehindTheLobe) {

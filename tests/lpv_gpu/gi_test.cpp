@@ -64,9 +64,10 @@ TEST_F(Gi, InjectedFluxDoesNotDependOnTheRsmSize) {
     EXPECT_LT(flux.back(), 5000.0);
 }
 
-TEST_F(Gi, OneStepInAnOpenVolumeKeepsTheFluxWithinTheTwoBandBound) {
+TEST_F(Gi, OneStepInAnOpenVolumeKeepsTheFluxToTheQuadratureError) {
     // Derivation in tests/lpv/propagation_test.cpp: one step emits the 30-face quadrature of the
-    // clamped 2-band lobe, between 1.11362 and 1.14091 times the VPL's flux for any normal.
+    // clamped 2-band lobe, between 1.11362 and 1.14091 times the VPL's flux for any normal, and
+    // the clamp's compensation (8/9 for a VPL's lobe) brings that to [0.9899, 1.0142].
     mod::Registry registry;
     auto& module = registry.add<lpv::LpvModule>(context());
     module.settings.propagations = 1;
@@ -80,12 +81,12 @@ TEST_F(Gi, OneStepInAnOpenVolumeKeepsTheFluxWithinTheTwoBandBound) {
         const lpv::ShGrid acc =
             run_propagation(context(), pipelines(), module, registry, "compute-gather", v);
         const double step = lpv::total_flux(acc).r - 1.0;  // accumulation = injected (1 W) + step
-        EXPECT_GE(step, 1.11362 - 1e-4) << n.x << "," << n.y << "," << n.z;
-        EXPECT_LE(step, 1.14091 + 1e-4) << n.x << "," << n.y << "," << n.z;
+        EXPECT_GE(step, 1.11362 * 8.0 / 9.0 - 1e-4) << n.x << "," << n.y << "," << n.z;
+        EXPECT_LE(step, 1.14091 * 8.0 / 9.0 + 1e-4) << n.x << "," << n.y << "," << n.z;
     }
 }
 
-TEST_F(Gi, AWallBlocksMostLightAndADoorwayLetsItThrough) {
+TEST_F(Gi, ACoveredWallBlocksAllLightAndADoorwayLetsItThrough) {
     mod::Registry registry;
     auto& module = registry.add<lpv::LpvModule>(context());
     module.settings.propagations = lpv::test::kOcclusionIterations;
@@ -103,8 +104,9 @@ TEST_F(Gi, AWallBlocksMostLightAndADoorwayLetsItThrough) {
         lpv::test::region_flux(run(lpv::test::occlusion_wall(door), true), lpv::test::kWallX);
     std::printf("behind the wall: %.3f of the unoccluded flux; with a doorway %.3f\n", solid / open,
                 doorway / open);
-    EXPECT_LT(solid / open, 0.35);  // see tests/lpv/occlusion_test.cpp for why 0.35
-    EXPECT_GT(doorway, 2.5 * solid);
+    // Every path behind the wall crosses a covered face (tests/lpv/occlusion_test.cpp).
+    EXPECT_EQ(solid, 0.0);
+    EXPECT_GT(doorway, 0.1 * open);
 }
 
 std::vector<glm::vec4> cells_of(const rg::ImageReadback& rb) {
@@ -119,7 +121,6 @@ TEST_F(Gi, CascadesStayPutForSubCellMovesAndShiftByWholeCells) {
     samples::Renderer r(context(), atrium);
     r.settings = cornell_settings();
     r.settings.lpv.cell_size = 0.25f;
-    r.settings.lpv.camera_gv = false;  // the camera's surfels move with it; the sun's do not
     const uint32_t n = r.settings.lpv.grid, width = n * r.settings.lpv.cascades;
     scene::Camera camera = atrium.cameras[0];
     const float cell = r.settings.lpv.cell_size;
@@ -221,10 +222,11 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     // Same maths, different schedules: gather vs scatter sum the same terms in another order,
     // the graphics forms round every blend to the f16 targets (the default format) where compute
     // rounds once per pass. Stated tolerance: no pixel of the final frame differs by more than
-    // 1 % of the frame's brightest value (measured at most 0.36 %), and the indirect layers'
-    // means agree within 1.5 % (measured: compute scatter +0.24 %, which keeps its iterations
-    // in f32 buffers; graphics scatter -0.94 %, which blends 6 small contributions per cell and
-    // iteration into f16 targets, where adds below half an ulp of the accumulation are lost).
+    // 1 % of the frame's brightest value (measured at most 0.47 %), and the indirect layers'
+    // means agree within 2.5 % (measured with 16 propagations: compute scatter +0.5 %, which
+    // keeps its iterations in f32 buffers; graphics scatter -1.6 %, which blends 6 small
+    // contributions per cell and iteration into f16 targets, where adds below half an ulp of the
+    // accumulation are lost, and loses more the more iterations it blends).
     const scene::Scene atrium = scene::atrium();
     samples::Renderer r(context(), atrium);
     r.settings.width = 160;
@@ -252,7 +254,7 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
             name.c_str(), d.max_abs, 100.0 * d.max_abs / peak, m.g, ref_mean.g);
         EXPECT_TRUE(images_match(images.first, ref_final, 0.01f * peak, 0.0, "variant_" + name))
             << name;
-        EXPECT_NEAR(m.g / ref_mean.g, 1.0, 0.015) << name;
+        EXPECT_NEAR(m.g / ref_mean.g, 1.0, 0.025) << name;
     }
 }
 

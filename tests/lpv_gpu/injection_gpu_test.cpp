@@ -1,15 +1,14 @@
-// Graphics injection (lpv.inject.graphics: points with additive / MAX blending) against compute
+// Graphics injection (lpv.inject.graphics: points with additive blending) against compute
 // injection (lpv.inject.compute: atomics) on the Cornell box, through the whole frame of
-// samples::Renderer (direct G-buffer, RSM, injection, propagation, resolve), f32 volumes (and
-// once f16, the default, with its own tolerance).
+// samples::Renderer (direct G-buffer, RSM, voxelization, injection, propagation, resolve), f32
+// volumes (and once f16, the default, with its own tolerance); and the voxelized geometry volume
+// against the faces a quad covers.
 //
-// Both sides evaluate the same maths in single precision on the same VPLs and surfels; only the
-// order of the additions differs (float atomics against blending in primitive order), so the
-// injected SH agree to rounding: relative to the largest coefficient, 1e-4 (as the propagation
-// tests). The GV is a per-coefficient maximum, which does not depend on the order: the same
-// values, once the graphics path's empty sentinel (LPV_GV_EMPTY, MAX's identity) and the compute
-// path's empty 0 are both mapped to 0. The accumulated light of the graphics variants, which
-// starts from these volumes, matches the compute variant's to the same tolerance.
+// Both injections evaluate the same maths in single precision on the same VPLs; only the order
+// of the additions differs (float atomics against blending in primitive order), so the injected
+// SH and masks agree to rounding: relative to the largest coefficient, 1e-4 (as the propagation
+// tests). The accumulated light of the graphics variants, which starts from these volumes,
+// matches the compute variant's to the same tolerance.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,12 +22,15 @@
 namespace eng::test {
 namespace {
 
-const std::vector<std::string> kSh = {"lpv.injected.r", "lpv.injected.g", "lpv.injected.b"};
-const std::vector<std::string> kAccum = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b"};
+const std::vector<std::string> kSh = {"lpv.injected.r", "lpv.injected.g", "lpv.injected.b",
+                                      "lpv.injected.m"};
+const std::vector<std::string> kAccum = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b",
+                                         "lpv.accum.m"};
 const std::string kGv = "lpv.gv";
 
+// R, G, B and the emitter mask of the injected and accumulated light, and the GV.
 struct Frame {
-    std::vector<glm::vec4> sh[3], gv, accum[3];
+    std::vector<glm::vec4> sh[4], gv, accum[4];
 };
 
 std::vector<glm::vec4> cells(const rg::ImageReadback& rb) {
@@ -46,7 +48,7 @@ Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& var
     capture.insert(capture.end(), kAccum.begin(), kAccum.end());
     r.render(s.cameras[0], s.lights[0], capture);
     Frame f;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 4; ++c) {
         f.sh[c] = cells(r.readback(kSh[c]));
         f.accum[c] = cells(r.readback(kAccum[c]));
     }
@@ -70,11 +72,6 @@ double relative_error(const std::vector<glm::vec4>* a, const std::vector<glm::ve
     return ref > 0 ? diff / ref : diff;
 }
 
-// lpv_gv_value's rule for the graphics path's empty cells (LPV_GV_EMPTY = -32768).
-bool gv_empty(const glm::vec4& v) {
-    return v.x <= -16384.0f;
-}
-
 // A 160x120 frame with volumes in `format`.
 void small_frame(samples::Renderer& r, lpv::VolumeFormat format) {
     r.settings.width = 160;
@@ -90,47 +87,103 @@ TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     small_frame(r, lpv::VolumeFormat::Float32);
     const Frame compute = render(r, cornell, "compute-gather");
     const Frame graphics = render(r, cornell, "graphics-gather");
-
     const double sh_error = relative_error(graphics.sh, compute.sh, 3);
-    // Empty GV cells: 0 from compute, the sentinel from graphics; compared as 0.
-    std::vector<glm::vec4> gv_graphics = graphics.gv;
-    size_t occupied_graphics = 0, occupied_compute = 0, sentinel_in_compute = 0;
-    for (glm::vec4& v : gv_graphics) {
-        if (gv_empty(v)) {
-            v = glm::vec4(0.0f);
-        } else {
-            ++occupied_graphics;
+    const double mask_error = relative_error(&graphics.sh[3], &compute.sh[3], 1);
+    double dc = 0, mask = 0;
+    size_t lit = 0;
+    for (size_t i = 0; i < compute.sh[0].size(); ++i) {
+        dc += compute.sh[0][i].x;
+        mask += compute.sh[3][i].w;
+        lit += compute.sh[0][i].x > 0.0f;
+    }
+    std::printf(
+        "injection graphics vs compute: SH relative error %.3g, mask %.3g; %zu lit cells; red DC "
+        "sum %.4g, mask luminance sum %.4g\n",
+        sh_error, mask_error, lit, dc, mask);
+    RecordProperty("sh_relative_error", std::to_string(sh_error));
+    // The volumes really hold something.
+    EXPECT_GT(lit, 10u);
+    EXPECT_GT(dc, 0.0);
+    EXPECT_GT(mask, 0.0);
+    EXPECT_LT(sh_error, 1e-4);
+    EXPECT_LT(mask_error, 1e-4);
+    // Both variants voxelize the same geometry.
+    EXPECT_EQ(graphics.gv, compute.gv);
+}
+
+// A scene of one quad of `size` x `size` m centred at `centre` with normal `n`, lit from above,
+// seen from far away.
+scene::Scene quad_scene(glm::vec3 centre, glm::vec3 n, float size) {
+    scene::Scene s;
+    s.name = "quad";
+    n = glm::normalize(n);
+    const glm::vec3 t = glm::normalize(
+        glm::cross(n, std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+    const glm::vec3 b = glm::cross(n, t);
+    for (int k = 0; k < 4; ++k) {
+        const float u = (k & 1) ? 0.5f : -0.5f, v = (k & 2) ? 0.5f : -0.5f;
+        s.vertices.push_back({centre + size * (u * t + v * b), n, {0, 0}});
+    }
+    s.indices = {0, 1, 3, 0, 3, 2};
+    s.draws.push_back({0, 6, 0, 0});
+    s.meshes.push_back({"quad", 1});
+    s.materials.push_back({});
+    s.lights.push_back({});
+    scene::Camera c;
+    c.position = centre + glm::vec3(0.3f, 0.2f, 1.0f) * 8.0f;
+    c.forward = glm::normalize(centre - c.position);
+    c.up = glm::normalize(glm::cross(glm::cross(c.forward, glm::vec3(0, 1, 0)), c.forward));
+    s.cameras.push_back(c);
+    return s;
+}
+
+TEST_F(Injection, VoxelizationCoversTheFacesAQuadCrossesAndNoOthers) {
+    // One cascade of 16^3 cells of 0.25 m over a 2 m quad: the GV's coverage of the faces of each
+    // axis must add up to the quad's area projected onto that axis (each face a cell's area), a
+    // face well inside the quad's shadow along its axis be covered fully and no face of an axis
+    // the quad is parallel to be covered at all.
+    struct Case {
+        glm::vec3 n;
+        const char* name;
+    };
+    for (const Case& c : {Case{{1, 0, 0}, "a wall facing +X"},
+                          Case{glm::normalize(glm::vec3(1, 0, 1)), "a wall at 45 degrees"}}) {
+        const glm::vec3 centre(1.07f, 0.93f, 1.11f);
+        const float size = 2.0f, cell = 0.25f;
+        const scene::Scene quad = quad_scene(centre, c.n, size);
+        samples::Renderer r(context(), quad);
+        small_frame(r, lpv::VolumeFormat::Float32);
+        r.settings.lpv.cascades = 1;
+        r.settings.lpv.grid = 16;
+        r.settings.lpv.cell_size = cell;
+        r.render(quad.cameras[0], quad.lights[0], {kGv});
+        const std::vector<glm::vec4> gv = cells(r.readback(kGv));
+        glm::dvec3 total(0.0);
+        int full = 0;
+        for (const glm::vec4& v : gv) {
+            for (int a = 0; a < 3; ++a) {
+                total[a] += v[a];
+                EXPECT_GE(v[a], 0.0f);
+                EXPECT_LE(v[a], 1.0f);
+            }
+            full += v.x >= 0.999f;
+        }
+        const glm::dvec3 expected = glm::dvec3(glm::abs(c.n)) * double(size * size / (cell * cell));
+        std::printf(
+            "%s: coverage per axis %.2f %.2f %.2f (area / s^2 projected: %.2f %.2f %.2f), "
+            "%d fully covered X faces\n",
+            c.name, total.x, total.y, total.z, expected.x, expected.y, expected.z, full);
+        for (int a = 0; a < 3; ++a) {
+            // 2 x 2 samples per face, at pixel centres: the pixels along the quad's edges are in or
+            // out, up to half its perimeter in pixels (a 45-degree quad: ~4 % of its area,
+            // measured 6 % on one axis).
+            EXPECT_NEAR(total[a], expected[a], 0.08 * expected[a] + 1.0) << c.name << " axis " << a;
+        }
+        EXPECT_EQ(total.y, 0.0) << c.name;
+        if (c.n.z == 0.0f) {
+            EXPECT_GE(full, 36) << c.name;  // 8 x 8 faces, less the edges
         }
     }
-    for (const glm::vec4& v : compute.gv) {
-        if (v != glm::vec4(0.0f)) ++occupied_compute;
-        if (gv_empty(v)) ++sentinel_in_compute;
-    }
-    const double gv_error = relative_error(&gv_graphics, &compute.gv, 1);
-    double dc = 0;
-    for (const glm::vec4& v : compute.sh[0]) dc += v.x;
-    std::printf(
-        "injection graphics vs compute: SH relative error %.3g, GV relative error %.3g; GV cells "
-        "occupied %zu (graphics) / %zu (compute) of %zu; red DC sum %.4g\n",
-        sh_error, gv_error, occupied_graphics, occupied_compute, compute.gv.size(), dc);
-    RecordProperty("sh_relative_error", std::to_string(sh_error));
-    RecordProperty("gv_relative_error", std::to_string(gv_error));
-    // The volumes really hold something: light and blockers in many cells.
-    EXPECT_GT(dc, 0.0);
-    EXPECT_GT(occupied_compute, 100u);
-    EXPECT_EQ(sentinel_in_compute, 0u);
-    EXPECT_EQ(occupied_graphics, occupied_compute);
-    EXPECT_LT(sh_error, 1e-4);
-    EXPECT_LT(gv_error, 1e-6);
-
-    // The camera's surfels (draw 2) matter here: without them the GV differs, so the parity
-    // above covers them too.
-    r.settings.lpv.camera_gv = false;
-    const Frame rsm_only = render(r, cornell, "compute-gather");
-    size_t differ = 0;
-    for (size_t i = 0; i < compute.gv.size(); ++i) differ += rsm_only.gv[i] != compute.gv[i];
-    std::printf("GV cells changed by the camera's surfels: %zu\n", differ);
-    EXPECT_GT(differ, 10u);
 }
 
 TEST_F(Injection, FixedPointAtomicsInjectLikeFloatAtomics) {
@@ -144,13 +197,14 @@ TEST_F(Injection, FixedPointAtomicsInjectLikeFloatAtomics) {
     const Frame floats = render(r, cornell, "compute-scatter");
     r.settings.lpv.integer_atomics = true;
     const Frame fixed = render(r, cornell, "compute-scatter");
-    const double sh = relative_error(fixed.sh, floats.sh, 3);
-    const double accum = relative_error(fixed.accum, floats.accum, 3);
+    const double sh = relative_error(fixed.sh, floats.sh, 4);
+    const double accum = relative_error(fixed.accum, floats.accum, 4);
     std::printf("fixed point vs float atomics: injected %.3g, accumulated %.3g (relative)\n", sh,
                 accum);
     EXPECT_LT(sh, 1e-4);
     EXPECT_LT(accum, 1e-3);
-    EXPECT_EQ(fixed.gv, floats.gv);  // the GV's max never used float atomics
+    // The voxelization's fixed point: 2^-16 per fragment's share of a face.
+    EXPECT_LT(relative_error(&fixed.gv, &floats.gv, 1), 1e-4);
 }
 
 TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
@@ -161,7 +215,7 @@ TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
     const Frame compute = render(r, cornell, "compute-gather");
     for (const std::string variant : {"graphics-gather", "graphics-scatter"}) {
         const Frame graphics = render(r, cornell, variant);
-        const double error = relative_error(graphics.accum, compute.accum, 3);
+        const double error = relative_error(graphics.accum, compute.accum, 4);
         std::printf("%s vs compute-gather, %u propagations: accumulation relative error %.3g\n",
                     variant.c_str(), r.settings.lpv.propagations, error);
         EXPECT_LT(error, 1e-4) << variant;
@@ -177,8 +231,7 @@ TEST_F(Injection, HalfFloatVolumesAreBlendedWithinHalfPrecision) {
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
     small_frame(r, lpv::VolumeFormat::Float16);
-    std::vector<std::string> capture = kSh;
-    capture.push_back(kGv);
+    const std::vector<std::string> capture = kSh;
     auto half_frame = [&](const std::string& variant) {
         r.settings.lpv.variant = variant;
         r.render(cornell.cameras[0], cornell.lights[0], capture);
@@ -191,14 +244,13 @@ TEST_F(Injection, HalfFloatVolumesAreBlendedWithinHalfPrecision) {
                 for (int k = 0; k < 4; ++k) out[i][k] = img::half_to_float(bits[i * 4 + k]);
             return out;
         };
-        for (int c = 0; c < 3; ++c) f.sh[c] = read(kSh[c]);
-        f.gv = read(kGv);
+        for (int c = 0; c < 4; ++c) f.sh[c] = read(kSh[c]);
         return f;
     };
     const Frame compute = half_frame("compute-gather");
     const Frame graphics = half_frame("graphics-scatter");
-    const double error = relative_error(graphics.sh, compute.sh, 3);
-    std::printf("f16 injection graphics vs compute: SH relative error %.3g\n", error);
+    const double error = relative_error(graphics.sh, compute.sh, 4);
+    std::printf("f16 injection graphics vs compute: SH and mask relative error %.3g\n", error);
     EXPECT_LT(error, 2e-3);
 }
 

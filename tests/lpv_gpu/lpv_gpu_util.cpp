@@ -84,39 +84,44 @@ lpv::ShGrid run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
     frame.cascades = {lpv::CascadeGrid{v.injected.origin, v.injected.cell_size, uint32_t(n)}};
     module.set_frame(frame);
 
-    vk::Image in_r = upload_volume(context, v.injected.r, n, "test injected r");
-    vk::Image in_g = upload_volume(context, v.injected.g, n, "test injected g");
-    vk::Image in_b = upload_volume(context, v.injected.b, n, "test injected b");
-    vk::Image gv = upload_volume(context, v.gv.blocking, n, "test gv");
+    const auto channels = v.injected.channels();
+    std::vector<vk::Image> inputs;
+    for (int c = 0; c < 4; ++c) {
+        inputs.push_back(upload_volume(context, *channels[size_t(c)], n,
+                                       std::string("test injected ") + "rgbm"[c]));
+    }
+    vk::Image gv = upload_volume(context, v.gv.coverage, n, "test gv");
 
     rg::RenderGraph graph;
     auto& bb = graph.blackboard();
-    bb.put(lpv::names::kInjected[0], import_volume(graph, in_r, "injected.r"));
-    bb.put(lpv::names::kInjected[1], import_volume(graph, in_g, "injected.g"));
-    bb.put(lpv::names::kInjected[2], import_volume(graph, in_b, "injected.b"));
+    for (int c = 0; c < 4; ++c) {
+        bb.put(lpv::names::kInjected[c],
+               import_volume(graph, inputs[size_t(c)], lpv::names::kInjected[c]));
+    }
     bb.put(lpv::names::kGv, import_volume(graph, gv, "gv"));
     registry.build_node(graph, "lpv.propagate." + variant);
     std::vector<std::unique_ptr<rg::ImageReadback>> readbacks;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 4; ++c) {
         const rg::ImageHandle h = bb.image(lpv::names::kAccum[c]);
         readbacks.push_back(std::make_unique<rg::ImageReadback>(
-            context, graph.resource(h.index).image, std::string("accum ") + "rgb"[c]));
+            context, graph.resource(h.index).image, std::string("accum ") + "rgbm"[c]));
         readbacks.back()->add_to(graph, h);
     }
     rg::GraphExecutor executor(context, pipelines);
     executor.run(graph.compile());
     lpv::ShGrid out(n, v.injected.cell_size, v.injected.origin);
-    out.r = to_cells(*readbacks[0], out.cell_count());
-    out.g = to_cells(*readbacks[1], out.cell_count());
-    out.b = to_cells(*readbacks[2], out.cell_count());
+    const auto out_channels = out.channels();
+    for (int c = 0; c < 4; ++c) {
+        *out_channels[size_t(c)] = to_cells(*readbacks[size_t(c)], out.cell_count());
+    }
     return out;
 }
 
 double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b) {
     double max_diff = 0, max_ref = 0;
-    const std::vector<glm::vec4>* pa[3] = {&a.r, &a.g, &a.b};
-    const std::vector<glm::vec4>* pb[3] = {&b.r, &b.g, &b.b};
-    for (int c = 0; c < 3; ++c) {
+    const auto pa = a.channels();
+    const auto pb = b.channels();
+    for (size_t c = 0; c < pa.size(); ++c) {
         for (size_t i = 0; i < pa[c]->size(); ++i) {
             for (int k = 0; k < 4; ++k) {
                 max_diff = std::max(max_diff, double(std::abs((*pa[c])[i][k] - (*pb[c])[i][k])));

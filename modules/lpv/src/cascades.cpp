@@ -45,10 +45,32 @@ void validate(const Settings& s) {
     }
 }
 
-float auto_cell_size(const eng::scene::Bounds& scene) {
-    const glm::vec3 size = scene.size();
-    const float smallest = std::max(std::min({size.x, size.y, size.z}), 1e-3f);
-    return smallest / 8.0f;
+namespace {
+
+float smallest_extent(const eng::scene::Bounds& b) {
+    const glm::vec3 size = b.size();
+    return std::max(std::min({size.x, size.y, size.z}), 1e-3f);
+}
+
+}  // namespace
+
+float auto_cell_size(const eng::scene::Bounds& scene, const eng::scene::Bounds& robust) {
+    return std::min(smallest_extent(scene), 1.25f * smallest_extent(robust)) / 8.0f;
+}
+
+eng::scene::Bounds robust_bounds(const eng::scene::Scene& scene) {
+    if (scene.vertices.empty()) return scene.bounds();
+    eng::scene::Bounds b;
+    std::vector<float> v(scene.vertices.size());
+    for (int a = 0; a < 3; ++a) {
+        for (size_t i = 0; i < v.size(); ++i) v[i] = scene.vertices[i].position[a];
+        const size_t lo = v.size() / 10, hi = v.size() - 1 - v.size() / 10;
+        std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(lo), v.end());
+        b.min[a] = v[lo];
+        std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(hi), v.end());
+        b.max[a] = v[hi];
+    }
+    return b;
 }
 
 std::vector<CascadeGrid> place_cascades(glm::vec3 camera, float finest_cell, uint32_t count,

@@ -39,18 +39,32 @@ void reset_like(const ShGrid& src, ShGrid& dst, const char* what) {
     }
 }
 
-void add(ShGrid& grid, std::size_t index, const ShRgb& v) {
+LpvCell cell_at(const ShGrid& grid, std::size_t index) {
+    return {grid.r[index], grid.g[index], grid.b[index], grid.m[index]};
+}
+
+void add(ShGrid& grid, std::size_t index, const LpvCell& v) {
     grid.r[index] += v.r;
     grid.g[index] += v.g;
     grid.b[index] += v.b;
+    grid.m[index] += v.m;
 }
 
 void accumulate(ShGrid& into, const ShGrid& from) {
-    for (std::size_t c = 0; c < into.cell_count(); ++c) {
-        into.r[c] += from.r[c];
-        into.g[c] += from.g[c];
-        into.b[c] += from.b[c];
-    }
+    for (std::size_t c = 0; c < into.cell_count(); ++c) add(into, c, cell_at(from, c));
+}
+
+// Nothing to propagate (the GPU's cell_is_dark): sparse test volumes skip most of their cells.
+bool dark(const LpvCell& c) {
+    const glm::vec4 zero(0.0f);
+    return c.r == zero && c.g == zero && c.b == zero;
+}
+
+void add_scaled(LpvCell& into, const LpvCell& c, float w) {
+    into.r += w * c.r;
+    into.g += w * c.g;
+    into.b += w * c.b;
+    into.m += w * c.m;
 }
 
 }  // namespace
@@ -61,51 +75,43 @@ void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls) {
         glm::ivec3 cell;
         if (!cell_of((shifted - grid.origin) / grid.cell_size, grid.n, cell)) continue;
         const std::size_t c = grid.index(cell);
-        grid.r[c] += shared::vpl_coeffs(vpl.normal, vpl.flux.r);
-        grid.g[c] += shared::vpl_coeffs(vpl.normal, vpl.flux.g);
-        grid.b[c] += shared::vpl_coeffs(vpl.normal, vpl.flux.b);
+        // Per unit of the cell's cross-section (lpv_math.h, conventions).
+        const glm::vec3 flux = vpl.flux / (grid.cell_size * grid.cell_size);
+        grid.r[c] += shared::vpl_coeffs(vpl.normal, flux.r);
+        grid.g[c] += shared::vpl_coeffs(vpl.normal, flux.g);
+        grid.b[c] += shared::vpl_coeffs(vpl.normal, flux.b);
+        grid.m[c] += shared::vpl_mask(vpl.normal, shared::luminance_of(flux));
     }
 }
 
 void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels) {
-    // The maximum starts from "empty", not from zero: max(0, c) would clamp away the negative
-    // (directional) coefficients of the first surfel and make every blocker isotropic.
-    std::vector<bool> occupied(gv.blocking.size(), false);
-    for (size_t i = 0; i < gv.blocking.size(); ++i) {
-        occupied[i] = gv.blocking[i] != glm::vec4(0.0f);
-    }
+    std::vector<glm::vec4> sum(gv.coverage.size(), glm::vec4(0.0f));
     for (const Surfel& surfel : surfels) {
-        // GV centres sit on integer coordinates, so rounding picks the nearest centre.
-        glm::ivec3 cell;
-        if (!cell_of((surfel.position - gv.origin) / gv.cell_size + 0.5f, gv.n, cell)) continue;
-        const size_t index = gv.index(cell);
-        const glm::vec4 b = shared::blocking_coeffs(surfel.normal, surfel.area, gv.cell_size);
-        gv.blocking[index] = occupied[index] ? glm::max(gv.blocking[index], b) : b;
-        occupied[index] = true;
-    }
-}
-
-glm::vec4 gv_at_face(const GvGrid& gv, glm::ivec3 dst, int neighbour) {
-    // In GV index space the face centre is dst + 0.5 - 0.5 d: on d's axis it is a GV plane (dst
-    // for +d, dst + 1 for -d), on the two others it lies halfway between dst and dst + 1.
-    const int axis = neighbour / 2;
-    const int a1 = (axis + 1) % 3;
-    const int a2 = (axis + 2) % 3;
-    glm::ivec3 corner = dst;
-    corner[axis] += (neighbour % 2 == 0) ? 0 : 1;
-    glm::vec4 sum(0.0f);
-    for (int o1 = 0; o1 < 2; ++o1) {
-        for (int o2 = 0; o2 < 2; ++o2) {
-            glm::ivec3 c = corner;
-            c[a1] += o1;
-            c[a2] += o2;
-            sum += gv.at(c);
+        const glm::vec3 u = (surfel.position - gv.origin) / gv.cell_size;
+        glm::ivec3 inside;
+        // Finite and near the grid (the faces at index n may be rounded to; they are dropped).
+        if (!cell_of(u + 0.5f, gv.n + 1, inside)) continue;
+        const glm::vec3 c = shared::surfel_coverage(surfel.normal, surfel.area, gv.cell_size);
+        for (int a = 0; a < 3; ++a) {
+            const glm::ivec3 t = shared::face_texel(u, a);
+            if (gv.contains(t)) sum[gv.index(t)][a] += c[a];
         }
     }
-    return 0.25f * sum;
+    for (size_t i = 0; i < sum.size(); ++i) {
+        gv.coverage[i] = glm::min(glm::max(gv.coverage[i], sum[i]), glm::vec4(1.0f));
+    }
 }
 
-void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst) {
+float face_visibility(const GvGrid& gv, glm::ivec3 dst, int neighbour) {
+    // The face of dst towards its source: its lower face on d's axis when the source lies below
+    // (d = +e_a), the lower face of dst + e_a (its upper face) when it lies above.
+    const int axis = neighbour / 2;
+    glm::ivec3 t = dst;
+    if (neighbour % 2 == 1) t[axis] += 1;
+    return shared::gv_visibility(gv.at(t)[axis]);
+}
+
+void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst, PropagationMode mode) {
     check_same_shape(src, gv, "propagate_step");
     reset_like(src, dst, "propagate_step");
     const int n = src.n;
@@ -113,16 +119,16 @@ void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst) {
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
                 const glm::ivec3 cell(i, j, k);
-                ShRgb sum{glm::vec4(0.0f), glm::vec4(0.0f), glm::vec4(0.0f)};
+                LpvCell sum{};
                 for (int nb = 0; nb < shared::LPV_NEIGHBOUR_COUNT; ++nb) {
                     const glm::ivec3 source = cell - shared::neighbour_offset(nb);
                     if (!src.contains(source)) continue;
-                    const std::size_t s = src.index(source);
-                    const ShRgb in = shared::propagate_neighbour(nb, src.r[s], src.g[s], src.b[s],
-                                                                 gv_at_face(gv, cell, nb));
-                    sum.r += in.r;
-                    sum.g += in.g;
-                    sum.b += in.b;
+                    const LpvCell s = cell_at(src, src.index(source));
+                    if (dark(s)) continue;
+                    add_scaled(sum,
+                               shared::propagate_neighbour(nb, s, face_visibility(gv, cell, nb),
+                                                           int(mode)),
+                               1.0f);
                 }
                 add(dst, dst.index(cell), sum);
             }
@@ -130,7 +136,8 @@ void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst) {
     }
 }
 
-void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst) {
+void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst,
+                            PropagationMode mode) {
     check_same_shape(src, gv, "propagate_step_scatter");
     reset_like(src, dst, "propagate_step_scatter");
     const int n = src.n;
@@ -138,13 +145,14 @@ void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst) {
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
                 const glm::ivec3 source(i, j, k);
-                const std::size_t s = src.index(source);
+                const LpvCell s = cell_at(src, src.index(source));
+                if (dark(s)) continue;
                 for (int nb = 0; nb < shared::LPV_NEIGHBOUR_COUNT; ++nb) {
                     const glm::ivec3 cell = source + shared::neighbour_offset(nb);
                     if (!src.contains(cell)) continue;
                     add(dst, dst.index(cell),
-                        shared::propagate_neighbour(nb, src.r[s], src.g[s], src.b[s],
-                                                    gv_at_face(gv, cell, nb)));
+                        shared::propagate_neighbour(nb, s, face_visibility(gv, cell, nb),
+                                                    int(mode)));
                 }
             }
         }
@@ -152,7 +160,7 @@ void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst) {
 }
 
 ShGrid propagate(const ShGrid& injected, const GvGrid& gv, int iterations, bool occlusion,
-                 PropagationForm form) {
+                 PropagationForm form, PropagationMode mode) {
     if (iterations < 0) eng::fail("propagate: iterations = {} must be >= 0", iterations);
     // Without occlusion the GV is not read, so any GV (even an empty GvGrid{}) will do.
     if (occlusion) check_same_shape(injected, gv, "propagate");
@@ -165,9 +173,9 @@ ShGrid propagate(const ShGrid& injected, const GvGrid& gv, int iterations, bool 
     ShGrid next;
     for (int it = 0; it < iterations; ++it) {
         if (form == PropagationForm::gather) {
-            propagate_step(previous, used, next);
+            propagate_step(previous, used, next, mode);
         } else {
-            propagate_step_scatter(previous, used, next);
+            propagate_step_scatter(previous, used, next, mode);
         }
         accumulate(accum, next);
         std::swap(previous, next);
@@ -182,12 +190,12 @@ glm::vec3 total_flux(const ShGrid& grid) {
         g += grid.g[c].x;
         b += grid.b[c].x;
     }
-    const double k = shared::LPV_DC_TO_FLUX;
+    const double k = shared::LPV_DC_TO_FLUX * double(grid.cell_size) * double(grid.cell_size);
     return glm::vec3(static_cast<float>(k * r), static_cast<float>(k * g),
                      static_cast<float>(k * b));
 }
 
-ShRgb sample_trilinear(const ShGrid& grid, glm::vec3 world_pos) {
+LpvCell sample_trilinear(const ShGrid& grid, glm::vec3 world_pos) {
     // Continuous cell-centred coordinate: cell centre i sits at i.
     const float last = static_cast<float>(grid.n - 1);
     glm::vec3 u = (world_pos - grid.origin) / grid.cell_size - 0.5f;
@@ -196,16 +204,13 @@ ShRgb sample_trilinear(const ShGrid& grid, glm::vec3 world_pos) {
     const glm::ivec3 i1 = glm::min(i0 + 1, glm::ivec3(grid.n - 1));
     const glm::vec3 t = u - glm::vec3(i0);
 
-    ShRgb out{glm::vec4(0.0f), glm::vec4(0.0f), glm::vec4(0.0f)};
+    LpvCell out{};
     for (int corner = 0; corner < 8; ++corner) {
         const glm::bvec3 hi((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
         const glm::ivec3 c(hi.x ? i1.x : i0.x, hi.y ? i1.y : i0.y, hi.z ? i1.z : i0.z);
         const float w =
             (hi.x ? t.x : 1.0f - t.x) * (hi.y ? t.y : 1.0f - t.y) * (hi.z ? t.z : 1.0f - t.z);
-        const std::size_t idx = grid.index(c);
-        out.r += w * grid.r[idx];
-        out.g += w * grid.g[idx];
-        out.b += w * grid.b[idx];
+        add_scaled(out, cell_at(grid, grid.index(c)), w);
     }
     return out;
 }
@@ -214,9 +219,25 @@ float irradiance(const glm::vec4& c, const glm::vec3& n) {
     return shared::irradiance(c, n);
 }
 
-glm::vec3 irradiance(const ShRgb& c, const glm::vec3& n) {
-    return glm::vec3(shared::irradiance(c.r, n), shared::irradiance(c.g, n),
-                     shared::irradiance(c.b, n));
+glm::vec3 irradiance(const LpvCell& c, const glm::vec3& n) {
+    return shared::cell_irradiance(c, n, false);
+}
+
+glm::vec3 resolve(const ShGrid& grid, glm::vec3 p, glm::vec3 n, bool mask) {
+    if (grid.n < 2) eng::fail("resolve: the grid needs at least 2 cells per axis");
+    const float s = grid.cell_size;
+    // A texture coordinate in texels: trilinear filtering around it, clamped to the edge.
+    const glm::vec3 u =
+        shared::resolve_cell_coordinate(p, n, grid.origin, s, grid.n) - glm::vec3(0.5f);
+    const glm::ivec3 i0 = glm::min(glm::ivec3(glm::floor(u)), glm::ivec3(grid.n - 2));
+    const glm::vec3 t = u - glm::vec3(i0);
+    LpvCell sum{};
+    for (int k = 0; k < 8; ++k) {
+        const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+        const glm::vec3 f = glm::mix(glm::vec3(1.0f) - t, t, glm::vec3(o));
+        add_scaled(sum, cell_at(grid, grid.index(i0 + o)), f.x * f.y * f.z);
+    }
+    return shared::cell_irradiance(sum, n, mask);
 }
 
 }  // namespace lpv

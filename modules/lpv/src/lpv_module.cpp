@@ -69,23 +69,31 @@ eng::rg::ImageInfo LpvModule::volume_info() const {
 void LpvModule::register_nodes(eng::mod::Registry& registry) {
     using names::kAccum, names::kGv, names::kInjected, names::kRsmDepth, names::kRsmFlux,
         names::kRsmNormal;
-    const std::vector<std::string> injected{kInjected[0], kInjected[1], kInjected[2], kGv};
-    const std::vector<std::string> accum{kAccum[0], kAccum[1], kAccum[2]};
+    const std::vector<std::string> volumes{kInjected[0], kInjected[1], kInjected[2], kInjected[3]};
+    std::vector<std::string> injected = volumes;
+    injected.push_back(kGv);
+    const std::vector<std::string> accum{kAccum[0], kAccum[1], kAccum[2], kAccum[3]};
     registry.add_node({"lpv.rsm",
                        {},
                        {kRsmFlux, kRsmNormal, kRsmDepth},
                        [this](RenderGraph& g) { add_rsm(g); },
                        "reflective shadow maps of every cascade, instanced into tiles"});
+    registry.add_node({"lpv.voxelize",
+                       {},
+                       {kGv},
+                       [this](RenderGraph& g) { add_voxelize(g); },
+                       "the scene's geometry into the geometry volume's face coverage"});
     registry.add_node({"lpv.inject.compute",
-                       {kRsmFlux, kRsmNormal, kRsmDepth, dn::kNormal, dn::kDepth},
-                       injected,
+                       {kRsmFlux, kRsmNormal, kRsmDepth},
+                       volumes,
                        [this](RenderGraph& g) { add_inject_compute(g); },
-                       "VPLs and geometry into the volumes with compute atomics"});
-    registry.add_node({"lpv.resolve",
-                       {dn::kAlbedo, dn::kNormal, dn::kDepth, kAccum[0], kAccum[1], kAccum[2]},
-                       {dn::kIndirect},
-                       [this](RenderGraph& g) { add_resolve(g); },
-                       "indirect diffuse light at every pixel"});
+                       "VPLs into the volumes with compute atomics"});
+    registry.add_node(
+        {"lpv.resolve",
+         {dn::kAlbedo, dn::kNormal, dn::kDepth, kAccum[0], kAccum[1], kAccum[2], kAccum[3]},
+         {dn::kIndirect},
+         [this](RenderGraph& g) { add_resolve(g); },
+         "indirect diffuse light at every pixel"});
     registry.add_node({"lpv.propagate.compute-gather", injected, accum,
                        [this](RenderGraph& g) { add_propagate_compute_gather(g); },
                        "compute: every cell gathers from its 6 neighbours"});
@@ -93,36 +101,36 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
                        [this](RenderGraph& g) { add_propagate_compute_scatter(g); },
                        "compute: every cell adds into its 6 neighbours with atomics"});
     registry.add_node({"lpv.inject.graphics",
-                       {kRsmFlux, kRsmNormal, kRsmDepth, dn::kNormal, dn::kDepth},
-                       injected,
+                       {kRsmFlux, kRsmNormal, kRsmDepth},
+                       volumes,
                        [this](RenderGraph& g) { add_inject_graphics(g); },
-                       "VPLs and geometry into the volumes as points with blending"});
+                       "VPLs into the volumes as points with additive blending"});
     registry.add_node({"lpv.propagate.graphics-gather", injected, accum,
                        [this](RenderGraph& g) { add_propagate_graphics_gather(g); },
                        "graphics: a layered full-screen pass per iteration, every cell gathers"});
     registry.add_node({"lpv.propagate.graphics-scatter", injected, accum,
                        [this](RenderGraph& g) { add_propagate_graphics_scatter(g); },
                        "graphics: a point per cell per iteration, scattered with blending"});
-    registry.add_variant(
-        {"gi",
-         "compute-gather",
-         {"lpv.rsm", "lpv.inject.compute", "lpv.propagate.compute-gather", "lpv.resolve"},
-         "LPV, compute injection and gather propagation"});
-    registry.add_variant(
-        {"gi",
-         "compute-scatter",
-         {"lpv.rsm", "lpv.inject.compute", "lpv.propagate.compute-scatter", "lpv.resolve"},
-         "LPV, compute injection and atomic scatter propagation"});
-    registry.add_variant(
-        {"gi",
-         "graphics-gather",
-         {"lpv.rsm", "lpv.inject.graphics", "lpv.propagate.graphics-gather", "lpv.resolve"},
-         "LPV, graphics injection and layered gather propagation"});
-    registry.add_variant(
-        {"gi",
-         "graphics-scatter",
-         {"lpv.rsm", "lpv.inject.graphics", "lpv.propagate.graphics-scatter", "lpv.resolve"},
-         "LPV, graphics injection and point scatter propagation"});
+    registry.add_variant({"gi",
+                          "compute-gather",
+                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.compute",
+                           "lpv.propagate.compute-gather", "lpv.resolve"},
+                          "LPV, compute injection and gather propagation"});
+    registry.add_variant({"gi",
+                          "compute-scatter",
+                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.compute",
+                           "lpv.propagate.compute-scatter", "lpv.resolve"},
+                          "LPV, compute injection and atomic scatter propagation"});
+    registry.add_variant({"gi",
+                          "graphics-gather",
+                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.graphics",
+                           "lpv.propagate.graphics-gather", "lpv.resolve"},
+                          "LPV, graphics injection and layered gather propagation"});
+    registry.add_variant({"gi",
+                          "graphics-scatter",
+                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.graphics",
+                           "lpv.propagate.graphics-scatter", "lpv.resolve"},
+                          "LPV, graphics injection and point scatter propagation"});
 }
 
 void LpvModule::set_frame(const FrameInputs& inputs) {
@@ -131,6 +139,11 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
         eng::fail("LPV: set_frame() needs a scene (or explicit cascades)");
     }
     frame_ = inputs;
+    if (inputs.scene && inputs.scene != auto_cell_scene_) {
+        const eng::scene::Scene& scene = inputs.scene->scene();
+        auto_cell_size_ = auto_cell_size(scene.bounds(), robust_bounds(scene));
+        auto_cell_scene_ = inputs.scene;
+    }
     const eng::scene::Bounds bounds =
         inputs.scene ? inputs.scene->scene().bounds() : eng::scene::Bounds{};
     if (!inputs.cascades.empty()) {
@@ -140,7 +153,7 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
                       settings.cascades);
         }
     } else {
-        const float cell = settings.cell_size > 0.0f ? settings.cell_size : auto_cell_size(bounds);
+        const float cell = settings.cell_size > 0.0f ? settings.cell_size : auto_cell_size_;
         cascades_ =
             place_cascades(inputs.camera.position, cell, settings.cascades, settings.grid, bounds);
     }
@@ -157,13 +170,17 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
             cu.rsm_view_proj = view.view_proj;
             cu.rsm_inv_view_proj = view.inv_view_proj;
             cu.rsm.x = view.texel_area;
+            // Per unit of the cell's cross-section, as the volumes store it.
             max_area =
-                std::max(max_area, view.texel_area * float(settings.rsm_size * settings.rsm_size));
+                std::max(max_area, view.texel_area * float(settings.rsm_size * settings.rsm_size) /
+                                       (g.cell_size * g.cell_size));
         }
     }
     uint32_t flags = 0;
     if (settings.occlusion) flags |= kFlagOcclusion;
     if (settings.damping) flags |= kFlagDamping;
+    if (settings.propagation == Propagation::DirectionPreserving) flags |= kFlagDirectionPreserving;
+    if (settings.emitter_mask) flags |= kFlagEmitterMask;
     u.dims = glm::uvec4(settings.grid, settings.cascades, settings.rsm_size, flags);
     u.sun_direction = glm::vec4(travel, 0.0f);
     const glm::vec3 e = inputs.sun.color * inputs.sun.irradiance;
@@ -174,14 +191,14 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     u.params = glm::vec4(settings.intensity, float(stride),
                          2.0f * std::tan(inputs.camera.vertical_fov * 0.5f) / float(height), 1.0f);
     // Fixed point: the most flux a cascade can hold is everything its RSM sees reflected,
-    // E * area (albedo <= 1); coefficients stay below a third of it, and propagation grows the
-    // total by at most 1.141 per step (tests/lpv). Keep 2x headroom below 2^31.
+    // E * area (albedo <= 1); coefficients stay below a third of it, the emitter mask's W is at
+    // most all of it (luminance <= the largest channel), and a compensated step changes the
+    // total by at most kStepGrowth (tests/lpv/propagation_test.cpp). Keep 2x headroom below 2^31.
     const float max_flux = settings.max_flux > 0.0f
                                ? settings.max_flux
                                : std::max(std::max({e.r, e.g, e.b}) * max_area, 1e-12f);
-    const float growth = std::pow(1.141f, float(std::min(settings.propagations, 32u)));
-    u.params.w =
-        std::exp2(std::floor(std::log2(0.5f * 2147483647.0f / (0.34f * max_flux * growth))));
+    const float growth = std::pow(kStepGrowth, float(settings.propagations));
+    u.params.w = std::exp2(std::floor(std::log2(0.5f * 2147483647.0f / (max_flux * growth))));
     u.camera_inv_view_proj = inputs.camera.inv_view_proj;
     u.camera_position = glm::vec4(inputs.camera.position, 1.0f);
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);

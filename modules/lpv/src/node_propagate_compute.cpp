@@ -26,12 +26,11 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
         "lpv.propagate.compute-gather", eng::rg::NodeKind::Compute, k_count,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             Volume ping, pong, acc;
-            const char* ch = "rgb";
-            for (int i = 0; i < 3; ++i) {
-                ping.c[i] =
-                    graph.create_image(fmt::format("lpv.gather.a.{}", ch[i]), volume_info());
-                pong.c[i] =
-                    graph.create_image(fmt::format("lpv.gather.b.{}", ch[i]), volume_info());
+            for (int i = 0; i < kVolumeImages; ++i) {
+                ping.c[i] = graph.create_image(fmt::format("lpv.gather.a.{}", kVolumeSuffix[i]),
+                                               volume_info());
+                pong.c[i] = graph.create_image(fmt::format("lpv.gather.b.{}", kVolumeSuffix[i]),
+                                               volume_info());
                 acc.c[i] = graph.create_image(names::kAccum[i], volume_info());
             }
             d.gv = bb.image(names::kGv);
@@ -40,7 +39,7 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
                 eng::rg::NodeBuilder p = node.pass(k);
                 Volume& dst = (k % 2 == 0) ? ping : pong;
                 Volume s, t, a;
-                for (int i = 0; i < 3; ++i) {
+                for (int i = 0; i < kVolumeImages; ++i) {
                     s.c[i] = p.read(src.c[i], Usage::StorageRead);
                     t.c[i] = p.write(dst.c[i], Usage::StorageWrite);
                     a.c[i] = k == 0 ? p.write(acc.c[i], Usage::StorageWrite)
@@ -66,13 +65,16 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
                                     {1, s.c[0]},
                                     {2, s.c[1]},
                                     {3, s.c[2]},
-                                    {4, d.gv},
-                                    {5, t.c[0]},
-                                    {6, t.c[1]},
-                                    {7, t.c[2]},
-                                    {8, a.c[0]},
-                                    {9, a.c[1]},
-                                    {10, a.c[2]}});
+                                    {4, s.c[3]},
+                                    {5, d.gv},
+                                    {6, t.c[0]},
+                                    {7, t.c[1]},
+                                    {8, t.c[2]},
+                                    {9, t.c[3]},
+                                    {10, a.c[0]},
+                                    {11, a.c[1]},
+                                    {12, a.c[2]},
+                                    {13, a.c[3]}});
                 ctx.push(uint32_t(k == 0 ? 1 : 0));
                 ctx.dispatch_threads(n * count, n, n);
                 ctx.end_pass();
@@ -87,7 +89,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
     const uint32_t k_count = settings.propagations;
     if (nothing_to_propagate(bb, k_count)) return;
     const uint32_t n = settings.grid, count = settings.cascades;
-    const VkDeviceSize cells = VkDeviceSize(n) * n * n * count, bytes = cells * 12 * 4;
+    const VkDeviceSize cells = VkDeviceSize(n) * n * n * count,
+                       bytes = cells * kCellFloats * sizeof(float);
     // Passes: load, then per iteration two (atomics: clear the next volume, scatter into it;
     // slots: scatter into per-source slots, sum them per destination), then pack.
     const bool slots = settings.scatter_slots;
@@ -111,7 +114,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
                 slots ? graph.create_buffer("lpv.scatter.slots", {bytes * 6}) : BufferHandle{};
             d.gv = bb.image(names::kGv);
             eng::rg::NodeBuilder load = node.pass(0);
-            for (int i = 0; i < 3; ++i)
+            for (int i = 0; i < kVolumeImages; ++i)
                 d.injected.c[i] = load.read(injected.c[i], Usage::StorageRead);
             a = load.write(a, Usage::StorageWrite);
             acc = load.write(acc, Usage::StorageWrite);
@@ -142,7 +145,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
             eng::rg::NodeBuilder pack = node.pass(passes - 1);
             d.pack_cur = pack.read(k_count % 2 == 0 ? a : b, Usage::StorageRead);
             d.acc = pack.read(acc, Usage::StorageRead);
-            for (int i = 0; i < 3; ++i) {
+            for (int i = 0; i < kVolumeImages; ++i) {
                 d.out.c[i] = pack.write(graph.create_image(names::kAccum[i], volume_info()),
                                         Usage::StorageWrite);
             }
@@ -154,8 +157,9 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
                                                                           {1, d.injected.c[0]},
                                                                           {2, d.injected.c[1]},
                                                                           {3, d.injected.c[2]},
-                                                                          {4, d.load_cur},
-                                                                          {5, d.acc}});
+                                                                          {4, d.injected.c[3]},
+                                                                          {5, d.load_cur},
+                                                                          {6, d.acc}});
             ctx.dispatch_threads(n * count, n, n);
             ctx.end_pass();
             for (uint32_t k = 0; k < k_count; ++k) {
@@ -186,7 +190,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
                                                                           {2, d.acc},
                                                                           {3, d.out.c[0]},
                                                                           {4, d.out.c[1]},
-                                                                          {5, d.out.c[2]}});
+                                                                          {5, d.out.c[2]},
+                                                                          {6, d.out.c[3]}});
             ctx.dispatch_threads(n * count, n, n);
             ctx.end_pass();
         });

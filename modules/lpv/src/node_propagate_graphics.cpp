@@ -3,11 +3,11 @@
 // renders into the 2D-array views of layered 3D volumes (cascades side by side along X, one layer
 // per slice), ping-ponging two volume sets.
 //
-// Reads lpv.injected.r/g/b (the first iteration's source) and lpv.gv as sampled textures
-// (texelFetch). Writes lpv.accum.r/g/b: the injected light plus every iteration's result.
+// Reads lpv.injected.r/g/b/m (the first iteration's source) and lpv.gv as sampled textures
+// (texelFetch). Writes lpv.accum.r/g/b/m: the injected light plus every iteration's result.
 //
-// Per pass k, 6 colour targets: 0-2 the next volume's R, G, B (cleared), 3-5 the accumulation's
-// R, G, B (additive blending; cleared by pass 0, loaded by the later passes).
+// Per pass k, 8 colour targets: 0-3 the next volume's R, G, B and mask (cleared), 4-7 the
+// accumulation's (additive blending; cleared by pass 0, loaded by the later passes).
 //   gather:  N instances of one full-screen triangle, the geometry shader routes instance i to
 //            layer i; each fragment is a destination cell gathering from its 6 neighbours (pass 0
 //            writes injected + step into the accumulation).
@@ -29,7 +29,7 @@ using eng::rg::ImageHandle;
 namespace {
 
 // What every pass of both forms reads and renders: sources as textures, the next volume and the
-// accumulation as the 6 colour targets, in slot order.
+// accumulation as the 8 colour targets, in slot order.
 struct GraphicsPropagation {
     std::vector<Volume> src;  // per pass
     ImageHandle gv;
@@ -44,10 +44,9 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
                     const Volume& injected, ImageHandle gv, const eng::rg::ImageInfo& info,
                     uint32_t k_count, const char* prefix) {
     Volume ping, pong, acc;
-    const char* ch = "rgb";
-    for (int i = 0; i < 3; ++i) {
-        ping.c[i] = graph.create_image(fmt::format("{}.a.{}", prefix, ch[i]), info);
-        pong.c[i] = graph.create_image(fmt::format("{}.b.{}", prefix, ch[i]), info);
+    for (int i = 0; i < kVolumeImages; ++i) {
+        ping.c[i] = graph.create_image(fmt::format("{}.a.{}", prefix, kVolumeSuffix[i]), info);
+        pong.c[i] = graph.create_image(fmt::format("{}.b.{}", prefix, kVolumeSuffix[i]), info);
         acc.c[i] = graph.create_image(names::kAccum[i], info);
     }
     d.gv = gv;
@@ -56,10 +55,10 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
         eng::rg::NodeBuilder p = node.pass(k);
         Volume& dst = (k % 2 == 0) ? ping : pong;
         Volume s;
-        for (int i = 0; i < 3; ++i) s.c[i] = p.read(src.c[i]);
+        for (int i = 0; i < kVolumeImages; ++i) s.c[i] = p.read(src.c[i]);
         p.read(d.gv);
-        for (int i = 0; i < 3; ++i) dst.c[i] = p.color(dst.c[i], Attachment::cleared());
-        for (int i = 0; i < 3; ++i) {
+        for (int i = 0; i < kVolumeImages; ++i) dst.c[i] = p.color(dst.c[i], Attachment::cleared());
+        for (int i = 0; i < kVolumeImages; ++i) {
             acc.c[i] = p.color(acc.c[i], k == 0 ? Attachment::cleared() : Attachment::blended());
         }
         d.src.push_back(s);
@@ -80,7 +79,8 @@ void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d,
                                                {1, s.c[0], point},
                                                {2, s.c[1], point},
                                                {3, s.c[2], point},
-                                               {4, d.gv, point}});
+                                               {4, s.c[3], point},
+                                               {5, d.gv, point}});
         ctx.push(uint32_t(k == 0 ? 1 : 0));
         ctx.draw(vertices, instances);
         ctx.end_pass();
@@ -107,9 +107,8 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
             desc.geometry = "lpv/layer.geom";
             desc.fragment = "lpv/propagate_gather.frag";
             // Every fragment overwrites its cell of the next volume and adds to the accumulation.
-            desc.blend = {eng::vk::blend_disabled(), eng::vk::blend_disabled(),
-                          eng::vk::blend_disabled(), eng::vk::blend_additive(),
-                          eng::vk::blend_additive(), eng::vk::blend_additive()};
+            desc.blend.assign(kVolumeImages, eng::vk::blend_disabled());
+            desc.blend.resize(2 * kVolumeImages, eng::vk::blend_additive());
             record_passes(ctx, d, desc, point_.handle(), uniforms_, 3, n);  // a triangle per slice
         });
     publish_accum(bb, data.acc);
@@ -134,7 +133,7 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
             desc.fragment = "lpv/propagate_scatter.frag";
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             // Several sources write one destination: blending sums them (in primitive order).
-            desc.blend.assign(6, eng::vk::blend_additive());
+            desc.blend.assign(2 * kVolumeImages, eng::vk::blend_additive());
             record_passes(ctx, d, desc, point_.handle(), uniforms_, n * n * n * count,
                           1);  // a point per source cell
         });

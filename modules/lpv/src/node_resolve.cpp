@@ -3,6 +3,7 @@
 #include "direct/direct_lighting.hpp"
 #include "engine/graph/node_context.hpp"
 #include "lpv/lpv_module.hpp"
+#include "volumes.hpp"
 
 namespace lpv {
 
@@ -13,7 +14,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();
     const VkExtent2D r = frame_.resolution;
     struct Data {
-        ImageHandle albedo, normal, depth, acc[3], out;
+        ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
     };
     const Data& data = graph.add_compute_node<Data>(
         "lpv.resolve",
@@ -21,7 +22,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
             d.albedo = b.read(bb.image(dn::kAlbedo));
             d.normal = b.read(bb.image(dn::kNormal));
             d.depth = b.read(bb.image(dn::kDepth));
-            for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(names::kAccum[i]));
+            for (int i = 0; i < kVolumeImages; ++i) d.acc[i] = b.read(bb.image(names::kAccum[i]));
             d.out =
                 b.write(b.create_image(dn::kIndirect, eng::rg::ImageInfo::image_2d(
                                                           direct::kHdrFormat, r.width, r.height)));
@@ -34,7 +35,8 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
                                                                 {4, d.acc[0], linear_.handle()},
                                                                 {5, d.acc[1], linear_.handle()},
                                                                 {6, d.acc[2], linear_.handle()},
-                                                                {7, d.out}});
+                                                                {7, d.acc[3], linear_.handle()},
+                                                                {8, d.out}});
             ctx.dispatch_threads(r.width, r.height);
         });
     bb.put(dn::kIndirect, data.out);

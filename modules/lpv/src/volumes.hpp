@@ -1,19 +1,31 @@
 #pragma once
-// Internal to the LPV module: the three channel volumes of one light volume on the blackboard.
+// Internal to the LPV module: the four volumes of one light volume on the blackboard.
 #include "lpv/lpv_module.hpp"
 
 namespace lpv {
 
+// R, G, B coefficients and the emitter mask.
+inline constexpr int kVolumeImages = 4;
+inline constexpr const char* kVolumeSuffix = "rgbm";
+
+// Floats per cell in the compute paths' buffers (LPV_CELL_FLOATS in frame.glsl) and in the
+// voxelization's coverage buffer (LPV_GV_FLOATS).
+inline constexpr VkDeviceSize kCellFloats = 16;
+inline constexpr VkDeviceSize kGvFloats = 4;
+
 struct Volume {
-    eng::rg::ImageHandle c[3];  // r, g, b
+    eng::rg::ImageHandle c[kVolumeImages];
 };
 
-inline Volume blackboard_volume(const eng::rg::Blackboard& bb, const char* const names[3]) {
-    return {{bb.image(names[0]), bb.image(names[1]), bb.image(names[2])}};
+inline Volume blackboard_volume(const eng::rg::Blackboard& bb,
+                                const char* const names[kVolumeImages]) {
+    Volume v;
+    for (int i = 0; i < kVolumeImages; ++i) v.c[i] = bb.image(names[i]);
+    return v;
 }
 
 inline void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
-    for (int i = 0; i < 3; ++i) bb.put(names::kAccum[i], v.c[i]);
+    for (int i = 0; i < kVolumeImages; ++i) bb.put(names::kAccum[i], v.c[i]);
 }
 
 // With no propagation the accumulation is the injected light: publishes it and returns true, so

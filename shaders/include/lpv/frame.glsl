@@ -10,6 +10,8 @@
 #define LPV_MAX_CASCADES 8
 #define LPV_FLAG_OCCLUSION 1u
 #define LPV_FLAG_DAMPING 2u
+#define LPV_FLAG_DIRECTION_PRESERVING 4u  // lpv_math.h: LPV_PROPAGATION_*
+#define LPV_FLAG_EMITTER_MASK 8u          // lpv_math.h: masked_irradiance
 
 struct LpvCascade {
     vec4 origin_cell;        // xyz: world min corner, w: cell size
@@ -31,6 +33,8 @@ layout(std140, binding = 0) uniform LpvFrame {
 } lpv;
 
 int lpv_n() { return int(lpv.dims.x); }
+// The propagation mode of lpv_math.h (LPV_PROPAGATION_*).
+int lpv_propagation_mode() { return (lpv.dims.w & LPV_FLAG_DIRECTION_PRESERVING) != 0u ? 1 : 0; }
 int lpv_cascades() { return int(lpv.dims.y); }
 bool lpv_inside(ivec3 cell) { return all(greaterThanEqual(cell, ivec3(0))) && all(lessThan(cell, ivec3(lpv_n()))); }
 ivec3 lpv_texel(int c, ivec3 cell) { return ivec3(c * lpv_n() + cell.x, cell.y, cell.z); }
@@ -38,23 +42,16 @@ int lpv_index(int c, ivec3 cell) {
     int n = lpv_n();
     return c * n * n * n + cell.x + n * (cell.y + n * cell.z);
 }
+// Floats per cell in the compute paths' buffers: R, G, B coefficients and the emitter mask.
+#define LPV_CELL_FLOATS 16
+// The voxelization's coverage buffer: LPV_GV_FLOATS floats per cell, the summed coverage of the
+// cell's three lower faces (voxelize.frag). Fixed point for the integer-atomics path: coverage
+// sums stay far below 2^31 / LPV_COVERAGE_SCALE.
+#define LPV_GV_FLOATS 4
+#define LPV_COVERAGE_SCALE 65536.0
 // Texel of the whole volume -> (cascade, cell).
 int lpv_cascade_of(ivec3 texel) { return texel.x / lpv_n(); }
 ivec3 lpv_cell_of(ivec3 texel) { return ivec3(texel.x % lpv_n(), texel.y, texel.z); }
-
-// Floats <-> uints whose unsigned order is the float order (for atomicMax on signed values).
-uint lpv_ordered(float f) {
-    uint u = floatBitsToUint(f);
-    return (u & 0x80000000u) != 0u ? ~u : (u | 0x80000000u);
-}
-float lpv_unordered(uint u) {
-    return uintBitsToFloat((u & 0x80000000u) != 0u ? (u & 0x7fffffffu) : ~u);
-}
-
-// Empty geometry-volume cells: 0 in the compute path; the graphics path clears to this value (the
-// identity of MAX blending) and readers treat anything at or below half of it as empty.
-#define LPV_GV_EMPTY (-32768.0)
-vec4 lpv_gv_value(vec4 stored) { return stored.x <= 0.5 * LPV_GV_EMPTY ? vec4(0.0) : stored; }
 
 #ifndef LPV_FORMAT
 #define LPV_FORMAT rgba16f

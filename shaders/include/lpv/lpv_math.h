@@ -1,5 +1,6 @@
 // Light Propagation Volumes: the shared maths (SH basis, the 30-face propagation table, the
-// per-face propagation factor, GV visibility, injection and resolve helpers).
+// per-face propagation factor, the geometry volume's face coverage, the emitter mask, injection
+// and resolve helpers).
 //
 // ONE source of truth for GLSL and C++: this file is written in the common subset of GLSL 4.60 and
 // C++/GLM. GLSL includes it directly (#include "lpv/lpv_math.h"); C++ includes it through
@@ -13,8 +14,12 @@
 //
 // Conventions (LPV.md): 2-band real SH, coefficient order (Y00, Y1-1, Y10, Y11). A coefficient
 // vector c stored in a cell describes the intensity I(w) = <c, sh_dir(w)> leaving the cell in
-// direction w (W/sr per channel). Total flux of a cell = integral of I over the sphere
-// = 4 pi * Y00 * c.x = 2 sqrt(pi) * c.x (the linear band integrates to zero).
+// direction w per unit of the cell's cross-section s^2 (W/(sr m^2) per channel: the injection
+// divides a VPL's flux by s^2). Stored that way, a value is irradiance-like whatever the cell
+// size: cascades of any size, and scenes of any scale and sun, share the range of an f16 volume
+// (a 1000 W/m^2 sun on 10 m cells stored per cell would overflow it), and the resolve needs no
+// division. "Flux" below is per s^2 as well. Total flux of a cell = integral of I over the
+// sphere = 4 pi * Y00 * c.x = 2 sqrt(pi) * c.x (the linear band integrates to zero).
 #ifndef LPV_LPV_MATH_H
 #define LPV_LPV_MATH_H
 
@@ -51,6 +56,14 @@ const int LPV_FACE_COUNT = 5;
 // decimal) that makes the 30 faces sum to 4 pi + 2.4e-4 and breaks exact flux conservation.
 const float LPV_FRONT_SOLID_ANGLE = 0.4006696846f;
 const float LPV_SIDE_SOLID_ANGLE = 0.4234313544f;
+// The pencils of those faces: (1 / W_f) * the integral of w over the face's solid angle, the mean
+// direction vector of the light that crosses it (shorter than 1 because the face spans 21-27
+// degrees; tests/lpv/face_table_test.cpp integrates them): the front face's along d, a side
+// face's in the plane of d and its tangent t, 33 degrees from d (the face centre's direction is
+// 26.6 degrees from d: the side face is seen obliquely, its far half subtends less).
+const float LPV_FRONT_PENCIL = 0.9669153f;
+const float LPV_SIDE_PENCIL_D = 0.7990823f;
+const float LPV_SIDE_PENCIL_T = 0.5180842f;
 
 // ---- SH ------------------------------------------------------------------------------------
 
@@ -118,12 +131,107 @@ LPV_FN float face_solid_angle(int f) {
     return (f == 0) ? LPV_FRONT_SOLID_ANGLE : LPV_SIDE_SOLID_ANGLE;
 }
 
+// The pencil of face f (see LPV_FRONT_PENCIL).
+LPV_FN vec3 face_pencil(int i, int f) {
+    vec3 d = neighbour_dir(i);
+    return (f == 0) ? LPV_FRONT_PENCIL * d
+                    : LPV_SIDE_PENCIL_D * d + LPV_SIDE_PENCIL_T * side_tangent(i, f);
+}
+
 // ---- propagation ---------------------------------------------------------------------------
 
-// Fraction of light travelling in direction w that passes the geometry volume's blocking
-// potential gv (SH of the blockers' A / s^2 * max(0, <n, -w>), sampled at the shared face).
-LPV_FN float gv_visibility(vec4 gv, vec3 w) {
-    return 1.0f - clamp(dot(gv, sh_dir(-w)), 0.0f, 1.0f);
+// ---- geometry volume: face coverage ---------------------------------------------------------
+// The GV stores, for every face between two LPV cells, how much of it the scene's surfaces
+// cover: the projected area, onto the face, of the surfels (RSM texels, G-buffer pixels) that lie
+// between the two cells' centres, divided by s^2. Light from one cell to its neighbour crosses
+// their shared face (all 30 rays from a source centre to a destination's faces pass through it),
+// so a step passes 1 - min(1, coverage) of it. Texel (i, j, k) holds the coverage of cell
+// (i, j, k)'s three lower faces (.x: the face at x = i, between cells i - 1 and i; .y, .z alike);
+// a surfel at cell coordinate u belongs, for axis a, to the face round(u_a) along a and to cell
+// floor(u_b) across it (face_texel).
+//
+// Why not the paper's SH blocking potential (sh_cos(n) A / s^2, evaluated against the light's
+// direction): a 2-band lobe reaches 3/4, not 1, so a solid wall passed a quarter of the head-on
+// light at every step; it blocked only light arriving at its front, so a wall seen from its lit
+// side by the sun and from its dark side by the camera could block neither way; and it dimmed
+// light running along a floor by a quarter per step. Measured on the truth kit's divided room
+// (tests/truth/README.md): the dark half got 7x its truth through the sunlit roof.
+
+// The coverage a surfel of area A and unit normal n adds to the faces of its three axes.
+LPV_FN vec3 surfel_coverage(vec3 n, float area, float cell_size) {
+    return abs(n) * (area / (cell_size * cell_size));
+}
+
+// The GV texel whose `axis` face a surfel at continuous cell coordinate u (cell k spans [k, k+1))
+// covers.
+LPV_FN ivec3 face_texel(vec3 u, int axis) {
+    ivec3 t = ivec3(floor(u));
+    t[axis] = int(floor(u[axis] + 0.5f));
+    return t;
+}
+
+// Fraction of light that passes a face of the given coverage.
+LPV_FN float gv_visibility(float coverage) {
+    return 1.0f - clamp(coverage, 0.0f, 1.0f);
+}
+
+// How a step evaluates and reprojects the light that crosses a face of the destination
+// (Settings::propagation):
+//  - standard (the paper's): the source's intensity at the face centre's direction w_f times
+//    the face's solid angle, reprojected into a VPL on the face's normal (the front face: d; a
+//    side face: its tangent t, 90 degrees from d), so that 4/5 of a beam's light turns sideways
+//    every step;
+//  - direction-preserving: the source's intensity integrated over the face (exact for a 2-band
+//    function: <c, sh_dir(pencil)> W_f), kept as that pencil of light, the SH projection of what
+//    crosses the face (pi F (C0, C1 pencil)), instead of a cosine lobe around a normal: a beam
+//    keeps going where it went. Measured in the open (tests/lpv/propagation_test.cpp): after 16
+//    steps a beam's light is on average 8.1 cells from its source instead of 4.3 (a ballistic
+//    beam: 16), so light reaches receivers several cells away instead of diffusing around its
+//    emitter.
+const int LPV_PROPAGATION_STANDARD = 0;
+const int LPV_PROPAGATION_DIRECTION_PRESERVING = 1;
+
+// The direction (or pencil vector) at which the source's intensity is evaluated for face f.
+LPV_FN vec3 face_sample_dir(int i, int f, int mode) {
+    return mode == LPV_PROPAGATION_DIRECTION_PRESERVING ? face_pencil(i, f) : face_dir(i, f);
+}
+
+// The vector whose lobe the light crossing face f becomes in the destination, and the band-1
+// factor of that lobe per unit flux: a cosine lobe sh_cos(n) (C1 = sqrt(pi/3)) for standard
+// reprojection, the pencil pi sh_dir(p) (C1 = pi |Y1|) for direction-preserving; their constant
+// terms are the same, sqrt(pi) / 2, so both carry the flux F they are given.
+LPV_FN vec3 reprojection_vector(int i, int f, int mode) {
+    return mode == LPV_PROPAGATION_DIRECTION_PRESERVING ? face_pencil(i, f) : face_normal(i, f);
+}
+
+LPV_FN float reprojection_band1(int mode) {
+    return mode == LPV_PROPAGATION_DIRECTION_PRESERVING ? LPV_PI * LPV_SH_C1 : LPV_SH_COS_C1;
+}
+
+// The lobe, per unit flux, that the light crossing face f becomes.
+LPV_FN vec4 reprojected_lobe(int i, int f, int mode) {
+    vec3 r = reprojection_vector(i, f, mode);
+    float k = reprojection_band1(mode);
+    return vec4(LPV_SH_COS_C0, -k * r.y, k * r.z, -k * r.x);
+}
+
+// The clamp max(0, I) keeps a 2-band lobe's negative part from flowing backwards, but it adds
+// that part to the flux: for I(w) = m (1 + g cos t) (m the mean intensity, g = |band 1| / band 0
+// as an intensity ratio) the clamped integral over the sphere is 4 pi m for g <= 1 and
+// pi m (2 + g + 1/g) for g > 1 (9/8 of the flux for a VPL's cosine lobe, g = 2). Every face flux
+// of a source is multiplied by the inverse, so that a step conserves flux (within the 30-face
+// quadrature's error, tests/lpv/propagation_test.cpp) instead of growing it by up to 14 % per
+// step, which made the accumulated light depend on the number of iterations even more.
+// The direction-preserving step clamps the intensity averaged over a face, whose band 1 is
+// shortened by the pencil's length (0.95-0.97): its g is that much smaller.
+const float LPV_PENCIL_LENGTH = 0.955f;
+
+LPV_FN float clamp_compensation(vec4 c, int mode) {
+    float m = LPV_SH_C0 * c.x;
+    if (!(m > 0.0f)) return 1.0f;
+    float g = LPV_SH_C1 * length(vec3(c.y, c.z, c.w)) / m;
+    if (mode == LPV_PROPAGATION_DIRECTION_PRESERVING) g *= LPV_PENCIL_LENGTH;
+    return g > 1.0f ? 4.0f / (2.0f + g + 1.0f / g) : 1.0f;
 }
 
 // Unoccluded flux factor through face f: the flux W_f * I(w_f) leaving the source through the
@@ -131,57 +239,124 @@ LPV_FN float gv_visibility(vec4 gv, vec3 w) {
 // injection rule, whose lobe integrates to F). The paper's W_f / (4 pi) would make each step keep
 // only a quarter of the flux (NVIDIA's sample multiplies it back with an "amplifier" of ~4);
 // W_f / pi conserves flux wherever I >= 0 on the whole sphere, because the 30 faces tile it.
-// The clamp drops the negative lobe of the 2-band intensity (light cannot flow backwards).
-LPV_FN float face_flux(vec4 c, int i, int f) {
-    return face_solid_angle(f) * LPV_INV_PI * max(0.0f, dot(c, sh_dir(face_dir(i, f))));
+// The clamp drops the negative lobe of the 2-band intensity (light cannot flow backwards), and
+// `compensation` (clamp_compensation of c) takes back the flux the clamp adds.
+LPV_FN float face_flux(vec4 c, int i, int f, float compensation, int mode) {
+    return face_solid_angle(f) * LPV_INV_PI *
+           max(0.0f, dot(c, sh_dir(face_sample_dir(i, f, mode)))) * compensation;
 }
 
-// One channel's contribution of a source cell with coefficients c through neighbour i's 5 faces.
-LPV_FN vec4 propagate_channel(vec4 c, vec4 gv, int i) {
+// One channel's contribution of a source cell with coefficients c through neighbour i's 5 faces,
+// `visibility` the fraction that passes the face they share (gv_visibility).
+LPV_FN vec4 propagate_channel(vec4 c, float visibility, int i, int mode) {
     vec4 sum = vec4(0.0f);
+    float compensation = clamp_compensation(c, mode) * visibility;
     for (int f = 0; f < LPV_FACE_COUNT; ++f) {
-        float flux = face_flux(c, i, f) * gv_visibility(gv, face_dir(i, f));
-        sum += flux * sh_cos(face_normal(i, f));
+        sum += face_flux(c, i, f, compensation, mode) * reprojected_lobe(i, f, mode);
     }
     return sum;
 }
 
-// The three channels of one cell.
-struct ShRgb {
+// ---- emitter mask ----------------------------------------------------------------------------
+// Beside its SH, every cell carries a mask m = (M, W): W the luminance flux of its light and M
+// the sum of that flux times the normal of the surface that emitted it (a VPL of normal n adds
+// (F n, F); propagation hands a source's mean emitter normal on with the flux it sends). Light
+// from a surface of normal n0 travels only into n0's hemisphere, and a surface of normal n
+// receives only light travelling against n: so a surface cannot receive light from emitters
+// facing its own way, and a sunlit floor does not light itself. The 2-band SH alone cannot tell
+// that light from light arriving at the floor (its lateral lobes' constant term reaches every
+// direction): measured against Cycles, a sunlit floor got 2-6x its one-bounce light, nearly all
+// of it its own. kappa = |M| / W (1: every emitter faced the same way) says how far the mask
+// applies.
+
+// The light of one cell: three SH channels and the emitter mask.
+struct LpvCell {
     vec4 r;
     vec4 g;
     vec4 b;
+    vec4 m;
 };
 
+LPV_FN float luminance_of(vec3 rgb) {
+    return 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z;
+}
+
+// The mask of a VPL of luminance flux `flux` and unit normal n.
+LPV_FN vec4 vpl_mask(vec3 n, float flux) {
+    return vec4(n * flux, flux);
+}
+
+// What a source cell with mask m gives a neighbour to which it sends luminance flux `sent`: the
+// same mean emitter normal, weighted by the flux that travels.
+LPV_FN vec4 mask_carry(vec4 m, float sent) {
+    return m.w > 0.0f ? m * (sent / m.w) : vec4(0.0f);
+}
+
+// Total flux (one channel) of a cell: the integral of I(w) over the sphere.
+LPV_FN float cell_flux(vec4 c) {
+    return LPV_DC_TO_FLUX * c.x;
+}
+
 // What a destination cell receives from one source (its neighbour i, at dst - neighbour_dir(i)),
-// given the source's channels and the GV sampled at the face they share (vec4(0) = no occlusion).
+// given the source's light and the visibility through the face they share (1 = no occlusion).
 // The same call serves gather (sum over i at the destination) and scatter (add into src + d).
-LPV_FN ShRgb propagate_neighbour(int i, vec4 src_r, vec4 src_g, vec4 src_b, vec4 gv) {
-    ShRgb o;
-    o.r = propagate_channel(src_r, gv, i);
-    o.g = propagate_channel(src_g, gv, i);
-    o.b = propagate_channel(src_b, gv, i);
+LPV_FN LpvCell propagate_neighbour(int i, LpvCell src, float visibility, int mode) {
+    LpvCell o;
+    o.r = propagate_channel(src.r, visibility, i, mode);
+    o.g = propagate_channel(src.g, visibility, i, mode);
+    o.b = propagate_channel(src.b, visibility, i, mode);
+    o.m = mask_carry(src.m, luminance_of(vec3(cell_flux(o.r), cell_flux(o.g), cell_flux(o.b))));
     return o;
 }
 
-// Normalised texture coordinate at which to sample the GV (a 3D texture of n^3 texels, GV texel
-// centre k at LPV cell corner k, linear filtering, transparent-black border) for the face between
-// destination cell dst and its source dst - neighbour_dir(i): the face centre, in GV texel units
-// dst + 0.5 - 0.5 d, lies between 4 texel centres, so the hardware returns their average.
-LPV_FN vec3 gv_face_texcoord(ivec3 dst, int i, int n) {
-    return (vec3(dst) + 1.0f - 0.5f * neighbour_dir(i)) / float(n);
-}
-
-// ---- injection and resolve -----------------------------------------------------------------
+// ---- injection -------------------------------------------------------------------------------
 
 // Coefficients of a VPL of flux F (one channel) and unit normal n: I(w) = F / pi * max(0, <n, w>).
 LPV_FN vec4 vpl_coeffs(vec3 n, float flux) {
     return sh_cos(n) * (flux * LPV_INV_PI);
 }
 
-// Blocking potential of a surfel of area A and unit normal n in a GV cell of size s.
-LPV_FN vec4 blocking_coeffs(vec3 n, float area, float cell_size) {
-    return sh_cos(n) * clamp(area / (cell_size * cell_size), 0.0f, 1.0f);
+
+// ---- resolve ---------------------------------------------------------------------------------
+// A surface point p with normal n reads the accumulated light at q = p + LPV_RESOLVE_OFFSET s n,
+// half a cell in front of it, where the light arriving at it has not yet been absorbed by the
+// cells' blockers, with trilinear weights from which the cells behind the surface's plane are
+// taken out: they hold light from the other side of a thin wall or a floor. The weights are
+// separable so that one hardware-filtered fetch per volume realises them: along each axis a the
+// two cells around q get their linear weights times resolve_plane_weight of their distance in
+// front of p along that axis, n_a (c_a - p_a) / s, renormalised; that is exact for the axis-aligned
+// normals of architecture and a close product form for the others.
+const float LPV_RESOLVE_OFFSET = 0.5f;
+
+// Weight factor of a cell whose centre lies `d` cells in front of the surface (signed): 0 behind
+// a quarter of a cell, 1 in front of a quarter, linear between.
+LPV_FN float resolve_plane_weight(float d) {
+    return clamp(2.0f * d + 0.5f, 0.0f, 1.0f);
+}
+
+// The fractional trilinear coordinate along one axis that realises those weights: t is the
+// plain one (0 at the lower cell's centre), d0 and d1 the lower and upper cells' distances in
+// front of p along the axis (in cells).
+LPV_FN float resolve_axis_fraction(float t, float d0, float d1) {
+    float w0 = (1.0f - t) * resolve_plane_weight(d0);
+    float w1 = t * resolve_plane_weight(d1);
+    return w0 + w1 > 0.0f ? w1 / (w0 + w1) : t;
+}
+
+// The continuous cell coordinate (cell k's centre at k + 0.5, as a texture's texel centres) at
+// which to sample a grid of n cells per axis, cell size s and min corner `origin` for surface
+// point p of unit normal n.
+LPV_FN vec3 resolve_cell_coordinate(vec3 p, vec3 n, vec3 origin, float s, int cells) {
+    vec3 q = p + LPV_RESOLVE_OFFSET * s * n;
+    vec3 u = clamp((q - origin) / s - 0.5f, vec3(0.0f), vec3(float(cells - 1)));
+    vec3 i0 = min(floor(u), vec3(float(cells - 2)));
+    vec3 t = u - i0;
+    vec3 c0 = origin + (i0 + 0.5f) * s;  // the lower cells' centres
+    vec3 d0 = n * (c0 - p) / s;
+    vec3 d1 = d0 + n;
+    return i0 + 0.5f + vec3(resolve_axis_fraction(t.x, d0.x, d1.x),
+                            resolve_axis_fraction(t.y, d0.y, d1.y),
+                            resolve_axis_fraction(t.z, d0.z, d1.z));
 }
 
 // Irradiance-like response at a surface of unit normal n to the intensity c arriving there: the
@@ -190,9 +365,40 @@ LPV_FN float irradiance(vec4 c, vec3 n) {
     return max(0.0f, dot(c, sh_cos(-n)));
 }
 
-// Total flux (one channel) of a cell: the integral of I(w) over the sphere.
-LPV_FN float cell_flux(vec4 c) {
-    return LPV_DC_TO_FLUX * c.x;
+// The resolve kernel with the emitter mask m: the SH inner product of c with
+//     K(w) = max(0, <u, w>) H(<m0, w>),   u = -n (light travelling against n),
+// H the indicator of the emitters' hemisphere (m0 = M / |M|), blended with the plain cosine lobe:
+//     k = (1 - kappa^2) sh_cos(u) + kappa^2 K.
+// Closed form of K's projection, with cos(beta) = <u, m0> (derivation in tests/lpv/mask_test.cpp):
+//     integral of K = pi/2 (1 + cos beta),   integral of K w = 2/3 ((pi - beta) u + sin(beta) m0),
+// the clamped cosine (pi, 2 pi/3 u) for m0 = u and zero for m0 = -u. kappa is squared because a
+// cell whose light comes mostly, not only, from emitters facing the receiver's way also holds
+// light from others that does reach it (a wall's light beside a sunlit floor): measured on the
+// truth kit, kappa^2 kept the floors' correlation and gave back most of that light
+// (tests/truth/README.md).
+LPV_FN float masked_irradiance(vec4 c, vec3 n, vec4 m) {
+    float len = length(vec3(m.x, m.y, m.z));
+    float kappa = m.w > 0.0f ? clamp(len / m.w, 0.0f, 1.0f) : 0.0f;
+    float k2 = kappa * kappa * kappa * kappa;
+    vec3 u = -n;
+    vec3 m0 = len > 0.0f ? vec3(m.x, m.y, m.z) / len : u;
+    float cb = clamp(dot(u, m0), -1.0f, 1.0f);
+    float beta = acos(cb);
+    float a = LPV_PI * (1.0f - 0.5f * k2 * (1.0f - cb));
+    vec3 b = 0.666666667f * ((LPV_PI - k2 * beta) * u + (k2 * sqrt(1.0f - cb * cb)) * m0);
+    // In the basis order (Y00, Y1-1, Y10, Y11) = (C0, -C1 y, C1 z, -C1 x).
+    vec4 k = vec4(LPV_SH_C0 * a, -LPV_SH_C1 * b.y, LPV_SH_C1 * b.z, -LPV_SH_C1 * b.x);
+    return max(0.0f, dot(c, k));
+}
+
+// The irradiance (per channel, in the volume's units) of a resolved cell value at normal n, with
+// or without the emitter mask.
+LPV_FN vec3 cell_irradiance(LpvCell c, vec3 n, bool mask) {
+    if (mask) {
+        return vec3(masked_irradiance(c.r, n, c.m), masked_irradiance(c.g, n, c.m),
+                    masked_irradiance(c.b, n, c.m));
+    }
+    return vec3(irradiance(c.r, n), irradiance(c.g, n), irradiance(c.b, n));
 }
 
 #endif

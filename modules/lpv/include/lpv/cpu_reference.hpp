@@ -11,7 +11,14 @@
 
 namespace lpv {
 
-using ShRgb = shared::ShRgb;
+// The light of one cell: R, G, B coefficients and the emitter mask (lpv_math.h).
+using LpvCell = shared::LpvCell;
+
+// Propagation modes (Settings::propagation), as lpv_math.h numbers them.
+enum class PropagationMode : int {
+    standard = shared::LPV_PROPAGATION_STANDARD,
+    direction_preserving = shared::LPV_PROPAGATION_DIRECTION_PRESERVING,
+};
 
 // A virtual point light: an RSM texel. flux is the reflected flux per channel (W), normal unit.
 struct Vpl {
@@ -27,33 +34,36 @@ struct Surfel {
     float area = 0.0f;
 };
 
-// Adds each VPL's coefficients sh_cos(n) * flux / pi into the cell containing p + 0.5 s n (half a
-// cell along the normal, against self-illumination). VPLs whose shifted position falls outside
-// the grid (or is not finite) are dropped.
+// Adds each VPL's coefficients sh_cos(n) * flux / (pi s^2) and its emitter mask (n L, L), L the
+// luminance of flux / s^2 (the volumes hold intensity per unit of the cell's cross-section, see
+// lpv_math.h), into the cell containing p + 0.5 s n (half a cell along the normal,
+// against self-illumination). VPLs whose shifted position falls outside the grid (or is not
+// finite) are dropped.
 void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls);
 
-// Writes each surfel's blocking potential sh_cos(n) * clamp(area / s^2, 0, 1) into the GV cell
-// whose centre is nearest, floor((p - origin) / s + 0.5); outside surfels are dropped. Several
-// surfels in one cell keep the per-coefficient maximum: what the graphics path's MAX blending and
-// a compute path's order-preserving float atomicMax (floats mapped to ordered uints) produce, and
-// independent of the order surfels arrive in. The maximum starts from "empty" (a cell's first
-// surfel is stored as is); a cell that is exactly zero counts as empty.
+// Adds one source's surfels (an RSM's texels, or a camera's G-buffer pixels) to the GV: each
+// covers area * |n_a| / s^2 of the face of each axis a it lies on (lpv_math.h, face_texel),
+// summed over the call's surfels; the GV then keeps, per face, the larger of what it held and
+// this call's sum, at most 1: what the GPU's injection does with the RSM's and the camera's
+// shares, so that a surface both see is not counted twice. Surfels outside the grid (or not
+// finite) are dropped.
 void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels);
 
-// The GV at the centre of the face shared by destination cell dst and its source
-// dst - neighbour_dir(i): the average of the 4 GV cells at that face's corners (what trilinear
-// sampling at shared::gv_face_texcoord gives), zero-bordered.
-[[nodiscard]] glm::vec4 gv_at_face(const GvGrid& gv, glm::ivec3 dst, int neighbour);
+// The visibility (1 - coverage) through the face shared by destination cell dst and its source
+// dst - neighbour_dir(i).
+[[nodiscard]] float face_visibility(const GvGrid& gv, glm::ivec3 dst, int neighbour);
 
 // One propagation iteration, gather form: dst is reset to src's shape and cleared, then every cell
 // sums shared::propagate_neighbour over its (up to) 6 in-grid sources, each occluded by the GV at
 // the shared face. gv must have src's shape (pass an all-zero GV for no occlusion); dst must be
 // another grid than src.
-void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst);
+void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst,
+                    PropagationMode mode = PropagationMode::direction_preserving);
 
 // The same iteration in scatter form (every source adds into its in-grid neighbours): the order of
 // the GPU's atomics / additive blending. Equal to propagate_step up to float rounding.
-void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst);
+void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst,
+                            PropagationMode mode = PropagationMode::direction_preserving);
 
 enum class PropagationForm { gather, scatter };
 
@@ -61,18 +71,26 @@ enum class PropagationForm { gather, scatter };
 // reads `injected` and step_k reads step_{k-1} (ping-pong; each step's output starts cleared).
 // With occlusion off the GV is ignored (visibility 1) and may be empty.
 [[nodiscard]] ShGrid propagate(const ShGrid& injected, const GvGrid& gv, int iterations,
-                               bool occlusion, PropagationForm form = PropagationForm::gather);
+                               bool occlusion, PropagationForm form = PropagationForm::gather,
+                               PropagationMode mode = PropagationMode::direction_preserving);
 
-// Total flux per channel (r, g, b): sum over cells of the integral of I(w) = <c, sh_dir(w)> over
-// the sphere, i.e. 2 sqrt(pi) * (sum of DC coefficients). Summed in double.
+// Total flux per channel (r, g, b, in W): sum over cells of the integral of I(w) = <c, sh_dir(w)>
+// over the sphere times the cell's cross-section, i.e. 2 sqrt(pi) s^2 (sum of DC coefficients).
+// Summed in double.
 [[nodiscard]] glm::vec3 total_flux(const ShGrid& grid);
 
-// Trilinear sample of all three channels at a world position, cell-centred (exact at cell
-// centres), clamped to the outermost cell centres like a clamp-to-edge sampler.
-[[nodiscard]] ShRgb sample_trilinear(const ShGrid& grid, glm::vec3 world_pos);
+// Trilinear sample of a cell's light at a world position, cell-centred (exact at cell centres),
+// clamped to the outermost cell centres like a clamp-to-edge sampler.
+[[nodiscard]] LpvCell sample_trilinear(const ShGrid& grid, glm::vec3 world_pos);
 
-// Resolve: max(0, <c, sh_cos(-n)>), the light arriving at a surface of unit normal n.
+// max(0, <c, sh_cos(-n)>), the light arriving at a surface of unit normal n.
 [[nodiscard]] float irradiance(const glm::vec4& c, const glm::vec3& n);
-[[nodiscard]] glm::vec3 irradiance(const ShRgb& c, const glm::vec3& n);
+[[nodiscard]] glm::vec3 irradiance(const LpvCell& c, const glm::vec3& n);
+
+// The resolve of shaders/lpv/resolve.comp for one cascade: the irradiance (W/m^2 per channel) at
+// surface point p of unit normal n, read half a
+// cell in front of p with trilinear weights that leave out the cells behind p's plane
+// (shared::resolve_cell_coordinate), with or without the emitter mask.
+[[nodiscard]] glm::vec3 resolve(const ShGrid& accumulated, glm::vec3 p, glm::vec3 n, bool mask);
 
 }  // namespace lpv

@@ -5,15 +5,17 @@
 // of the LPV grid's minimum corner.
 //  - ShGrid, the light volume: cell (i, j, k) spans origin + [i, i+1) s (per axis), its centre is
 //    origin + (i + 0.5, j + 0.5, k + 0.5) s. Three channels r, g, b of n^3 SH coefficient vectors
-//    (order Y00, Y1-1, Y10, Y11, see lpv_math.h), linear index i + n (j + n k), i fastest.
-//  - GvGrid, the geometry volume: same n, s and origin, but offset by half a cell: GV cell
-//    (i, j, k) is centred on the LPV cell corner origin + (i, j, k) s. Cells outside [0, n) read as
-//    zero (the GPU samples it with a transparent-black border), so the corner plane at index n is
-//    never occluding.
+//    (order Y00, Y1-1, Y10, Y11, see lpv_math.h) and the emitter mask m (M.xyz, W), linear index
+//    i + n (j + n k), i fastest.
+//  - GvGrid, the geometry volume: same n, s and origin; texel (i, j, k) holds in .x, .y, .z the
+//    coverage (0..1) of LPV cell (i, j, k)'s three lower faces, the ones through its corner
+//    origin + (i, j, k) s (lpv_math.h, face coverage). Texels outside [0, n) read as zero, so the
+//    grid's upper boundary faces never occlude.
 #include <engine/util/error.hpp>
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -56,7 +58,7 @@ struct GridShape {
 };
 
 struct ShGrid : GridShape {
-    std::vector<glm::vec4> r, g, b;
+    std::vector<glm::vec4> r, g, b, m;
 
     ShGrid() = default;
     ShGrid(int size, float cell, glm::vec3 min_corner) {
@@ -64,23 +66,22 @@ struct ShGrid : GridShape {
         n = size;
         cell_size = cell;
         origin = min_corner;
-        r.assign(cell_count(), glm::vec4(0.0f));
-        g.assign(cell_count(), glm::vec4(0.0f));
-        b.assign(cell_count(), glm::vec4(0.0f));
+        clear();
     }
 
     [[nodiscard]] glm::vec3 cell_centre(glm::ivec3 c) const {
         return origin + (glm::vec3(c) + 0.5f) * cell_size;
     }
     void clear() {
-        r.assign(cell_count(), glm::vec4(0.0f));
-        g.assign(cell_count(), glm::vec4(0.0f));
-        b.assign(cell_count(), glm::vec4(0.0f));
+        for (auto* v : channels()) v->assign(cell_count(), glm::vec4(0.0f));
     }
+    // r, g, b, m in the order of the GPU's volumes.
+    std::array<std::vector<glm::vec4>*, 4> channels() { return {&r, &g, &b, &m}; }
+    std::array<const std::vector<glm::vec4>*, 4> channels() const { return {&r, &g, &b, &m}; }
 };
 
 struct GvGrid : GridShape {
-    std::vector<glm::vec4> blocking;
+    std::vector<glm::vec4> coverage;
 
     GvGrid() = default;
     GvGrid(int size, float cell, glm::vec3 lpv_min_corner) {
@@ -88,15 +89,16 @@ struct GvGrid : GridShape {
         n = size;
         cell_size = cell;
         origin = lpv_min_corner;
-        blocking.assign(cell_count(), glm::vec4(0.0f));
+        coverage.assign(cell_count(), glm::vec4(0.0f));
     }
 
+    // The lower corner of cell c, where its three lower faces meet.
     [[nodiscard]] glm::vec3 cell_centre(glm::ivec3 c) const {
         return origin + glm::vec3(c) * cell_size;
     }
-    // Zero outside the grid, like the GPU's border colour.
+    // Zero outside the grid: nothing covered.
     [[nodiscard]] glm::vec4 at(glm::ivec3 c) const {
-        return contains(c) ? blocking[index(c)] : glm::vec4(0.0f);
+        return contains(c) ? coverage[index(c)] : glm::vec4(0.0f);
     }
 };
 

@@ -2,15 +2,18 @@
 // The Light Propagation Volumes module. Its nodes and their contract (blackboard names):
 //
 //   lpv.rsm              (graphics, instanced per cascade)     -> rsm.flux, rsm.normal, rsm.depth
-//   lpv.inject.compute   (compute, 4 passes: clear, RSM, camera, pack)
-//   lpv.inject.graphics  (graphics, points with additive / max blending)
-//                        rsm.*, gbuffer.normal, gbuffer.depth -> lpv.injected.r/g/b, lpv.gv
+//   lpv.voxelize         (transfer, graphics instanced per cascade and axis, compute)
+//                        the scene's geometry                 -> lpv.gv
+//   lpv.inject.compute   (compute, 3 passes: clear, RSM, pack)
+//   lpv.inject.graphics  (graphics, points with additive blending)
+//                        rsm.*                                -> lpv.injected.r/g/b/m
 //   lpv.propagate.compute-gather | compute-scatter | graphics-gather | graphics-scatter
-//                        lpv.injected.*, lpv.gv               -> lpv.accum.r/g/b
+//                        lpv.injected.*, lpv.gv               -> lpv.accum.r/g/b/m
 //   lpv.resolve          (compute) gbuffer.*, lpv.accum.*     -> lighting.indirect
 //
 // Volumes: the cascades side by side along X (N * cascades x N x N); one RGBA image per colour
-// channel holds the 4 SH coefficients (see shaders/include/lpv/frame.glsl).
+// channel holds the 4 SH coefficients, a fourth the emitter mask (see
+// shaders/include/lpv/frame.glsl and lpv_math.h).
 // Stage "gi" has one variant per propagation form; the compute variants inject with compute,
 // the graphics ones with the graphics pipeline, as in the paper.
 #include <optional>
@@ -31,9 +34,12 @@ namespace names {
 inline constexpr const char* kRsmFlux = "rsm.flux";
 inline constexpr const char* kRsmNormal = "rsm.normal";
 inline constexpr const char* kRsmDepth = "rsm.depth";
-inline constexpr const char* kInjected[3] = {"lpv.injected.r", "lpv.injected.g", "lpv.injected.b"};
+// The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
+inline constexpr const char* kInjected[4] = {"lpv.injected.r", "lpv.injected.g", "lpv.injected.b",
+                                             "lpv.injected.m"};
 inline constexpr const char* kGv = "lpv.gv";
-inline constexpr const char* kAccum[3] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b"};
+inline constexpr const char* kAccum[4] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b",
+                                          "lpv.accum.m"};
 }  // namespace names
 
 struct FrameInputs {
@@ -71,6 +77,7 @@ public:
 
 private:
     void add_rsm(eng::rg::RenderGraph& graph);
+    void add_voxelize(eng::rg::RenderGraph& graph);
     void add_inject_compute(eng::rg::RenderGraph& graph);
     void add_inject_graphics(eng::rg::RenderGraph& graph);
     void add_propagate_compute_gather(eng::rg::RenderGraph& graph);
@@ -84,6 +91,9 @@ private:
 
     eng::vk::Context& context_;
     FrameInputs frame_;
+    // auto_cell_size of the scene it was computed for (a pass over its vertices).
+    const eng::scene::GpuScene* auto_cell_scene_ = nullptr;
+    float auto_cell_size_ = 1.0f;
     std::vector<CascadeGrid> cascades_;
     Uniforms uniforms_;
     eng::vk::Sampler point_;

@@ -1,6 +1,6 @@
 #pragma once
-// Settings of the LPV global illumination. Defaults are the paper's: 4 cascades of 32^3, 64^2
-// VPLs per RSM cascade, 8 propagations.
+// Settings of the LPV global illumination. Defaults are the paper's 4 cascades of 32^3 and 64^2
+// VPLs per RSM cascade, with 16 propagations.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -9,16 +9,31 @@ namespace lpv {
 
 enum class VolumeFormat { Float16, Float32 };
 
+// How a propagation step reprojects the light that crosses a face (lpv_math.h,
+// reprojection_normal): Standard is the paper's (onto the face's normal); DirectionPreserving
+// keeps the direction in which the light crossed, so that it travels on instead of diffusing
+// around its emitter (the default: measured against the truth kit, tests/truth/README.md).
+enum class Propagation { Standard, DirectionPreserving };
+
 struct Settings {
     uint32_t cascades = 4;
     uint32_t grid = 32;  // cells per axis of every cascade
-    uint32_t propagations = 8;
+    // 16, not the paper's 8: light moves one cell per step, and the truth kit's indirect light
+    // needs 16 to cross a scene's smallest extent and back (tests/truth/README.md).
+    uint32_t propagations = 16;
     uint32_t rsm_size = 64;  // VPLs per axis per cascade (RSM tile size)
     float cell_size = 0.0f;  // finest cascade's cell (metres); 0: from the scene's size
     float intensity = 1.0f;  // scales the indirect light (1 = physically based units)
-    bool damping = true;     // light-bleeding damping at resolve
-    bool occlusion = true;   // geometry volume blocks propagation
-    bool camera_gv = true;   // the camera's G-buffer also fills the geometry volume
+    // Kaplanyan's light-bleeding damping at resolve. Off by default: the geometry volume's face
+    // coverage and the resolve's plane test stop the leaks it was for, and it darkened surfaces
+    // next to bright ones (measured on the truth kit: the plaza's correlation 0.85 with it,
+    // 0.93 without).
+    bool damping = false;
+    Propagation propagation = Propagation::DirectionPreserving;
+    // The resolve leaves out light from emitters that face the receiver's way (lpv_math.h,
+    // masked_irradiance): no sunlit surface lights itself.
+    bool emitter_mask = true;
+    bool occlusion = true;  // geometry volume blocks propagation
     VolumeFormat format = VolumeFormat::Float16;
     bool integer_atomics = false;  // compute paths: force the fixed-point path
     // compute-scatter without atomics: each source writes its 6 contributions into slots of its
@@ -28,6 +43,10 @@ struct Settings {
     float max_flux = 0.0f;
     std::string variant = "compute-gather";
 };
+
+// The most a flux-compensated propagation step can multiply a volume's total flux by (the 30-face
+// quadrature's error; measured bound with margin, tests/lpv/propagation_test.cpp).
+inline constexpr float kStepGrowth = 1.03f;
 
 // The four propagation variants, as registered node sets of the stage "gi".
 const std::vector<std::string>& variant_names();

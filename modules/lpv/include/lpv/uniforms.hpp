@@ -8,6 +8,8 @@ namespace lpv {
 inline constexpr int kMaxCascades = 8;
 inline constexpr uint32_t kFlagOcclusion = 1u;
 inline constexpr uint32_t kFlagDamping = 2u;
+inline constexpr uint32_t kFlagDirectionPreserving = 4u;
+inline constexpr uint32_t kFlagEmitterMask = 8u;
 
 struct CascadeUniform {
     glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size

@@ -1,0 +1,38 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_atomic_float : enable
+#include "lpv/frame.glsl"
+#include "lpv/lpv_math.h"
+// Voxelization: a fragment of the scene projected along axis a covers one pixel of its cascade's
+// tile, (N / R)^2 of a cell's face (R pixels per N cells), on the face of axis a between the cell
+// centres around its position (lpv_math.h, face_texel). Whatever the surface's orientation, that
+// is its area projected onto the face: summed over fragments, the face's coverage. Atomic adds
+// into LPV_GV_FLOATS floats per cell (float atomics, or fixed point with INTEGER_ATOMICS);
+// voxelize_pack.comp turns the sums into the geometry volume.
+
+layout(location = 0) in vec3 v_position;
+layout(location = 1) in flat int v_instance;
+layout(location = 0) out vec4 unused;  // the target only sets the render area
+
+#ifdef INTEGER_ATOMICS
+layout(binding = 1, std430) buffer Coverage { int coverage[]; };
+#else
+layout(binding = 1, std430) buffer Coverage { float coverage[]; };
+#endif
+layout(push_constant) uniform Push {
+    float fragment_coverage;  // (N / R)^2
+} push;
+
+void main() {
+    unused = vec4(0.0);
+    int c = v_instance / 3, a = v_instance % 3;
+    vec3 u = (v_position - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
+    ivec3 t = face_texel(u, a);
+    if (!lpv_inside(t)) return;
+    int at = lpv_index(c, t) * LPV_GV_FLOATS + a;
+#ifdef INTEGER_ATOMICS
+    atomicAdd(coverage[at], int(round(push.fragment_coverage * LPV_COVERAGE_SCALE)));
+#else
+    atomicAdd(coverage[at], push.fragment_coverage);
+#endif
+}

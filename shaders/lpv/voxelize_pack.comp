@@ -1,0 +1,28 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/frame.glsl"
+// Voxelization, end: the summed coverage of every cell's three lower faces (voxelize.frag) into
+// the geometry volume, at most 1 (two surfaces in one slab, a thin wall's two sides, cover a face
+// once).
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+#ifdef INTEGER_ATOMICS
+layout(binding = 1, std430) readonly buffer Coverage { int coverage[]; };
+#else
+layout(binding = 1, std430) readonly buffer Coverage { float coverage[]; };
+#endif
+layout(binding = 2, LPV_FORMAT) uniform writeonly image3D gv;
+
+float sum(int at) {
+#ifdef INTEGER_ATOMICS
+    return float(coverage[at]) / LPV_COVERAGE_SCALE;
+#else
+    return coverage[at];
+#endif
+}
+
+void main() {
+    ivec3 t = ivec3(gl_GlobalInvocationID);
+    if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
+    int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t)) * LPV_GV_FLOATS;
+    imageStore(gv, t, vec4(min(vec3(1.0), vec3(sum(i), sum(i + 1), sum(i + 2))), 0.0));
+}
