@@ -237,6 +237,45 @@ TEST(FaceTable, SolidAnglesMatchClosedForms) {
     EXPECT_NEAR(6.0 * front + 24.0 * side, 4.0 * std::numbers::pi, 1e-12);
 }
 
+TEST(FaceTable, PencilsAreTheMeanDirectionOfTheLightCrossingEachFace) {
+    // Integrate w over each face's solid angle (the face as seen from the source's centre, cell
+    // size 1, source at the origin, destination centred at d): front face x = 1.5, side face
+    // y = 0.5, both spanning [-0.5, 0.5] across. The pencil is that integral over the solid angle.
+    auto pencil = [](bool front) {
+        const int n = 800;
+        glm::dvec3 sum(0.0);
+        double solid = 0.0;
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                const double a = -0.5 + (i + 0.5) / n, b = -0.5 + (j + 0.5) / n;
+                const glm::dvec3 p = front ? glm::dvec3(1.5, a, b) : glm::dvec3(1.0 + a, 0.5, b);
+                const double r = glm::length(p);
+                const double dw = std::abs(front ? p.x : p.y) / (r * r * r) / double(n * n);
+                solid += dw;
+                sum += p / r * dw;
+            }
+        }
+        return std::pair{sum / solid, solid};
+    };
+    const auto [front, front_solid] = pencil(true);
+    const auto [side, side_solid] = pencil(false);
+    EXPECT_NEAR(front_solid, sh::LPV_FRONT_SOLID_ANGLE, 1e-6);
+    EXPECT_NEAR(side_solid, sh::LPV_SIDE_SOLID_ANGLE, 1e-6);
+    // Neighbour 0 is +X; its side face 1 has tangent +u = +Y.
+    const glm::vec3 f = sh::face_pencil(0, 0), s = sh::face_pencil(0, 1);
+    EXPECT_NEAR(f.x, front.x, 1e-6);
+    EXPECT_NEAR(glm::length(glm::vec2(f.y, f.z)), 0.0f, 1e-7f);
+    EXPECT_NEAR(s.x, side.x, 1e-6);
+    EXPECT_NEAR(s.y, side.y, 1e-6);
+    EXPECT_NEAR(s.z, 0.0f, 1e-7f);
+    // Pencils tile like the faces: their solid-angle-weighted sum over all 30 faces vanishes.
+    glm::dvec3 total(0.0);
+    for (int i = 0; i < 6; ++i)
+        for (int k = 0; k < 5; ++k)
+            total += glm::dvec3(sh::face_pencil(i, k)) * double(sh::face_solid_angle(k));
+    EXPECT_NEAR(glm::length(total), 0.0, 1e-6);
+}
+
 TEST(FaceTable, NeighbourBasisIsRightHandedAndOrthonormal) {
     for (int i = 0; i < 6; ++i) {
         const glm::vec3 d = sh::neighbour_dir(i), u = sh::neighbour_u(i), v = sh::neighbour_v(i);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,71 @@ TEST(Occlusion, DoorwayLetsLightThroughTheWall) {
     // Straight behind the opening the light passes almost as if there were no wall.
     const double through_door = region_flux(door, wall_x, 11, 14);
     EXPECT_GT(through_door, 0.8 * region_flux(open, wall_x, 11, 14));
+}
+
+}  // namespace
+
+namespace {
+
+// A closed box of 8 cells (the extent that the default cell size gives a room's smallest
+// dimension, auto_cell_size): the faces around cells [2, 10)^3 of a 12^3 grid covered, sunlit
+// VPLs on a patch of its floor (normal +Y).
+struct ClosedBox {
+    ShGrid injected;
+    GvGrid gv;
+};
+
+ClosedBox closed_box() {
+    const int n = 12, lo = 2, hi = 10;
+    ClosedBox b{ShGrid(n, 1.0f, glm::vec3(0.0f)), GvGrid(n, 1.0f, glm::vec3(0.0f))};
+    std::vector<Surfel> walls;
+    for (int u = lo; u < hi; ++u) {
+        for (int v = lo; v < hi; ++v) {
+            const float cu = u + 0.5f, cv = v + 0.5f;
+            for (const float side : {float(lo), float(hi)}) {
+                walls.push_back({{side, cu, cv}, glm::vec3(1, 0, 0), 1.0f});
+                walls.push_back({{cu, side, cv}, glm::vec3(0, 1, 0), 1.0f});
+                walls.push_back({{cu, cv, side}, glm::vec3(0, 0, 1), 1.0f});
+            }
+        }
+    }
+    lpv::inject_geometry(b.gv, walls);
+    std::vector<Vpl> patch;
+    for (int z = 0; z < 8; ++z)
+        for (int x = 0; x < 8; ++x)
+            patch.push_back({{4.5f + x * 0.25f, float(lo) + 0.01f, 3.5f + z * 0.25f},
+                             glm::vec3(0, 1, 0),
+                             glm::vec3(1.0f / 64.0f)});
+    lpv::inject_vpls(b.injected, patch);
+    return b;
+}
+
+TEST(Occlusion, AClosedBoxsAccumulatedLightConvergesAsPropagationsGrow) {
+    // Its walls absorb everything that reaches them (covered faces), and compensated steps
+    // conserve flux in between, so once the light has crossed the box and back (16 steps for 8
+    // cells) the accumulation stops growing; with the uncompensated 2-band clamp and walls that
+    // passed a quarter of the light it grew 1.44x from 16 to 32 propagations. (A box of 16
+    // cells needs 32: measured 1.29x from 16 to 32, 1.04x from 32 to 64.)
+    const ClosedBox box = closed_box();
+    std::map<int, double> total;
+    for (int iterations : {8, 16, 32, 64}) {
+        total[iterations] =
+            lpv::total_flux(lpv::propagate(box.injected, box.gv, iterations, true)).r;
+        std::printf("closed box, %2d propagations: accumulated flux %.4f\n", iterations,
+                    total[iterations]);
+    }
+    EXPECT_NEAR(total[32] / total[16], 1.0, 0.10);
+    EXPECT_NEAR(total[64] / total[32], 1.0, 0.02);
+    // Nothing leaves: no light outside the box.
+    const ShGrid acc = lpv::propagate(box.injected, box.gv, 32, true);
+    double outside = 0;
+    for (int k = 0; k < acc.n; ++k)
+        for (int j = 0; j < acc.n; ++j)
+            for (int i = 0; i < acc.n; ++i) {
+                const bool in = i >= 2 && i < 10 && j >= 2 && j < 10 && k >= 2 && k < 10;
+                if (!in) outside += std::abs(acc.r[acc.index(glm::ivec3(i, j, k))].x);
+            }
+    EXPECT_EQ(outside, 0.0);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include "engine/scene/gltf.hpp"
 #include "gpu_fixture.hpp"
 #include "samples/renderer.hpp"
@@ -160,6 +161,135 @@ TEST_F(Truth, TheThinDividersDarkFaceStaysDark) {
     // The dark half as a whole gets about its truth, from what comes through the doorway.
     EXPECT_GT(s.regions.at("dark_half").ratio(), 0.3);
     EXPECT_LT(s.regions.at("dark_half").ratio(), 1.5);
+}
+
+}  // namespace
+}  // namespace eng::test
+
+namespace eng::test {
+namespace {
+
+double mean_luminance(const img::Image& im) {
+    double sum = 0;
+    for (size_t i = 0; i < im.pixels.size() / 4; ++i) sum += truth::luminance(&im.pixels[i * 4]);
+    return sum / double(im.pixels.size() / 4);
+}
+
+TEST_F(Truth, TheIndirectLightDoesNotDependOnTheRsmSize) {
+    // Goal: the energy over RSM 32^2 - 512^2 within +-5 % (flux per texel is albedo x irradiance
+    // x texel area, so the injected flux does not depend on it; what moves is where the texels
+    // fall). Measured: cornell +-3.0 %, courtyard +-4.2 %.
+    for (const char* name : {"cornell", "courtyard"}) {
+        double lo = 1e30, hi = 0;
+        for (uint32_t rsm : {32u, 64u, 128u, 256u, 512u}) {
+            const double e =
+                mean_luminance(render(kit(name), [&](auto& s) { s.lpv.rsm_size = rsm; }));
+            lo = std::min(lo, e);
+            hi = std::max(hi, e);
+        }
+        const double spread = (hi - lo) / (hi + lo);
+        std::printf("%s: indirect over RSM 32^2-512^2 within +-%.1f %%\n", name, 100 * spread);
+        EXPECT_LT(spread, 0.05) << name;
+    }
+}
+
+TEST_F(Truth, TurningTheSunByHalfADegreeChangesTheIndirectLightByUnderTwoPercent) {
+    // Goal: < 2 % per 0.5 degree step (the RSM is snapped to its texels in light space; what
+    // changes is which texels see which surface). Measured: at most 1.8 %.
+    for (const char* name : {"cornell", "courtyard"}) {
+        double previous = 0, worst = 0;
+        for (int k = 0; k < 6; ++k) {
+            const double e = mean_luminance(render(kit(name), {}, [&](scene::DirectionalLight& l) {
+                const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), glm::radians(0.5f * float(k)),
+                                                 glm::vec3(0, 1, 0)));
+                l.direction = glm::normalize(turn * l.direction);
+            }));
+            if (k > 0) worst = std::max(worst, std::abs(e / previous - 1.0));
+            previous = e;
+        }
+        std::printf("%s: the largest change per 0.5 degree of sun: %.2f %%\n", name, 100 * worst);
+        EXPECT_LT(worst, 0.02) << name;
+    }
+}
+
+TEST_F(Truth, CoarserCascadesServeFartherBandsAndDistantBuildingsGetBounceLight) {
+    // Goal, for a scene of 300 m or more: each cascade serves its distance band, and distant
+    // buildings get bounce light. The town is 800 m across with towers 150-350 m from the
+    // camera: the street is resolved from the finest cascade, the towers from coarser ones,
+    // each band farther than the last, and the towers get about their truth (measured 1.2x;
+    // with one cascade they get nothing). With 7 m cells the finest cascade reaches 112 m and
+    // the second 225 m: the third serves only the farthest towers' tops and the fourth, whose
+    // band starts at 450 m, nothing the camera sees (measured: 64253, 1811, 29, 0 pixels).
+    const Loaded& town = kit("town");
+    samples::Renderer r(context(), town.scene);
+    r.settings.width = town.truth.width();
+    r.settings.height = town.truth.height();
+    r.render(town.scene.cameras[0], town.scene.lights[0], {"indirect", "depth"});
+    const img::Image depth = r.layer("depth");
+    const auto cascades = r.lpv().cascades();
+    const auto m =
+        scene::camera_matrices(town.scene.cameras[0], float(depth.width) / float(depth.height));
+    std::vector<size_t> pixels(cascades.size() + 1, 0);
+    std::vector<double> distance(cascades.size() + 1, 0.0);
+    for (uint32_t y = 0; y < depth.height; ++y) {
+        for (uint32_t x = 0; x < depth.width; ++x) {
+            const float d = depth.at(x, y)[0];
+            if (d >= 1.0f) continue;
+            const glm::vec2 ndc((x + 0.5f) / depth.width * 2 - 1,
+                                (y + 0.5f) / depth.height * 2 - 1);
+            const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, d, 1.0f);
+            const glm::vec3 p = glm::vec3(w) / w.w;
+            size_t c = 0;
+            // The resolve's rule (resolve.comp): the finest cascade with a cell of margin.
+            for (; c < cascades.size(); ++c) {
+                const glm::vec3 q = (p - cascades[c].origin) / cascades[c].cell_size;
+                const glm::vec3 to_border = glm::min(q, glm::vec3(float(cascades[c].n)) - q);
+                if (std::min({to_border.x, to_border.y, to_border.z}) >= 1.0f) break;
+            }
+            ++pixels[c];
+            distance[c] += glm::length(p - m.position);
+        }
+    }
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        std::printf("cascade %zu (cells of %.1f m): %zu pixels, mean distance %.0f m\n", c,
+                    cascades[c].cell_size, pixels[c], pixels[c] ? distance[c] / pixels[c] : 0.0);
+        if (c > 0 && pixels[c] > 0 && pixels[c - 1] > 0) {
+            EXPECT_GT(distance[c] / pixels[c], distance[c - 1] / pixels[c - 1]) << c;
+        }
+    }
+    EXPECT_EQ(pixels[cascades.size()], 0u) << "pixels outside every cascade";
+    EXPECT_GT(pixels[0], 10000u);
+    EXPECT_GT(pixels[1], 500u);
+    EXPECT_GT(distance[1] / pixels[1], 150.0);  // the towers
+    const truth::Score s = truth::score(r.layer("indirect"), town.truth);
+    const double towers = s.regions.at("towers").ratio();
+    const truth::Score one = truth::score(
+        render(town, [](samples::RenderSettings& rs) { rs.lpv.cascades = 1; }), town.truth);
+    std::printf("towers: %.2f of their truth; with one cascade %.2f\n", towers,
+                one.regions.at("towers").ratio());
+    EXPECT_GT(towers, 0.7);
+    EXPECT_LT(towers, 1.5);
+    EXPECT_LT(one.regions.at("towers").ratio(), 0.5 * towers);
+}
+
+TEST_F(Truth, APhysicalSunOnTenKilometresStaysFiniteAndLinear) {
+    // Goal: a 1000 W/m^2 sun on a 10 km scene (the plaza's ground) gives no inf or NaN in the
+    // default f16 volumes, and the indirect light is linear in the sun to 1 %: the volumes hold
+    // intensity per unit area, whatever the cells' size. Measured: 100.06x for 100x the sun.
+    const Loaded& plaza = kit("plaza");
+    double means[2] = {0, 0};
+    const float suns[2] = {1000.0f, 10.0f};
+    for (int i = 0; i < 2; ++i) {
+        const img::Image im =
+            render(plaza, {}, [&](scene::DirectionalLight& l) { l.irradiance = suns[i]; });
+        size_t bad = 0;
+        for (float v : im.pixels) bad += !std::isfinite(v);
+        EXPECT_EQ(bad, 0u) << suns[i] << " W/m^2";
+        means[i] = mean_luminance(im);
+    }
+    std::printf("plaza: indirect at 1000 W/m^2 is %.4f x that at 10 W/m^2\n", means[0] / means[1]);
+    EXPECT_NEAR(means[0] / means[1], 100.0, 1.0);
+    EXPECT_GT(means[1], 0.0);
 }
 
 }  // namespace

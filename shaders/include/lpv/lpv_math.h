@@ -365,40 +365,43 @@ LPV_FN float irradiance(vec4 c, vec3 n) {
     return max(0.0f, dot(c, sh_cos(-n)));
 }
 
-// The resolve kernel with the emitter mask m: the SH inner product of c with
+// The resolve kernel with the emitter mask m: the SH projection k of
 //     K(w) = max(0, <u, w>) H(<m0, w>),   u = -n (light travelling against n),
-// H the indicator of the emitters' hemisphere (m0 = M / |M|), blended with the plain cosine lobe:
-//     k = (1 - kappa^2) sh_cos(u) + kappa^2 K.
+// H the indicator of the emitters' hemisphere (m0 = M / |M|), blended with the plain cosine lobe
+// (kernel and irradiance <c, k> as masked_kernel and masked_irradiance):
+//     k = (1 - kappa^4) sh_cos(u) + kappa^4 K.
 // Closed form of K's projection, with cos(beta) = <u, m0> (derivation in tests/lpv/mask_test.cpp):
 //     integral of K = pi/2 (1 + cos beta),   integral of K w = 2/3 ((pi - beta) u + sin(beta) m0),
-// the clamped cosine (pi, 2 pi/3 u) for m0 = u and zero for m0 = -u. kappa is squared because a
-// cell whose light comes mostly, not only, from emitters facing the receiver's way also holds
-// light from others that does reach it (a wall's light beside a sunlit floor): measured on the
-// truth kit, kappa^2 kept the floors' correlation and gave back most of that light
-// (tests/truth/README.md).
-LPV_FN float masked_irradiance(vec4 c, vec3 n, vec4 m) {
+// the clamped cosine (pi, 2 pi/3 u) for m0 = u and zero for m0 = -u. kappa is raised to the
+// fourth power because a cell whose light comes mostly, not only, from emitters facing the
+// receiver's way also holds light from others that does reach it (a wall's light beside a
+// sunlit floor): measured on the truth kit (tests/truth/README.md), kappa^1, ^2, ^4, ^8 gave the
+// courtyard 0.53, 0.66, 0.83, 1.02 of its indirect energy at the same correlation (0.94-0.95)
+// and the town 1.06, 1.19, 1.33, 1.44 (at its cell size then): the fourth power stays within the
+// kit's range everywhere.
+LPV_FN vec4 masked_kernel(vec3 n, vec4 m) {
     float len = length(vec3(m.x, m.y, m.z));
     float kappa = m.w > 0.0f ? clamp(len / m.w, 0.0f, 1.0f) : 0.0f;
-    float k2 = kappa * kappa * kappa * kappa;
+    float k4 = kappa * kappa * kappa * kappa;
     vec3 u = -n;
     vec3 m0 = len > 0.0f ? vec3(m.x, m.y, m.z) / len : u;
     float cb = clamp(dot(u, m0), -1.0f, 1.0f);
     float beta = acos(cb);
-    float a = LPV_PI * (1.0f - 0.5f * k2 * (1.0f - cb));
-    vec3 b = 0.666666667f * ((LPV_PI - k2 * beta) * u + (k2 * sqrt(1.0f - cb * cb)) * m0);
+    float a = LPV_PI * (1.0f - 0.5f * k4 * (1.0f - cb));
+    vec3 b = 0.666666667f * ((LPV_PI - k4 * beta) * u + (k4 * sqrt(1.0f - cb * cb)) * m0);
     // In the basis order (Y00, Y1-1, Y10, Y11) = (C0, -C1 y, C1 z, -C1 x).
-    vec4 k = vec4(LPV_SH_C0 * a, -LPV_SH_C1 * b.y, LPV_SH_C1 * b.z, -LPV_SH_C1 * b.x);
-    return max(0.0f, dot(c, k));
+    return vec4(LPV_SH_C0 * a, -LPV_SH_C1 * b.y, LPV_SH_C1 * b.z, -LPV_SH_C1 * b.x);
+}
+
+LPV_FN float masked_irradiance(vec4 c, vec3 n, vec4 m) {
+    return max(0.0f, dot(c, masked_kernel(n, m)));
 }
 
 // The irradiance (per channel, in the volume's units) of a resolved cell value at normal n, with
 // or without the emitter mask.
 LPV_FN vec3 cell_irradiance(LpvCell c, vec3 n, bool mask) {
-    if (mask) {
-        return vec3(masked_irradiance(c.r, n, c.m), masked_irradiance(c.g, n, c.m),
-                    masked_irradiance(c.b, n, c.m));
-    }
-    return vec3(irradiance(c.r, n), irradiance(c.g, n), irradiance(c.b, n));
+    vec4 k = mask ? masked_kernel(n, c.m) : sh_cos(-n);
+    return max(vec3(0.0f), vec3(dot(c.r, k), dot(c.g, k), dot(c.b, k)));
 }
 
 #endif
