@@ -25,6 +25,7 @@ struct Options {
     std::vector<std::string> scenes;  // kit names or folders in the shared layout
     fs::path out = "out/score";
     fs::path json;
+    fs::path images;  // score <images>/<scene>.indirect.exr instead of rendering
     std::string device;
     bool validation = false;
     samples::RenderSettings render;
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
                    [&](const std::string& v) { o.out = v; });
         cli.option("--json", "FILE", "also write the scores as JSON",
                    [&](const std::string& v) { o.json = v; });
+        cli.option("--images", "FOLDER",
+                   "score FOLDER/<scene>.indirect.exr (another build's or renderer's, at the "
+                   "truth's size) instead of rendering",
+                   [&](const std::string& v) { o.images = v; });
         samples::add_gi_options(cli, o.render);
         cli.section("Device");
         cli.option("--device", "NAME", "use the device whose name contains NAME",
@@ -109,7 +114,9 @@ int main(int argc, char** argv) {
             renderer.settings.width = t.width();
             renderer.settings.height = t.height();
             renderer.render(scene.cameras[0], scene.lights[0], {"indirect", "direct"});
-            const eng::img::Image ours = renderer.layer("indirect");
+            const eng::img::Image ours =
+                o.images.empty() ? renderer.layer("indirect")
+                                 : eng::img::read_exr(o.images / (t.name + ".indirect.exr"));
             const truth::Score s = truth::score(ours, t);
             // The direct light is scored too: it tells whether our frame lines up with the
             // truth's at all (camera, units), before anything is read into the indirect numbers.

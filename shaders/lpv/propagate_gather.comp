@@ -4,7 +4,8 @@
 #include "lpv/lpv_math.h"
 // One propagation iteration, gather form: every cell of every cascade (one dispatch) sums what
 // its 6 neighbours send through its faces (lpv/propagate.glsl), writes the result into the next
-// volume and adds it to the accumulation. No two threads write the same texel: no atomics.
+// volume (precompensated) and adds it to the accumulation. No two threads write the same texel:
+// no atomics.
 // Four volumes per light volume: the R, G, B coefficients and the emitter mask (lpv_math.h).
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
@@ -40,11 +41,12 @@ LpvCell src_load(ivec3 texel) {
 void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
-    LpvCell sum = gather_cell(lpv_cascade_of(t), lpv_cell_of(t));
-    imageStore(dst_r, t, sum.r);
-    imageStore(dst_g, t, sum.g);
-    imageStore(dst_b, t, sum.b);
-    imageStore(dst_m, t, sum.m);
+    LpvCell sum = gather_cell(lpv_cascade_of(t), lpv_cell_of(t), push.first == 0u);
+    LpvCell next = precompensated(sum, lpv_propagation_mode());
+    imageStore(dst_r, t, next.r);
+    imageStore(dst_g, t, next.g);
+    imageStore(dst_b, t, next.b);
+    imageStore(dst_m, t, next.m);
     LpvCell before;
     if (push.first != 0u) {
         before = src_load(t);

@@ -42,11 +42,12 @@ LpvCell src_load(ivec3 texel) {
 
 void main() {
     ivec3 t = ivec3(ivec2(gl_FragCoord.xy), g_layer);
-    LpvCell sum = gather_cell(lpv_cascade_of(t), lpv_cell_of(t));
-    dst_r = sum.r;
-    dst_g = sum.g;
-    dst_b = sum.b;
-    dst_m = sum.m;
+    LpvCell sum = gather_cell(lpv_cascade_of(t), lpv_cell_of(t), push.first == 0u);
+    LpvCell next = precompensated(sum, lpv_propagation_mode());
+    dst_r = next.r;
+    dst_g = next.g;
+    dst_b = next.b;
+    dst_m = next.m;
     LpvCell add = sum;
     if (push.first != 0u) {
         LpvCell injected = src_load(t);

@@ -61,10 +61,13 @@ Received nothing_received() {
 // Adds what a source with channels r, g, b sends through neighbour i's 5 faces (`visibility`
 // through the face they cross into the destination); returns that flux per channel (physical
 // units: pi times face_flux's).
-vec3 add_neighbour(inout Received a, int i, vec4 r, vec4 g, vec4 b, float visibility, int mode) {
-    vec3 compensation = vec3(clamp_compensation(r, mode), clamp_compensation(g, mode),
-                             clamp_compensation(b, mode)) *
-                        visibility;
+// `compensated`: the source's channels already hold clamp_compensation's factor (precompensated).
+vec3 add_neighbour(inout Received a, int i, vec4 r, vec4 g, vec4 b, float visibility, int mode,
+                   bool compensated) {
+    vec3 compensation = compensated ? vec3(1.0)
+                                    : vec3(clamp_compensation(r, mode), clamp_compensation(g, mode),
+                                           clamp_compensation(b, mode));
+    compensation *= visibility;
     vec3 sent = vec3(0.0);
     for (int f = 0; f < LPV_FACE_COUNT; ++f) {
         vec4 basis = sh_dir(face_sample_dir(i, f, mode));
@@ -98,17 +101,30 @@ bool cell_is_dark(LpvCell s) {
 // and the face they share is the source's face on side i.
 LpvCell scatter_to(CellFaces faces, int i, LpvCell s) {
     Received a = nothing_received();
-    vec3 sent = add_neighbour(a, i, s.r, s.g, s.b, faces.visibility[i], lpv_propagation_mode());
+    vec3 sent =
+        add_neighbour(a, i, s.r, s.g, s.b, faces.visibility[i], lpv_propagation_mode(), false);
     LpvCell o;
     expand(a, lpv_propagation_mode(), o);
     o.m = mask_carry(s.m, luminance_of(sent));
     return o;
 }
 
+// A cell's light with each channel times its own clamp_compensation: what the gather forms store
+// in the volume the next iteration reads (not in the accumulation), so that each source's factor
+// is computed once instead of once per destination. The factor depends only on a channel's
+// shape, not its scale, so the reader gets the same flux as from compensating the light itself.
+LpvCell precompensated(LpvCell o, int mode) {
+    o.r *= clamp_compensation(o.r, mode);
+    o.g *= clamp_compensation(o.g, mode);
+    o.b *= clamp_compensation(o.b, mode);
+    return o;
+}
+
 #ifdef LPV_GATHER
 // What cell `cell` of cascade c receives from its 6 neighbours in one iteration. The face shared
 // with the source at cell - d(i) is this cell's face on side i ^ 1 (the one facing the source).
-LpvCell gather_cell(int c, ivec3 cell) {
+// `compensated`: the sources were stored precompensated (every iteration's but the injected).
+LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
     int mode = lpv_propagation_mode();
     CellFaces faces = cell_faces(c, cell, occlusion);
@@ -119,7 +135,8 @@ LpvCell gather_cell(int c, ivec3 cell) {
         ivec3 source = cell - neighbour_offset(i);
         if (!lpv_inside(source)) continue;
         LpvCell s = src_load(lpv_texel(c, source));
-        vec3 sent = add_neighbour(a, i, s.r, s.g, s.b, faces.visibility[i ^ 1], mode);
+        vec3 sent =
+            add_neighbour(a, i, s.r, s.g, s.b, faces.visibility[i ^ 1], mode, compensated);
         o.m += mask_carry(s.m, luminance_of(sent));
     }
     expand(a, mode, o);
