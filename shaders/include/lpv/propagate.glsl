@@ -135,6 +135,7 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
         ivec3 source = cell - neighbour_offset(i);
         if (!lpv_inside(source)) continue;
         LpvCell s = src_load(lpv_texel(c, source));
+        if (cell_is_dark(s)) continue;  // early iterations: most of the volume is dark
         vec3 sent =
             add_neighbour(a, i, s.r, s.g, s.b, faces.visibility[i ^ 1], mode, compensated);
         o.m += mask_carry(s.m, luminance_of(sent));
