@@ -44,19 +44,17 @@ float inside_cells(int c, vec3 p) {
 }
 
 vec3 lpv_irradiance(vec3 p, vec3 n) {
-    int count = lpv_cascades();
-    for (int c = 0; c < count; ++c) {
-        float inside = inside_cells(c, p);
-        if (inside < 1.0) continue;  // too close to the border for the trilinear footprint
-        vec3 e = cascade_irradiance(c, p, n);
-        // Blend into the next cascade over the last 2 cells before the border.
-        if (c + 1 < count && inside < 3.0) {
-            float w = (inside - 1.0) / 2.0;
-            e = mix(cascade_irradiance(c + 1, p, n), e, w);
-        }
-        return e;
+    // The finest cascade that holds p a cell away from its border (the trilinear footprint).
+    int count = lpv_cascades(), c = 0;
+    float inside = inside_cells(0, p);
+    while (inside < 1.0 && ++c < count) inside = inside_cells(c, p);
+    if (c == count) return vec3(0.0);
+    vec3 e = cascade_irradiance(c, p, n);
+    // Blend into the next cascade over the last 2 cells before the border.
+    if (c + 1 < count && inside < 3.0) {
+        e = mix(cascade_irradiance(c + 1, p, n), e, (inside - 1.0) / 2.0);
     }
-    return vec3(0.0);
+    return e;
 }
 
 void main() {
