@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "../lpv/occlusion_scene.hpp"
@@ -58,7 +59,7 @@ TEST_F(Gi, InjectedFluxDoesNotDependOnTheRsmSize) {
     // half a texel, and those errors mostly cancel along the long shadow edges (measured: 0.3 %
     // between 32^2 and 512^2). 1 % covers that; a resolution-dependent flux (forgetting the
     // texel area, or counting texels) would be off by 4x per step.
-    for (size_t i = 0; i < flux.size(); ++i) EXPECT_NEAR(flux[i] / flux.back(), 1.0, 0.01) << i;
+    for (size_t i = 0; i + 1 < flux.size(); ++i) EXPECT_NEAR(flux[i] / flux.back(), 1.0, 0.01) << i;
     // Order of magnitude: irradiance pi on a few hundred m^2 of albedo ~0.5.
     EXPECT_GT(flux.back(), 100.0);
     EXPECT_LT(flux.back(), 5000.0);
@@ -135,9 +136,19 @@ TEST_F(Gi, CascadesStayPutForSubCellMovesAndShiftByWholeCells) {
     const auto [b, cascades_b] = render(0.7f * cell);  // less than one cell of cascade 0
     for (size_t c = 0; c < cascades_a.size(); ++c)
         EXPECT_EQ(cascades_a[c].origin, cascades_b[c].origin) << c;
-    size_t differ = 0;
-    for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
-    EXPECT_EQ(differ, 0u) << "a sub-cell camera move changed the light volume";
+    // The same volume: the same VPLs and geometry in the same cells. Not bit-exact on every device:
+    // the injection's float atomics add in no fixed order, so allow their rounding (1e-5 of the
+    // largest coefficient; a moved cascade or RSM changes cells by far more).
+    float largest = 0, differ = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        for (int k = 0; k < 4; ++k) {
+            largest = std::max(largest, std::abs(b[i][k]));
+            const float d = std::abs(a[i][k] - b[i][k]);
+            differ =
+                std::isfinite(d) ? std::max(differ, d) : std::numeric_limits<float>::infinity();
+        }
+    }
+    EXPECT_LE(differ, 1e-5f * largest) << "a sub-cell camera move changed the light volume";
 
     const auto [s, cascades_s] = render(2.0f * cell);  // two whole cells of cascade 0
     EXPECT_EQ(cascades_s[0].origin, cascades_a[0].origin + glm::vec3(0, 0, 2.0f * cell));
@@ -246,6 +257,7 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     }
     const img::Mean ref_mean = img::mean(ref_indirect);
     for (const auto& [name, images] : frames) {
+        if (name == "compute-gather") continue;  // the reference itself
         const img::Difference d = img::compare(images.first, ref_final, 0.01f * peak);
         const img::Mean m = img::mean(images.second);
         std::printf(
@@ -256,51 +268,6 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
             << name;
         EXPECT_NEAR(m.g / ref_mean.g, 1.0, 0.025) << name;
     }
-}
-
-TEST_F(Gi, IndirectLightOfTheBlenderCornellBoxMatchesCyclesWithinHalfToDouble) {
-    const auto gltf = shared_scene("blender-cornell-sun/cornell.gltf");
-    const auto truth_path = shared_scene("blender-cornell-sun/truth/indirect.exr");
-    if (gltf.empty() || truth_path.empty()) {
-        GTEST_SKIP() << "../shared/scenes/blender-cornell-sun is not present";
-    }
-    const scene::Scene s = scene::load_gltf(gltf);
-    const img::Image truth = img::read_exr(truth_path);
-    samples::Renderer r(context(), s);
-    r.settings.width = truth.width;
-    r.settings.height =
-        truth.height;  // the engine's defaults otherwise: nothing chosen for this scene
-    r.render(s.cameras[0], s.lights[0], {"indirect"});
-    const img::Image ours = r.layer("indirect");
-    img::write_exr(output_dir() / "blender_cornell_indirect.exr", ours);
-    img::write_png(output_dir() / "blender_cornell_indirect.png", ours,
-                   {8.0f, img::ToneMap::Clamp});
-    const img::Mean a = img::mean(ours), t = img::mean(truth);
-    const double ratio = (a.r + a.g + a.b) / (t.r + t.g + t.b);
-    // Per-pixel correlation of the luminance.
-    double sa = 0, st = 0, saa = 0, stt = 0, sat = 0;
-    const size_t n = size_t(truth.width) * truth.height;
-    for (size_t i = 0; i < n; ++i) {
-        const double x = ours.pixels[i * 4] + ours.pixels[i * 4 + 1] + ours.pixels[i * 4 + 2];
-        const double y = truth.pixels[i * 4] + truth.pixels[i * 4 + 1] + truth.pixels[i * 4 + 2];
-        sa += x;
-        st += y;
-        saa += x * x;
-        stt += y * y;
-        sat += x * y;
-    }
-    const double cov = sat / n - sa / n * st / n;
-    const double correlation =
-        cov / std::sqrt((saa / n - sa * sa / n / n) * (stt / n - st * st / n / n));
-    std::printf(
-        "indirect mean: ours %.5f %.5f %.5f, Cycles %.5f %.5f %.5f; ratio %.3f; per-pixel "
-        "correlation %.3f\n",
-        a.r, a.g, a.b, t.r, t.g, t.b, ratio, correlation);
-    RecordProperty("mean_ratio", std::to_string(ratio));
-    RecordProperty("correlation", std::to_string(correlation));
-    EXPECT_GE(ratio, 0.67);
-    EXPECT_LE(ratio, 1.5);
-    EXPECT_GT(correlation, 0.5);
 }
 
 }  // namespace

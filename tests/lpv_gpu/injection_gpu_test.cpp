@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "engine/scene/builtin.hpp"
 #include "gpu_fixture.hpp"
@@ -56,16 +57,21 @@ Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& var
     return f;
 }
 
-// max |a - b| over every coefficient, divided by max |b|.
+// max |a - b| over every coefficient, divided by max |b|; infinite on a NaN or an infinity (which
+// std::max would drop) or a size mismatch.
 double relative_error(const std::vector<glm::vec4>* a, const std::vector<glm::vec4>* b,
                       int channels) {
     double diff = 0, ref = 0;
     for (int c = 0; c < channels; ++c) {
-        EXPECT_EQ(a[c].size(), b[c].size());
-        for (size_t i = 0; i < a[c].size() && i < b[c].size(); ++i) {
+        if (a[c].size() != b[c].size()) return std::numeric_limits<double>::infinity();
+        for (size_t i = 0; i < a[c].size(); ++i) {
             for (int k = 0; k < 4; ++k) {
-                diff = std::max(diff, double(std::abs(a[c][i][k] - b[c][i][k])));
-                ref = std::max(ref, double(std::abs(b[c][i][k])));
+                const double x = a[c][i][k], y = b[c][i][k];
+                if (!std::isfinite(x) || !std::isfinite(y)) {
+                    return std::numeric_limits<double>::infinity();
+                }
+                diff = std::max(diff, std::abs(x - y));
+                ref = std::max(ref, std::abs(y));
             }
         }
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "engine/vk/transfer.hpp"
 
@@ -122,14 +123,48 @@ double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b) {
     const auto pa = a.channels();
     const auto pb = b.channels();
     for (size_t c = 0; c < pa.size(); ++c) {
+        if (pa[c]->size() != pb[c]->size()) return std::numeric_limits<double>::infinity();
         for (size_t i = 0; i < pa[c]->size(); ++i) {
             for (int k = 0; k < 4; ++k) {
-                max_diff = std::max(max_diff, double(std::abs((*pa[c])[i][k] - (*pb[c])[i][k])));
-                max_ref = std::max(max_ref, double(std::abs((*pb[c])[i][k])));
+                const double x = (*pa[c])[i][k], y = (*pb[c])[i][k];
+                // A NaN or an infinity anywhere is a mismatch, never a small error: std::max
+                // would drop a NaN.
+                if (!std::isfinite(x) || !std::isfinite(y)) {
+                    return std::numeric_limits<double>::infinity();
+                }
+                max_diff = std::max(max_diff, std::abs(x - y));
+                max_ref = std::max(max_ref, std::abs(y));
             }
         }
     }
     return max_ref > 0 ? max_diff / max_ref : max_diff;
+}
+
+double coefficient_error(const lpv::ShGrid& a, const lpv::ShGrid& b, double atol, double rtol) {
+    double worst = 0;
+    const auto pa = a.channels();
+    const auto pb = b.channels();
+    for (size_t c = 0; c < pa.size(); ++c) {
+        if (pa[c]->size() != pb[c]->size()) return std::numeric_limits<double>::infinity();
+        for (size_t i = 0; i < pa[c]->size(); ++i) {
+            for (int k = 0; k < 4; ++k) {
+                const double x = (*pa[c])[i][k], y = (*pb[c])[i][k];
+                if (!std::isfinite(x) || !std::isfinite(y)) {
+                    return std::numeric_limits<double>::infinity();
+                }
+                worst = std::max(worst, std::abs(x - y) / (atol + rtol * std::abs(y)));
+            }
+        }
+    }
+    return worst;
+}
+
+double largest_coefficient(const lpv::ShGrid& g) {
+    double m = 0;
+    for (const auto* ch : g.channels())
+        for (const glm::vec4& v : *ch)
+            for (int k = 0; k < 4; ++k) m = std::max(m, double(std::abs(v[k])));
+    return m;
 }
 
 }  // namespace eng::test

@@ -31,7 +31,15 @@ lpv::ShGrid run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
                             lpv::LpvModule& module, mod::Registry& registry,
                             const std::string& variant, const RandomVolume& v);
 
-// max |a - b| over all coefficients, divided by max |b| (the reference's largest coefficient).
+// max |a - b| over all coefficients (R, G, B, mask), divided by max |b| (the reference's
+// largest coefficient); infinite if either has a non-finite value or the shapes differ.
 double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b);
+
+// The worst, over all coefficients, of |a - b| / (atol + rtol |b|): at most 1 when every
+// coefficient is within its absolute-plus-relative tolerance, dim cells included; infinite if
+// either has a non-finite value or the shapes differ.
+double coefficient_error(const lpv::ShGrid& a, const lpv::ShGrid& b, double atol, double rtol);
+
+double largest_coefficient(const lpv::ShGrid& g);
 
 }  // namespace eng::test

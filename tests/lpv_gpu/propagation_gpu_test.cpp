@@ -1,19 +1,22 @@
 // Every propagation variant against the CPU reference on a 32^3 volume with random VPLs and a
 // random geometry volume, after 1, 8 and 32 iterations.
 //
-// Tolerance: relative to the volume's largest coefficient, 1e-4. Both sides compute in single
-// precision; the GPU sums the same terms in another order (and with atomics in a varying one), so
-// each addition may round differently: ~1e-7 relative per add, a few hundred adds per cell per
-// iteration, errors that partly cancel, and 32 iterations that feed each one into the next give a
-// worst case of a few 1e-5. Any mistake in the maths (a face, a solid angle, a GV corner, a
-// missing iteration) shows as an error of 1e-2 or more. Measured on lavapipe: 5e-8 to 3e-7.
+// Tolerance, per coefficient: |gpu - cpu| <= 1e-4 |cpu| + 1e-6 (the volume's largest coefficient),
+// so that dim cells are checked too (a tolerance relative to the largest coefficient alone would
+// pass a dim cell that is all wrong). Both sides compute in single precision; the GPU sums the
+// same terms in another order (and with atomics in a varying one), so each addition may round
+// differently: ~1e-7 relative per add, a few hundred adds per cell per iteration, errors that
+// partly cancel, and 32 iterations that feed each one into the next give a worst case of a few
+// 1e-5 of a coefficient; cells where terms of both signs cancel (the linear band) are covered by
+// the absolute floor. Any mistake in the maths (a face, a solid angle, a coverage texel, a
+// missing iteration) shows as an error of 1e-2 or more. A NaN fails.
 //
-// The fixed-point path (no float atomics) rounds every add to a step of
-// 0.34 F 1.141^K / 2^30 (F: the cascade's total flux; the scale keeps a provable 2x headroom for
-// K iterations, see LpvModule::set_frame). Relative to this volume's largest coefficient (~F/1500)
-// that is 2e-7 per add for K = 8 and 3e-5 for K = 32, and a cell sums 30 rounded adds per
-// iteration, fed forward through the iterations: the bound is 1e-3 at K <= 8 (measured 3e-5) and
-// 2e-2 at K = 32 (measured 7e-3).
+// The fixed-point path (no float atomics) rounds every add to a step of F kStepGrowth^K / 2^30
+// (F: the cascade's total flux; the scale keeps 2x headroom for K iterations, see
+// LpvModule::set_frame): an absolute error, up to 30 steps per cell and iteration, fed forward.
+// Relative to this volume's largest coefficient (~F/1500) that is 1e-3 for K <= 32 (measured
+// 2e-6, 2e-5 and 6e-5 at K = 1, 8, 32; with the uncompensated steps' 1.141^K headroom it was 7e-3
+// at K = 32).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -48,11 +51,14 @@ TEST_P(Propagation, MatchesTheCpuReference) {
     const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
     const double error = relative_error(gpu, cpu);
     RecordProperty("relative_error", std::to_string(error));
-    std::printf("%s, %d iterations: relative error %.3g\n", variant.c_str(), iterations, error);
-    const double tolerance = variant != "compute-scatter-int" ? 1e-4
-                             : iterations <= 8                ? 1e-3
-                                                              : 2e-2;
-    EXPECT_LT(error, tolerance) << variant << " after " << iterations << " iterations";
+    const double largest = largest_coefficient(cpu);
+    const bool fixed = variant == "compute-scatter-int";
+    const double per_coefficient = fixed ? coefficient_error(gpu, cpu, 1e-3 * largest, 1e-3)
+                                         : coefficient_error(gpu, cpu, 1e-6 * largest, 1e-4);
+    std::printf("%s, %d iterations: relative error %.3g, per coefficient %.3g of the tolerance\n",
+                variant.c_str(), iterations, error, per_coefficient);
+    EXPECT_LT(error, fixed ? 1e-3 : 1e-4) << variant << " after " << iterations << " iterations";
+    EXPECT_LE(per_coefficient, 1.0) << variant << " after " << iterations << " iterations";
     // The volume really holds propagated light (not only the injected one).
     EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(v.injected).r);
 }

@@ -1,5 +1,7 @@
 #include "gpu_fixture.hpp"
 
+#include <cstdlib>
+
 #include "lpv/lpv_module.hpp"
 
 namespace eng::test {
@@ -39,9 +41,15 @@ std::filesystem::path shared_dir() {
 
 std::filesystem::path shared_scene(const std::string& relative) {
     const std::filesystem::path dir = shared_dir();
-    if (dir.empty()) return {};
-    const std::filesystem::path path = dir / "scenes" / relative;
-    return std::filesystem::exists(path) ? path : std::filesystem::path{};
+    const std::filesystem::path path = dir.empty() ? dir : dir / "scenes" / relative;
+    if (!path.empty() && std::filesystem::exists(path)) return path;
+    // CI always has ../shared: there a missing file is a failure, not a reason to skip.
+    const char* ci = std::getenv("CI");
+    if (ci && *ci && std::string(ci) != "false" && std::string(ci) != "0") {
+        ADD_FAILURE() << "../shared/scenes/" << relative << " is missing (looked in " << SHARED_DIR
+                      << "), and the CI environment variable is set: CI must have ../shared";
+    }
+    return {};
 }
 
 void GpuTest::SetUp() {

@@ -28,7 +28,9 @@ Gpu& gpu(const vk::DeviceRequirements& requirements = {});
 std::filesystem::path output_dir();
 // ../shared next to the checkout (scenes, truth images), or empty when absent.
 std::filesystem::path shared_dir();
-// A file under ../shared/scenes/, or empty when it (or ../shared) is absent: tests then skip.
+// A file under ../shared/scenes/, or empty when it (or ../shared) is absent: tests then skip,
+// except where the CI environment variable is set (CI always has ../shared): there an absent file
+// also records a failure of the calling test.
 std::filesystem::path shared_scene(const std::string& relative);
 
 class GpuTest : public ::testing::Test {

@@ -13,7 +13,9 @@ namespace eng::test {
                << expected.width << "x" << expected.height;
     }
     const img::Difference d = img::compare(actual, expected, tolerance);
-    if (d.fraction_over <= max_fraction_over) return ::testing::AssertionSuccess();
+    if (d.nonfinite == 0 && d.fraction_over <= max_fraction_over) {
+        return ::testing::AssertionSuccess();
+    }
     const auto dir = output_dir();
     img::write_exr(dir / (name + ".actual.exr"), actual);
     img::write_exr(dir / (name + ".expected.exr"), expected);
@@ -22,8 +24,8 @@ namespace eng::test {
     return ::testing::AssertionFailure()
            << name << ": " << d.pixels_over << " pixels (" << d.fraction_over * 100.0
            << "%) differ by more than " << tolerance << " (allowed " << max_fraction_over * 100.0
-           << "%); max " << d.max_abs << ", mean " << d.mean_abs << "; images written to "
-           << dir.string();
+           << "%); max " << d.max_abs << ", mean " << d.mean_abs << ", " << d.nonfinite
+           << " not finite; images written to " << dir.string();
 }
 
 }  // namespace eng::test

@@ -10,7 +10,7 @@
 namespace eng::test {
 
 // Passes when at most `max_fraction_over` of the pixels differ by more than `tolerance` in any
-// RGB channel.
+// RGB channel and none differs by a NaN or an infinity.
 ::testing::AssertionResult images_match(const img::Image& actual, const img::Image& expected,
                                         float tolerance, double max_fraction_over,
                                         const std::string& name);

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "engine/util/error.hpp"
 
@@ -202,18 +203,25 @@ Difference compare(const Image& actual, const Image& expected, float tolerance) 
     double sum = 0, sum_sq = 0;
     for (size_t i = 0; i < n; ++i) {
         double pixel_max = 0, pixel_sum = 0;
+        bool finite = true;
         for (int c = 0; c < 3; ++c) {
             const double e =
                 std::abs(double(actual.pixels[i * 4 + c]) - expected.pixels[i * 4 + c]);
+            finite = finite && std::isfinite(e);
             d.diff.pixels[i * 4 + c] = static_cast<float>(e);
             pixel_max = std::max(pixel_max, e);
             pixel_sum += e;
             sum_sq += e * e;
         }
         d.diff.pixels[i * 4 + 3] = 1.0f;
+        // A NaN or an infinity is a difference beyond any tolerance (std::max would drop a NaN).
+        if (!finite) {
+            ++d.nonfinite;
+            pixel_max = std::numeric_limits<double>::infinity();
+        }
         d.max_abs = std::max(d.max_abs, pixel_max);
         sum += pixel_sum / 3.0;
-        if (pixel_max > tolerance) ++d.pixels_over;
+        if (!(pixel_max <= tolerance)) ++d.pixels_over;
     }
     d.mean_abs = sum / double(n);
     d.rmse = std::sqrt(sum_sq / double(n * 3));

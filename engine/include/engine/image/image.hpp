@@ -54,7 +54,8 @@ struct Difference {
     double max_abs = 0;   // largest per-channel difference (RGB)
     double mean_abs = 0;  // mean over pixels of the RGB mean difference
     double rmse = 0;
-    size_t pixels_over = 0;  // pixels whose max RGB difference exceeds the tolerance
+    size_t pixels_over = 0;  // pixels whose max RGB difference exceeds the tolerance (or is NaN)
+    size_t nonfinite = 0;    // pixels with a NaN or infinite difference (max_abs is then inf)
     double fraction_over = 0;
     Image diff;  // |a - b| per channel, alpha 1
 };
