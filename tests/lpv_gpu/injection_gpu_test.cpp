@@ -18,6 +18,7 @@
 
 #include "engine/scene/builtin.hpp"
 #include "gpu_fixture.hpp"
+#include "lpv/cpu_reference.hpp"
 #include "samples/renderer.hpp"
 
 namespace eng::test {
@@ -115,6 +116,75 @@ TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     EXPECT_LT(mask_error, 1e-4);
     // Both variants voxelize the same geometry.
     EXPECT_EQ(graphics.gv, compute.gv);
+}
+
+TEST_F(Injection, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
+    // The atrium's RSM read back and turned into VPLs on the CPU with the same maths as
+    // inject_rsm.comp (the texel's depth through its cascade's inverse light view, its normal,
+    // its flux), injected by lpv::inject_vpls into each cascade's grid: the GPU's injected
+    // coefficients and masks must be the reference's, to float atomics' rounding.
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context(), atrium);
+    small_frame(r, lpv::VolumeFormat::Float32);
+    r.settings.lpv.variant = "compute-gather";
+    std::vector<std::string> capture = kSh;
+    for (const char* layer : {"rsm.flux", "rsm.normal", "rsm.depth"}) capture.push_back(layer);
+    r.render(atrium.cameras[0], atrium.lights[0], capture);
+    const img::Image flux = r.layer("rsm.flux"), normal = r.layer("rsm.normal"),
+                     depth = r.layer("rsm.depth");
+    const auto& cascades = r.lpv().cascades();
+    const lpv::Uniforms& u = r.lpv().uniforms();
+    const uint32_t size = r.settings.lpv.rsm_size;
+    const int n = int(r.settings.lpv.grid);
+    std::vector<lpv::ShGrid> cpu;
+    for (const auto& c : cascades) cpu.emplace_back(n, c.cell_size, c.origin);
+    size_t vpls = 0;
+    for (uint32_t y = 0; y < depth.height; ++y) {
+        for (uint32_t x = 0; x < depth.width; ++x) {
+            const float d = depth.at(x, y)[0];
+            if (d >= 1.0f) continue;
+            const uint32_t c = x / size;
+            const glm::vec2 uv((float(x - c * size) + 0.5f) / float(size),
+                               (float(y) + 0.5f) / float(size));
+            const glm::vec4 w =
+                u.cascade[c].rsm_inv_view_proj * glm::vec4(uv * 2.0f - 1.0f, d, 1.0f);
+            const float* nn = normal.at(x, y);
+            const float* f = flux.at(x, y);
+            const lpv::Vpl vpl{glm::vec3(w) / w.w, glm::normalize(glm::vec3(nn[0], nn[1], nn[2])),
+                               glm::vec3(f[0], f[1], f[2])};
+            if (vpl.flux == glm::vec3(0.0f)) continue;  // as the shader: nothing to inject
+            lpv::inject_vpls(cpu[c], std::span<const lpv::Vpl>(&vpl, 1));
+            ++vpls;
+        }
+    }
+    // The GPU's volumes, cascade by cascade (side by side along X).
+    const int count = int(cascades.size());
+    double worst = 0, largest = 0;
+    for (int ch = 0; ch < 4; ++ch) {
+        const std::vector<glm::vec4> gpu = cells(r.readback(kSh[size_t(ch)]));
+        for (int c = 0; c < count; ++c) {
+            const auto& ref = *cpu[size_t(c)].channels()[size_t(ch)];
+            for (int z = 0; z < n; ++z)
+                for (int yy = 0; yy < n; ++yy)
+                    for (int xx = 0; xx < n; ++xx) {
+                        const glm::vec4 g =
+                            gpu[size_t(c * n + xx) + size_t(n) * count * (yy + size_t(n) * z)];
+                        const glm::vec4 e = ref[size_t(xx + n * (yy + n * z))];
+                        for (int k = 0; k < 4; ++k) {
+                            const double diff = std::abs(double(g[k]) - e[k]);
+                            worst = std::isfinite(diff) ? std::max(worst, diff)
+                                                        : std::numeric_limits<double>::infinity();
+                            largest = std::max(largest, double(std::abs(e[k])));
+                        }
+                    }
+        }
+    }
+    std::printf(
+        "compute injection vs the CPU reference: %zu VPLs, worst difference %.3g of the "
+        "largest coefficient\n",
+        vpls, worst / largest);
+    EXPECT_GT(vpls, 500u) << "the atrium's sun RSM should hold hundreds of lit texels";
+    EXPECT_LT(worst, 1e-5 * largest);
 }
 
 // A scene of one quad of `size` x `size` m centred at `centre` with normal `n`, lit from above,

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <limits>
 
+#include "engine/image/image.hpp"
 #include "engine/vk/transfer.hpp"
 
 namespace eng::test {
@@ -36,18 +37,46 @@ RandomVolume random_volume(int n, uint32_t seed, int vpls, int surfels) {
 
 vk::Image upload_volume(vk::Context& context, const std::vector<glm::vec4>& cells, int n,
                         const std::string& name) {
+    return upload_volume(context, std::vector<const std::vector<glm::vec4>*>{&cells}, n,
+                         lpv::VolumeFormat::Float32, name);
+}
+
+vk::Image upload_volume(vk::Context& context,
+                        const std::vector<const std::vector<glm::vec4>*>& cascades, int n,
+                        lpv::VolumeFormat format, const std::string& name) {
+    const bool half = format == lpv::VolumeFormat::Float16;
+    const int count = int(cascades.size());
     vk::ImageDesc desc;
     desc.type = VK_IMAGE_TYPE_3D;
-    desc.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-    desc.extent = {uint32_t(n), uint32_t(n), uint32_t(n)};
+    desc.format = half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT;
+    desc.extent = {uint32_t(n * count), uint32_t(n), uint32_t(n)};
     desc.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                  VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
                  VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     desc.layered_3d = true;
     desc.name = name;
     vk::Image image(context, desc);
-    vk::upload_image(context, image, std::as_bytes(std::span(cells)),
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    // The cascades side by side along X: texel (c n + x, y, z) is cascade c's cell (x, y, z).
+    const size_t texels = size_t(n) * count * n * n;
+    std::vector<float> f32(half ? 0 : texels * 4);
+    std::vector<uint16_t> f16(half ? texels * 4 : 0);
+    for (int c = 0; c < count; ++c) {
+        for (int z = 0; z < n; ++z)
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const glm::vec4 v = (*cascades[size_t(c)])[size_t(x + n * (y + n * z))];
+                    const size_t t = size_t(c * n + x) + size_t(n) * count * (y + size_t(n) * z);
+                    for (int k = 0; k < 4; ++k) {
+                        if (half) {
+                            f16[t * 4 + k] = img::float_to_half(v[k]);
+                        } else {
+                            f32[t * 4 + k] = v[k];
+                        }
+                    }
+                }
+    }
+    const auto bytes = half ? std::as_bytes(std::span(f16)) : std::as_bytes(std::span(f32));
+    vk::upload_image(context, image, bytes, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     return image;
 }
 
@@ -66,9 +95,20 @@ rg::ImageHandle import_volume(rg::RenderGraph& graph, const vk::Image& image, co
     return graph.import_image(name, imp);
 }
 
-std::vector<glm::vec4> to_cells(const rg::ImageReadback& rb, size_t count) {
-    std::vector<glm::vec4> out(count);
-    std::memcpy(out.data(), rb.data(), count * sizeof(glm::vec4));
+// Cascade c of a readback of (n * count) x n x n texels, f32 or f16.
+std::vector<glm::vec4> cascade_cells(const rg::ImageReadback& rb, int n, int count, int c,
+                                     bool half) {
+    std::vector<glm::vec4> out(size_t(n) * n * n);
+    const auto* f32 = static_cast<const float*>(rb.data());
+    const auto* f16 = static_cast<const uint16_t*>(rb.data());
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const size_t t = size_t(c * n + x) + size_t(n) * count * (y + size_t(n) * z);
+                glm::vec4& v = out[size_t(x + n * (y + n * z))];
+                for (int k = 0; k < 4; ++k)
+                    v[k] = half ? img::half_to_float(f16[t * 4 + k]) : f32[t * 4 + k];
+            }
     return out;
 }
 
@@ -77,43 +117,64 @@ std::vector<glm::vec4> to_cells(const rg::ImageReadback& rb, size_t count) {
 lpv::ShGrid run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
                             lpv::LpvModule& module, mod::Registry& registry,
                             const std::string& variant, const RandomVolume& v) {
-    const int n = v.injected.n;
-    module.settings.cascades = 1;
-    module.settings.grid = uint32_t(n);
     module.settings.format = lpv::VolumeFormat::Float32;
+    return run_propagation(context, pipelines, module, registry, variant,
+                           std::vector<RandomVolume>{v})[0];
+}
+
+std::vector<lpv::ShGrid> run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
+                                         lpv::LpvModule& module, mod::Registry& registry,
+                                         const std::string& variant,
+                                         const std::vector<RandomVolume>& cascades) {
+    const int n = cascades.at(0).injected.n, count = int(cascades.size());
+    const bool half = module.settings.format == lpv::VolumeFormat::Float16;
+    module.settings.cascades = uint32_t(count);
+    module.settings.grid = uint32_t(n);
     lpv::FrameInputs frame;
-    frame.cascades = {lpv::CascadeGrid{v.injected.origin, v.injected.cell_size, uint32_t(n)}};
+    for (const RandomVolume& v : cascades) {
+        frame.cascades.push_back(
+            lpv::CascadeGrid{v.injected.origin, v.injected.cell_size, uint32_t(n)});
+    }
     module.set_frame(frame);
 
-    const auto channels = v.injected.channels();
     std::vector<vk::Image> inputs;
-    for (int c = 0; c < 4; ++c) {
-        inputs.push_back(upload_volume(context, *channels[size_t(c)], n,
-                                       std::string("test injected ") + "rgbm"[c]));
+    for (int ch = 0; ch < 4; ++ch) {
+        std::vector<const std::vector<glm::vec4>*> per_cascade;
+        for (const RandomVolume& v : cascades)
+            per_cascade.push_back(v.injected.channels()[size_t(ch)]);
+        inputs.push_back(upload_volume(context, per_cascade, n, module.settings.format,
+                                       std::string("test injected ") + "rgbm"[ch]));
     }
-    vk::Image gv = upload_volume(context, v.gv.coverage, n, "test gv");
+    std::vector<const std::vector<glm::vec4>*> gvs;
+    for (const RandomVolume& v : cascades) gvs.push_back(&v.gv.coverage);
+    vk::Image gv = upload_volume(context, gvs, n, module.settings.format, "test gv");
 
     rg::RenderGraph graph;
     auto& bb = graph.blackboard();
-    for (int c = 0; c < 4; ++c) {
-        bb.put(lpv::names::kInjected[c],
-               import_volume(graph, inputs[size_t(c)], lpv::names::kInjected[c]));
+    for (int ch = 0; ch < 4; ++ch) {
+        bb.put(lpv::names::kInjected[ch],
+               import_volume(graph, inputs[size_t(ch)], lpv::names::kInjected[ch]));
     }
     bb.put(lpv::names::kGv, import_volume(graph, gv, "gv"));
     registry.build_node(graph, "lpv.propagate." + variant);
     std::vector<std::unique_ptr<rg::ImageReadback>> readbacks;
-    for (int c = 0; c < 4; ++c) {
-        const rg::ImageHandle h = bb.image(lpv::names::kAccum[c]);
+    for (int ch = 0; ch < 4; ++ch) {
+        const rg::ImageHandle h = bb.image(lpv::names::kAccum[ch]);
         readbacks.push_back(std::make_unique<rg::ImageReadback>(
-            context, graph.resource(h.index).image, std::string("accum ") + "rgbm"[c]));
+            context, graph.resource(h.index).image, std::string("accum ") + "rgbm"[ch]));
         readbacks.back()->add_to(graph, h);
     }
     rg::GraphExecutor executor(context, pipelines);
     executor.run(graph.compile());
-    lpv::ShGrid out(n, v.injected.cell_size, v.injected.origin);
-    const auto out_channels = out.channels();
-    for (int c = 0; c < 4; ++c) {
-        *out_channels[size_t(c)] = to_cells(*readbacks[size_t(c)], out.cell_count());
+    std::vector<lpv::ShGrid> out;
+    for (int c = 0; c < count; ++c) {
+        const lpv::ShGrid& ref = cascades[size_t(c)].injected;
+        lpv::ShGrid g(n, ref.cell_size, ref.origin);
+        const auto channels = g.channels();
+        for (int ch = 0; ch < 4; ++ch) {
+            *channels[size_t(ch)] = cascade_cells(*readbacks[size_t(ch)], n, count, c, half);
+        }
+        out.push_back(std::move(g));
     }
     return out;
 }

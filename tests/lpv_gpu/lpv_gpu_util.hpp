@@ -24,12 +24,21 @@ RandomVolume random_volume(int n, uint32_t seed, int vpls = 3000, int surfels = 
 // An RGBA32F layered 3D image holding a CPU grid channel, usable by every variant.
 vk::Image upload_volume(vk::Context& context, const std::vector<glm::vec4>& cells, int n,
                         const std::string& name);
+// The same for several cascades side by side along X, in the volume format the module uses.
+vk::Image upload_volume(vk::Context& context,
+                        const std::vector<const std::vector<glm::vec4>*>& cascades, int n,
+                        lpv::VolumeFormat format, const std::string& name);
 
-// Runs one propagation node of `module` (set up for one cascade at the origin) on volumes
-// uploaded from `v`, and returns the accumulated grid.
+// Runs one propagation node of `module` (set up for one f32 cascade) on volumes uploaded from
+// `v`, and returns the accumulated grid.
 lpv::ShGrid run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
                             lpv::LpvModule& module, mod::Registry& registry,
                             const std::string& variant, const RandomVolume& v);
+// The same with one cascade per volume, in module.settings.format; the accumulated grid of each.
+std::vector<lpv::ShGrid> run_propagation(vk::Context& context, vk::PipelineCache& pipelines,
+                                         lpv::LpvModule& module, mod::Registry& registry,
+                                         const std::string& variant,
+                                         const std::vector<RandomVolume>& cascades);
 
 // max |a - b| over all coefficients (R, G, B, mask), divided by max |b| (the reference's
 // largest coefficient); infinite if either has a non-finite value or the shapes differ.

@@ -79,3 +79,56 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace eng::test
+
+namespace eng::test {
+namespace {
+
+class DefaultFormat : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+std::string variant_name(const ::testing::TestParamInfo<std::string>& param) {
+    std::string v = param.param;
+    std::replace(v.begin(), v.end(), '-', '_');
+    return v;
+}
+
+TEST_P(DefaultFormat, TwoCascadesInHalfFloatMatchTheCpuReference) {
+    // The defaults: f16 volumes, 16 propagations, and more than one cascade side by side (the
+    // cascades must not leak into each other across their shared X boundary). The CPU reference
+    // runs in f32 on each cascade alone. f16 stores every iteration's volume and the accumulation
+    // with an 11-bit significand: ~2.4e-4 relative per store, compounded through 16 iterations
+    // of sums that mostly add; stated tolerance per coefficient 1e-2 |cpu| + 1e-3 (the largest
+    // coefficient): measured at most 0.78 of it (gathers), 0.10 (compute scatter, whose
+    // iterations stay in f32 buffers). Graphics scatter blends up to 6 contributions per cell
+    // and iteration into f16 targets, each rounded to the target's precision (adds below half
+    // an ulp of the running sum are lost): up to 6 x 16 roundings of 2^-11 (4.7 %); 8e-2 |cpu|
+    // (measured 0.58 of it).
+    const std::string variant = GetParam();
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = 16;
+    module.settings.format = lpv::VolumeFormat::Float16;
+    const std::vector<RandomVolume> cascades = {random_volume(16, 3, 600, 600),
+                                                random_volume(16, 4, 600, 600)};
+    const std::vector<lpv::ShGrid> gpu =
+        run_propagation(context(), pipelines(), module, registry, variant, cascades);
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        const lpv::ShGrid cpu = lpv::propagate(cascades[c].injected, cascades[c].gv, 16, true);
+        const double largest = largest_coefficient(cpu);
+        const double rtol = variant == "graphics-scatter" ? 8e-2 : 1e-2;
+        const double error = coefficient_error(gpu[c], cpu, 1e-3 * largest, rtol);
+        std::printf(
+            "%s f16, cascade %zu of 2, 16 iterations: relative error %.3g, per coefficient "
+            "%.3g of the tolerance\n",
+            variant.c_str(), c, relative_error(gpu[c], cpu), error);
+        EXPECT_LE(error, 1.0) << variant << " cascade " << c;
+        EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(cascades[c].injected).r);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, DefaultFormat,
+                         ::testing::Values("compute-gather", "compute-scatter", "graphics-gather",
+                                           "graphics-scatter"),
+                         variant_name);
+
+}  // namespace
+}  // namespace eng::test
