@@ -49,6 +49,9 @@ struct Options {
     std::filesystem::path graph_dot;
     std::filesystem::path screenshot;
     bool frames_given = false;
+    bool out_given = false;
+    bool layers_given = false;
+    bool allow_external_uris = false;
     Mode mode = Mode::Auto;
     samples::RenderSettings render;
 };
@@ -85,14 +88,37 @@ Cli make_cli(Options& o) {
                [&](const std::string& v) { o.camera = Cli::to_floats("--camera", v, 6); });
     cli.option("--fov", "DEGREES", "vertical field of view [the scene camera's]",
                [&](const std::string& v) { o.fov_degrees = Cli::to_float("--fov", v, 1, 170); });
-    cli.option("--sun", "ELEVATION,AZIMUTH", "sun angles in degrees (azimuth 0 travels towards -Z)",
-               [&](const std::string& v) { o.sun_angles = Cli::to_floats("--sun", v, 2); });
-    cli.option("--sun-dir", "X,Y,Z", "sun direction of travel (normalised)",
-               [&](const std::string& v) { o.sun_dir = Cli::to_floats("--sun-dir", v, 3); });
-    cli.option("--sun-irradiance", "W/M2", "sun irradiance on a plane facing it [the scene's]",
+    cli.option("--sun", "ELEVATION,AZIMUTH",
+               "sun angles in degrees, elevation 0 to 90 (azimuth 0 travels towards -Z)",
                [&](const std::string& v) {
-                   o.sun_irradiance = Cli::to_float("--sun-irradiance", v, 0, 1e6f);
+                   o.sun_angles = Cli::to_floats("--sun", v, 2);
+                   if ((*o.sun_angles)[0] < 0.0f || (*o.sun_angles)[0] > 90.0f) {
+                       eng::fail(
+                           "--sun: elevation {} is not in [0, 90]: below the horizon the sun "
+                           "would shine up through the ground",
+                           (*o.sun_angles)[0]);
+                   }
                });
+    cli.option("--sun-dir", "X,Y,Z", "sun direction of travel, downwards (Y <= 0; normalised)",
+               [&](const std::string& v) {
+                   o.sun_dir = Cli::to_floats("--sun-dir", v, 3);
+                   if ((*o.sun_dir)[1] > 0.0f) {
+                       eng::fail(
+                           "--sun-dir {}: the light travels upwards (Y > 0), from a sun below "
+                           "the horizon",
+                           v);
+                   }
+               });
+    cli.option("--sun-irradiance", "W/M2",
+               fmt::format("sun irradiance on a plane facing it, up to {:g} [the scene's]",
+                           eng::scene::kMaxIrradiance),
+               [&](const std::string& v) {
+                   o.sun_irradiance =
+                       Cli::to_float("--sun-irradiance", v, 0, eng::scene::kMaxIrradiance);
+               });
+    cli.flag("--allow-external-uris",
+             "let a glTF's buffer and image URIs name files outside its folder",
+             [&] { o.allow_external_uris = true; });
     cli.section("Output");
     cli.option("--width", "PIXELS", "render width [1280]", [&](const std::string& v) {
         o.render.width = Cli::to_uint("--width", v, 16, 8192);
@@ -106,15 +132,25 @@ Cli make_cli(Options& o) {
                    o.frames = Cli::to_uint("--frames", v, 1, 100000);
                    o.frames_given = true;
                });
-    cli.option("--out", "FOLDER", "where images are written [out]",
-               [&](const std::string& v) { o.out = v; });
+    cli.option("--out", "FOLDER", "where images are written (headless) [out]",
+               [&](const std::string& v) {
+                   o.out = v;
+                   o.out_given = true;
+               });
     cli.option(
         "--layers", "LIST",
         "layers written: final, ldr, direct, indirect, albedo, normal, depth, any blackboard "
         "image (rsm.flux), or none [final,ldr,direct,indirect,albedo,normal]",
         [&](const std::string& v) {
             o.layers = v == "none" ? std::vector<std::string>{} : split(v);
-            for (const auto& l : o.layers) samples::layer_resource(l);  // validates
+            o.layers_given = true;
+            for (size_t i = 0; i < o.layers.size(); ++i) {
+                samples::layer_resource(o.layers[i]);  // validates
+                if (std::find(o.layers.begin(), o.layers.begin() + long(i), o.layers[i]) !=
+                    o.layers.begin() + long(i)) {
+                    eng::fail("--layers: '{}' is listed twice", o.layers[i]);
+                }
+            }
         });
     cli.option("--exposure", "X", "exposure multiplier before the tone curve [1]",
                [&](const std::string& v) {
@@ -285,6 +321,12 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
             const eng::img::Mean m = eng::img::mean(renderer.layer(layer));
             fmt::print("  {:<9} {:.4g} {:.4g} {:.4g}\n", layer, m.r, m.g, m.b);
         }
+        const std::vector<std::string> bad = samples::non_finite_layers(renderer, o.layers);
+        if (!bad.empty()) {
+            std::string list;
+            for (const auto& b : bad) list += (list.empty() ? "" : ", ") + b;
+            eng::fail("the frame has NaN or infinite pixels in {}", list);
+        }
     }
     if (context.validation_enabled()) {
         fmt::print("validation: {} errors, {} warnings\n", context.validation().errors(),
@@ -413,7 +455,6 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
                swapchain.recreations());
     for (const auto& t : renderer.timings()) fmt::print("  {:<28} {:8.2f} ms\n", t.name, t.ms);
     if (!o.screenshot.empty()) {
-        if (!o.frames_given) eng::fail("--screenshot in windowed mode needs --frames");
         eng::img::write_png(o.screenshot, renderer.layer("ldr"));
         fmt::print("screenshot: {}\n", o.screenshot.string());
     }
@@ -423,6 +464,31 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
         if (context.validation().errors() > 0) return 3;
     }
     return 0;
+}
+
+// Options that one mode ignores are errors in it, and output paths are checked (and created)
+// before anything renders.
+void check_options(const Options& o, bool window) {
+    if (window) {
+        if (o.out_given || o.layers_given) {
+            eng::fail("--out and --layers are for headless runs; in a window use --screenshot");
+        }
+        if (o.print_graph || !o.graph_dot.empty()) {
+            eng::fail("--print-graph and --graph-dot are for headless runs (add --headless)");
+        }
+        if (!o.screenshot.empty()) {
+            if (!o.frames_given) eng::fail("--screenshot in windowed mode needs --frames");
+            samples::prepare_file(o.screenshot, "--screenshot");
+        }
+        return;
+    }
+    if (!o.screenshot.empty()) {
+        eng::fail(
+            "--screenshot saves a presented frame and needs a window (--window, and a display); "
+            "headless runs write --layers to --out");
+    }
+    if (!o.layers.empty()) samples::prepare_folder(o.out, "--out");
+    if (!o.graph_dot.empty()) samples::prepare_file(o.graph_dot, "--graph-dot");
 }
 
 }  // namespace
@@ -440,9 +506,12 @@ int main(int argc, char** argv) {
         if (!o.render.gi) {
             std::erase(o.layers, std::string("indirect"));
         }
-        eng::scene::Scene scene = samples::load_scene(o.scene);
         const bool window = o.mode == Mode::Window ||
                             (o.mode == Mode::Auto && eng::platform::Window::display_available());
+        check_options(o, window);
+        eng::scene::LoadOptions load;
+        load.allow_external_uris = o.allow_external_uris;
+        eng::scene::Scene scene = samples::load_scene(o.scene, load);
         return window ? run_window(o, scene) : run_headless(o, scene);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "lpv_scenes: error: %s\n", e.what());

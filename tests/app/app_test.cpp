@@ -5,7 +5,9 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
+#include "../scene/scene_test_util.hpp"
 #include "engine/image/image.hpp"
 #include "gpu_fixture.hpp"
 
@@ -62,6 +64,69 @@ TEST(App, BadInputGetsAClearError) {
         run_command(std::string(LPV_SCENES_EXE) + " --headless --scene sponza");
     EXPECT_EQ(name.status, 1);
     EXPECT_NE(name.output.find("atrium"), std::string::npos) << name.output;
+}
+
+TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
+    const auto dir = output_dir() / "bad_options";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string file = (dir / "a_file").string();
+    std::ofstream(file) << "x";
+    const std::string run = std::string(LPV_SCENES_EXE) + " --headless --scene cornell ";
+    const struct {
+        std::string arguments;
+        std::vector<std::string> expected;
+    } cases[] = {
+        {"--sun -90,0", {"--sun", "below the horizon"}},
+        {"--sun-dir 0,1,0", {"--sun-dir", "upwards"}},
+        {"--sun-irradiance 1e7", {"--sun-irradiance", "out of range"}},
+        {"--out " + file, {"--out " + file, "is a file, not a folder"}},
+        {"--out /proc/lpv_out", {"--out /proc/lpv_out", "cannot create the folder"}},
+        {"--graph-dot /proc/x.dot", {"--graph-dot /proc/x.dot", "cannot be written"}},
+        {"--graph-dot " + dir.string() + "/missing/x.dot", {"--graph-dot", "does not exist"}},
+        {"--layers final,final", {"--layers", "'final' is listed twice"}},
+        {"--screenshot x.png", {"--screenshot", "needs a window"}},
+        {"--scatter-slots on", {"scatter slots", "compute-scatter"}},
+    };
+    for (const auto& c : cases) {
+        const ProcessResult r = run_command(run + c.arguments);
+        EXPECT_EQ(r.status, 1) << c.arguments << ":\n" << r.output;
+        for (const std::string& text : c.expected) {
+            EXPECT_NE(r.output.find(text), std::string::npos)
+                << c.arguments << ": missing '" << text << "' in:\n"
+                << r.output;
+        }
+        // Refused up front: nothing rendered, not even the device opened.
+        EXPECT_EQ(r.output.find("frame 1/"), std::string::npos) << c.arguments << r.output;
+    }
+}
+
+TEST(App, TheLoadersWarningsArePrinted) {
+    // A point light and a missing texture image are skipped, and the user is told.
+    const auto dir = output_dir() / "warnings";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    GltfWriter w;
+    w.vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    const std::string rest =
+        R"(,"extensionsUsed":["KHR_lights_punctual"],"extensions":{"KHR_lights_punctual":)"
+        R"({"lights":[{"type":"point","name":"bulb","intensity":10}]}},)"
+        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"material":0}]}],)"
+        R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],)"
+        R"("textures":[{"source":0}],"images":[{"uri":"missing.png"}],)"
+        R"("nodes":[{"mesh":0},{"extensions":{"KHR_lights_punctual":{"light":0}}}],)"
+        R"("scenes":[{"nodes":[0,1]}],"scene":0)";
+    const std::filesystem::path gltf = w.write(dir, "warned", rest);
+    const ProcessResult r =
+        run_command(std::string(LPV_SCENES_EXE) + " --headless --scene " + gltf.string() +
+                    " --width 32 --height 24 --frames 1 --layers none");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const std::string& text :
+         {"warning: " + gltf.string() + ": light 0 ('bulb'): point lights are not supported",
+          std::string("image 0 ('missing.png') could not be read")}) {
+        EXPECT_NE(r.output.find(text), std::string::npos) << "missing '" << text << "' in:\n"
+                                                          << r.output;
+    }
 }
 
 TEST(App, HelpDocumentsEveryOption) {

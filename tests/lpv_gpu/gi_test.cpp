@@ -52,7 +52,8 @@ TEST_F(Gi, InjectedFluxDoesNotDependOnTheRsmSize) {
     for (uint32_t size : {32u, 64u, 128u, 256u, 512u}) {
         r.settings.lpv.rsm_size = size;
         r.render(atrium.cameras[0], atrium.lights[0], {"lpv.injected.r"});
-        flux.push_back(volume_flux(r.readback("lpv.injected.r")));
+        // The volumes hold flux relative to the sun's peak irradiance: times it, watts.
+        flux.push_back(volume_flux(r.readback("lpv.injected.r")) * r.lpv().volume_scale());
         std::printf("RSM %3u^2: injected flux (red) %.4f W\n", size, flux.back());
     }
     // At 32^2 a texel is 1 m of the atrium: the borders of sunlit areas are sampled to within
@@ -304,7 +305,7 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixel) {
             if (std::min({border.x, border.y, border.z}) < 1.0f) continue;  // outside
             const glm::vec3 n = glm::normalize(
                 glm::vec3(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]));
-            const glm::vec3 irradiance = lpv::resolve(acc, p, n, true);
+            const glm::vec3 irradiance = lpv::resolve(acc, p, n, true) * r.lpv().volume_scale();
             const float* a = albedo.at(x, y);
             for (int c = 0; c < 3; ++c)
                 e[c] = a[c] * (1.0f - a[3]) * lpv::shared::LPV_INV_PI * irradiance[c];

@@ -47,6 +47,7 @@ TEST_P(Propagation, MatchesTheCpuReference) {
         node = "compute-scatter";
         module.settings.scatter_slots = true;
     }
+    module.settings.variant = node;
     const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
     const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
     const double error = relative_error(gpu, cpu);

@@ -17,6 +17,8 @@ using eng::scene::Scene;
 struct Expected {
     const char* file;
     size_t meshes, primitives, materials, nodes, cameras, lights;
+    // The loader's warnings this file must give, each by a fragment; any other fails.
+    std::vector<std::string> warnings = {};
 };
 
 using eng::test::shared_scene;
@@ -43,7 +45,17 @@ void expect_counts(const Expected& e) {
     EXPECT_FALSE(s.vertices.empty());
     EXPECT_GE(s.draws.size(), e.primitives);
     eng::test::expect_valid_geometry(s, /*check_winding=*/false);
-    for (const std::string& w : s.warnings) ADD_FAILURE() << "unexpected warning: " << w;
+    std::vector<bool> seen(e.warnings.size(), false);
+    for (const std::string& w : s.warnings) {
+        bool expected = false;
+        for (size_t i = 0; i < e.warnings.size(); ++i) {
+            if (w.find(e.warnings[i]) != std::string::npos) expected = seen[i] = true;
+        }
+        if (!expected) ADD_FAILURE() << "unexpected warning: " << w;
+    }
+    for (size_t i = 0; i < e.warnings.size(); ++i) {
+        EXPECT_TRUE(seen[i]) << "expected a warning with \"" << e.warnings[i] << "\"";
+    }
 }
 
 TEST(GltfShared, CornellBoxOriginal) {
@@ -60,7 +72,17 @@ TEST(GltfShared, CornellBoxOriginal) {
 }
 
 TEST(GltfShared, CornellBoxNvpro) {
-    expect_counts({"cornell-box-nvpro/cornellBox.gltf", 9, 9, 9, 11, 1, 0});
+    // Its one texture names image 0, but the file has no images (glTF-Validator: an error). No
+    // material uses the texture, so the file renders as its author meant: a warning, not an
+    // error.
+    expect_counts({"cornell-box-nvpro/cornellBox.gltf",
+                   9,
+                   9,
+                   9,
+                   11,
+                   1,
+                   0,
+                   {"textures[0].source is 0, but the file has 0 images"}});
     const fs::path path = shared_scene("cornell-box-nvpro/cornellBox.gltf");
     if (path.empty()) return;
     const Scene s = eng::scene::load_gltf(path);

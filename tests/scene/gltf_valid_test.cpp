@@ -181,15 +181,30 @@ TEST(GltfValid, StripsAndFansBecomeTriangleLists) {
 
 TEST(GltfValid, LinesAreSkippedWithAWarning) {
     GltfWriter w;
+    w.vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    const std::string rest =
+        std::string(R"(,"meshes":[{"name":"wire","primitives":[{"attributes":{"POSITION":0},)"
+                    R"("mode":1},{"attributes":{"POSITION":0}}]}],)") +
+        kOneNode;
+    const Scene s = eng::scene::load_gltf(w.write(temp_dir(), "lines", rest));
+    EXPECT_EQ(s.draws.size(), 1u);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_CONTAINS(s.warnings[0], "mesh 'wire' (0) primitive 0");
+    EXPECT_CONTAINS(s.warnings[0], "points or lines");
+}
+
+TEST(GltfValid, AFileOfOnlyLinesIsAnErrorThatSaysWhy) {
+    GltfWriter w;
     w.vec3({{0, 0, 0}, {1, 0, 0}});
     const std::string rest =
         std::string(
             R"(,"meshes":[{"name":"wire","primitives":[{"attributes":{"POSITION":0},"mode":1}]}],)") +
         kOneNode;
-    const Scene s = eng::scene::load_gltf(w.write(temp_dir(), "lines", rest));
-    EXPECT_TRUE(s.draws.empty());
-    ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_CONTAINS(s.warnings[0], "mesh 'wire' (0) primitive 0");
+    const fs::path path = w.write(temp_dir(), "lines", rest);
+    const std::string e = eng::test::error_of([&] { eng::scene::load_gltf(path); });
+    EXPECT_STARTS_WITH(e, path.string());
+    EXPECT_CONTAINS(e, "no triangles");
+    EXPECT_CONTAINS(e, "mesh 'wire' (0) primitive 0: mode 1 (points or lines) is not supported");
 }
 
 TEST(GltfValid, LightsAndCameras) {

@@ -272,11 +272,15 @@ TEST_F(Truth, CoarserCascadesServeFartherBandsAndDistantBuildingsGetBounceLight)
 TEST_F(Truth, APhysicalSunOnTenKilometresStaysFiniteAndLinear) {
     // Goal: a 1000 W/m^2 sun on a 10 km scene (the plaza's ground) gives no inf or NaN in the
     // default f16 volumes, and the indirect light is linear in the sun to 1 %: the volumes hold
-    // intensity per unit area, whatever the cells' size. Measured: 100.06x for 100x the sun.
+    // intensity per unit area, whatever the cells' size, relative to the sun's irradiance
+    // (LpvModule::volume_scale), whatever the sun. Up to the largest sun a light may have
+    // (scene::kMaxIrradiance, 1e5 W/m^2): before the volumes were relative to the sun, f16 clipped
+    // there and the indirect light came out at 0.25 of linear. Measured: 100.0x for 100x the
+    // sun, and 1e4 to 0.1 % for 1e4x.
     const Loaded& plaza = kit("plaza");
-    double means[2] = {0, 0};
-    const float suns[2] = {1000.0f, 10.0f};
-    for (int i = 0; i < 2; ++i) {
+    const float suns[3] = {1000.0f, 10.0f, scene::kMaxIrradiance};
+    double means[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
         const img::Image im =
             render(plaza, {}, [&](scene::DirectionalLight& l) { l.irradiance = suns[i]; });
         size_t bad = 0;
@@ -284,8 +288,10 @@ TEST_F(Truth, APhysicalSunOnTenKilometresStaysFiniteAndLinear) {
         EXPECT_EQ(bad, 0u) << suns[i] << " W/m^2";
         means[i] = mean_luminance(im);
     }
-    std::printf("plaza: indirect at 1000 W/m^2 is %.4f x that at 10 W/m^2\n", means[0] / means[1]);
+    std::printf("plaza: indirect at 1000 W/m^2 is %.4f x that at 10 W/m^2, at 1e5 %.1f x\n",
+                means[0] / means[1], means[2] / means[1]);
     EXPECT_NEAR(means[0] / means[1], 100.0, 1.0);
+    EXPECT_NEAR(means[2] / means[1], 1.0e4, 100.0);
     EXPECT_GT(means[1], 0.0);
 }
 

@@ -23,6 +23,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "engine/util/error.hpp"
+#include "gltf_json.hpp"
 
 namespace eng::scene {
 namespace {
@@ -41,6 +42,9 @@ constexpr const char* kLightsExtension = "KHR_lights_punctual";
 // The Blender exporter (and the KHR_lights_punctual photometric convention) writes lux as
 // 683 lm/W times the irradiance in W/m^2.
 constexpr double kLuxPerWatt = 683.0;
+// The depth range a camera may ask for: with a standard (not reversed) float depth buffer the
+// positions reconstructed from depth fall apart beyond it.
+constexpr double kMaxDepthRatio = 1.0e6;
 
 uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t offset) {
     uint32_t value = 0;
@@ -89,6 +93,90 @@ bool keep_image_bytes(tinygltf::Image* image, const int /*index*/, std::string* 
     image->as_is = true;
     return true;
 }
+
+// Why a file could not be read, and whether a missing texture image may go on without it
+// (`fatal` false: only "not found") or the load must stop (everything else).
+struct ReadProblem {
+    std::string what;
+    bool fatal = true;
+};
+
+// Reads `path` whole if it is a regular file of at most `*budget` bytes, and takes its size off
+// the budget. Directories, devices and FIFOs are refused before they are opened, so /dev/zero
+// or a pipe cannot make the load read forever or block.
+std::optional<ReadProblem> read_regular_file(const fs::path& path, uint64_t* budget,
+                                             std::vector<unsigned char>& out) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) return ReadProblem{"not found", false};
+    if (fs::is_directory(status)) return ReadProblem{"is a directory, not a file"};
+    if (!fs::is_regular_file(status)) {
+        return ReadProblem{"is not a regular file (a device, FIFO or socket), which is not read"};
+    }
+    const uintmax_t size = fs::file_size(path, ec);
+    if (ec) return ReadProblem{fmt::format("cannot read its size ({})", ec.message())};
+    if (size > *budget) {
+        return ReadProblem{
+            fmt::format("is {} bytes, more than the {} bytes left of the load's budget "
+                        "(LoadOptions::max_bytes)",
+                        size, *budget)};
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return ReadProblem{"cannot be opened for reading"};
+    out.resize(size_t(size));
+    in.read(reinterpret_cast<char*>(out.data()), std::streamsize(size));
+    if (in.gcount() != std::streamsize(size)) {
+        return ReadProblem{fmt::format("read error after {} of {} bytes", in.gcount(), size)};
+    }
+    *budget -= size;
+    return std::nullopt;
+}
+
+// tinygltf reads buffer and image URIs through these callbacks. Every candidate "exists", so
+// tinygltf takes the path next to the asset (it would otherwise retry from the working
+// directory), and the read applies the engine's rules: inside the asset's folder, a regular
+// file, within the budget. A rule broken is `fatal`: the loader stops with it, even where
+// tinygltf would only warn (an image).
+struct UriReader {
+    fs::path folder;       // the asset's folder, canonical
+    std::string base_dir;  // what tinygltf joins URIs to
+    bool allow_external = false;
+    uint64_t* budget = nullptr;
+    std::optional<std::string> fatal;
+
+    static bool exists(const std::string&, void*) { return true; }
+    static std::string expand(const std::string& path, void*) { return path; }
+    static bool write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+        return false;
+    }
+    static bool read(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void* user) {
+        auto& self = *static_cast<UriReader*>(user);
+        const std::string uri =
+            path.starts_with(self.base_dir + "/") ? path.substr(self.base_dir.size() + 1) : path;
+        const fs::path file(path);
+        if (!self.allow_external) {
+            std::error_code ec;
+            fs::path resolved = fs::weakly_canonical(file, ec);
+            if (ec) resolved = fs::absolute(file).lexically_normal();
+            const fs::path relative = resolved.lexically_relative(self.folder);
+            if (relative.empty() || *relative.begin() == "..") {
+                self.fatal = fmt::format(
+                    "the URI '{}' resolves to {}, outside the asset's folder {}; a glTF may only "
+                    "name files in its own folder (LoadOptions::allow_external_uris, or "
+                    "--allow-external-uris, lifts this)",
+                    uri, resolved.string(), self.folder.string());
+                *err = *self.fatal;
+                return false;
+            }
+        }
+        const std::optional<ReadProblem> problem = read_regular_file(file, self.budget, *out);
+        if (!problem) return true;
+        *err = problem->what;
+        if (problem->fatal) self.fatal = fmt::format("the URI '{}' {}", uri, problem->what);
+        return false;
+    }
+};
 
 bool finite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -244,7 +332,8 @@ glm::dmat3 normal_matrix(const glm::dmat3& m) {
 
 class Loader {
 public:
-    explicit Loader(const fs::path& path) : path_(path) {}
+    Loader(const fs::path& path, const LoadOptions& options)
+        : path_(path), options_(options), budget_(options.max_bytes) {}
 
     Scene load() {
         parse();
@@ -259,6 +348,15 @@ public:
         }
         convert_materials();
         traverse();
+        if (scene_.draws.empty()) {
+            std::vector<std::string> skipped;
+            for (const std::string& w : scene_.warnings) {
+                if (w.starts_with("mesh ") && w.ends_with("skipped")) skipped.push_back(w);
+            }
+            error("the scene has no triangles to render ({})",
+                  skipped.empty() ? std::string("no node of the scene has a mesh")
+                                  : join(skipped, "; "));
+        }
         return std::move(scene_);
     }
 
@@ -275,17 +373,35 @@ private:
 
     // --- file and container ------------------------------------------------------------------
 
-    std::vector<unsigned char> read_file() const {
-        std::error_code ec;
-        const fs::file_status status = fs::status(path_, ec);
-        if (!fs::exists(status)) error("file not found");
-        if (fs::is_directory(status)) error("is a directory, not a glTF file");
-        std::ifstream in(path_, std::ios::binary);
-        if (!in) error("cannot open the file for reading");
-        std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-        if (in.bad()) error("read error");
+    std::vector<unsigned char> read_file() {
+        std::vector<unsigned char> bytes;
+        if (const auto problem = read_regular_file(path_, &budget_, bytes)) {
+            if (problem->what == "not found") error("file not found");
+            error("{}", problem->what);
+        }
         return bytes;
+    }
+
+    // The checks tinygltf lacks, on the JSON text (the whole .gltf, or the .glb's JSON chunk).
+    void check_json(std::string_view text) {
+        const size_t depth = detail::json_depth(text, options_.max_json_depth);
+        if (depth > options_.max_json_depth) {
+            error(
+                "the JSON nests arrays and objects deeper than {} levels (LoadOptions::"
+                "max_json_depth); a glTF needs about 8",
+                options_.max_json_depth);
+        }
+        nlohmann::json root;
+        try {
+            root = nlohmann::json::parse(text.begin(), text.end());
+        } catch (const nlohmann::json::exception& e) {
+            error("invalid JSON: {}", e.what());
+        }
+        const detail::JsonCheck check = detail::check_gltf_json(root);
+        if (check.error) error("{}", *check.error);
+        for (const std::string& d : check.dangling) {
+            dangling_.push_back(d + " (not used by what the engine loads)");
+        }
     }
 
     // Checks the GLB header and chunk table before tinygltf sees it: tinygltf 2.7 checks the BIN
@@ -354,11 +470,24 @@ private:
         const bool binary = (bytes.size() >= 4 && read_u32(bytes, 0) == kGlbMagic) ||
                             lower(path_.extension().string()) == ".glb";
         const uint32_t length = binary ? check_glb(bytes) : static_cast<uint32_t>(bytes.size());
+        const auto* text = reinterpret_cast<const char*>(bytes.data());
+        check_json(binary ? std::string_view(text + kGlbHeaderSize + kChunkHeaderSize,
+                                             read_u32(bytes, kGlbHeaderSize))
+                          : std::string_view(text, length));
 
         tinygltf::TinyGLTF gltf;
         gltf.SetImageLoader(&keep_image_bytes, nullptr);
         std::string base_dir = path_.parent_path().string();
         if (base_dir.empty()) base_dir = ".";
+        UriReader uris;
+        std::error_code ec;
+        uris.folder = fs::weakly_canonical(fs::absolute(base_dir), ec);
+        if (ec) uris.folder = fs::absolute(base_dir).lexically_normal();
+        uris.base_dir = base_dir;
+        uris.allow_external = options_.allow_external_uris;
+        uris.budget = &budget_;
+        gltf.SetFsCallbacks(
+            {&UriReader::exists, &UriReader::expand, &UriReader::read, &UriReader::write, &uris});
         std::string err, warnings;
         bool ok = false;
         try {
@@ -371,6 +500,7 @@ private:
             ok = false;
             err = e.what();
         }
+        if (uris.fatal) error("{}", *uris.fatal);
         if (!ok) {
             const std::string message = join(split_lines(err), "; ");
             const bool json = lower(message).find("json") != std::string::npos;
@@ -378,6 +508,7 @@ private:
                   message.empty() ? std::string("tinygltf gave no reason") : message);
         }
         for (const std::string& line : split_lines(warnings)) warn("tinygltf: {}", line);
+        for (std::string& d : dangling_) scene_.warnings.push_back(std::move(d));
     }
 
     void check_asset() const {
@@ -512,7 +643,17 @@ private:
                 it->second.Has("emissiveStrength") &&
                 it->second.Get("emissiveStrength").IsNumber()) {
                 const double strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
-                if (std::isfinite(strength)) out.emissive *= static_cast<float>(strength);
+                if (!(strength >= 0.0)) {
+                    error("{}: emissiveStrength {} is not a non-negative number", where, strength);
+                }
+                const glm::dvec3 emission = glm::dvec3(out.emissive) * strength;
+                if (std::max({emission.r, emission.g, emission.b}) > double(kMaxEmission)) {
+                    error(
+                        "{}: emissiveFactor times emissiveStrength {} is more than the {} the "
+                        "16-bit HDR targets hold",
+                        where, strength, kMaxEmission);
+                }
+                out.emissive = glm::vec3(emission);
             }
             if (pbr.baseColorTexture.index >= 0) {
                 if (pbr.baseColorTexture.texCoord != 0) {
@@ -594,6 +735,14 @@ private:
             return -1;
         }
         int width = 0, height = 0, channels = 0;
+        // The header first: a small file may decode to gigabytes.
+        if (stbi_info_from_memory(bytes, static_cast<int>(size), &width, &height, &channels) &&
+            uint64_t(width) * uint64_t(height) > options_.max_image_pixels) {
+            error(
+                "{}: {} is {} x {} pixels, more than the {} pixels one image may have "
+                "(LoadOptions::max_image_pixels); downscale it",
+                where, label, width, height, options_.max_image_pixels);
+        }
         stbi_uc* pixels =
             stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
         if (!pixels) {
@@ -779,16 +928,37 @@ private:
         if (!(glm::length(up) > 1e-12)) {
             error("{}: {}'s transform is degenerate", where, node_label(node_index));
         }
-        out.position = glm::vec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+        const glm::dvec3 position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+        if (glm::any(glm::greaterThan(glm::abs(position), glm::dvec3(options_.max_coordinate)))) {
+            error("{}: {} places the camera at ({}, {}, {}), beyond {} m from the origin", where,
+                  node_label(node_index), position.x, position.y, position.z,
+                  options_.max_coordinate);
+        }
+        out.position = glm::vec3(position);
         out.forward = glm::vec3(f);
         out.up = glm::vec3(glm::normalize(up));
         out.vertical_fov = static_cast<float>(p.yfov);
         out.aspect = static_cast<float>(p.aspectRatio);
-        out.znear = static_cast<float>(p.znear);
         // zfar 0 asks for an infinite projection; Camera has no such mode, so pick a far plane
-        // far enough for any scene at the exporter's near plane.
-        out.zfar = p.zfar > 0.0 ? static_cast<float>(p.zfar)
-                                : std::max(out.zfar, static_cast<float>(p.znear) * 1.0e5f);
+        // far enough for any scene at the exporter's near plane. No scene reaches past a few
+        // times max_coordinate, and a float depth buffer resolves at most kMaxDepthRatio: a
+        // wider range moves the near plane out, with a warning, rather than rendering garbage.
+        double znear = p.znear;
+        double zfar = p.zfar > 0.0 ? p.zfar : std::max(double(out.zfar), znear * 1.0e5);
+        const double reach = 4.0 * double(options_.max_coordinate);
+        if (zfar > reach) {
+            warn("{}: zfar {} is beyond any scene; using {}", where, zfar, reach);
+            zfar = reach;
+        }
+        if (zfar / znear > kMaxDepthRatio) {
+            warn(
+                "{}: zfar / znear = {:.3g} is more than the depth buffer resolves ({:.0g}); "
+                "znear {} raised to {}",
+                where, zfar / znear, kMaxDepthRatio, znear, zfar / kMaxDepthRatio);
+            znear = zfar / kMaxDepthRatio;
+        }
+        out.znear = static_cast<float>(znear);
+        out.zfar = static_cast<float>(zfar);
         scene_.cameras.push_back(std::move(out));
     }
 
@@ -827,14 +997,22 @@ private:
         DirectionalLight out;
         out.name = name;
         out.direction = glm::vec3(glm::normalize(travel));
-        out.irradiance = static_cast<float>(l.intensity / kLuxPerWatt);
         // Keep the colour's largest component at 1 (Scene's convention) and move the rest into
-        // the irradiance.
+        // the irradiance; in double, so that an absurd intensity is caught before it overflows.
         const float peak = std::max({color.r, color.g, color.b});
+        double irradiance = l.intensity / kLuxPerWatt;
         if (peak > 1.0f) {
             color /= peak;
-            out.irradiance *= peak;
+            irradiance *= peak;
         }
+        if (irradiance > double(kMaxIrradiance)) {
+            error(
+                "{}: intensity {} lux (with its colour {} W/m^2) is more than the {} W/m^2 a "
+                "light may have (100 suns; the HDR targets are 16-bit floats); scale the light "
+                "down",
+                where, l.intensity, irradiance, kMaxIrradiance);
+        }
+        out.irradiance = static_cast<float>(irradiance);
         out.color = color;
         scene_.lights.push_back(std::move(out));
     }
@@ -969,8 +1147,13 @@ private:
                     where, positions.index, i, local.x, local.y, local.z);
             }
             const glm::dvec3 p = glm::dvec3(world * glm::dvec4(local, 1.0));
-            if (!finite(p)) {
-                error("{}: POSITION element {} is not finite after the node transform", where, i);
+            const double max_coordinate = options_.max_coordinate;
+            if (!finite(p) || glm::any(glm::greaterThan(glm::abs(p), glm::dvec3(max_coordinate)))) {
+                error(
+                    "{}: POSITION element {} lies at ({}, {}, {}) after the node transforms, "
+                    "beyond the {} m from the origin a vertex may be (LoadOptions::"
+                    "max_coordinate)",
+                    where, i, p.x, p.y, p.z, max_coordinate);
             }
             verts[i].position = glm::vec3(p);
         }
@@ -1058,6 +1241,10 @@ private:
     }
 
     fs::path path_;
+    LoadOptions options_;
+    uint64_t budget_ = 0;  // bytes left to read
+    // Indices past their arrays; where the loader uses one it fails, the rest become warnings.
+    std::vector<std::string> dangling_;
     tinygltf::Model model_;
     Scene scene_;
     std::map<int, int32_t> image_textures_;
@@ -1066,8 +1253,8 @@ private:
 
 }  // namespace
 
-Scene load_gltf(const std::filesystem::path& path) {
-    return Loader(path).load();
+Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
+    return Loader(path, options).load();
 }
 
 }  // namespace eng::scene

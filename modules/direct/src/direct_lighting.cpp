@@ -86,6 +86,9 @@ void DirectLightingModule::set_frame(const FrameInputs& inputs) {
         eng::fail("direct lighting: resolution {}x{} is not usable (1 to 16384 per side)",
                   inputs.resolution.width, inputs.resolution.height);
     }
+    if (const auto problem = eng::scene::light_problem(inputs.sun)) {
+        eng::fail("direct lighting: {}", *problem);
+    }
     frame_ = inputs;
     const glm::vec3 travel = glm::normalize(inputs.sun.direction);
     cascades_ = compute_cascades(inputs.camera, travel, inputs.scene->scene().bounds(), shadows);

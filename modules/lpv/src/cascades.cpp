@@ -43,6 +43,12 @@ void validate(const Settings& s) {
             "graphics-gather or graphics-scatter",
             s.variant);
     }
+    if (s.scatter_slots && s.variant != "compute-scatter") {
+        eng::fail(
+            "LPV scatter slots are a form of the compute-scatter propagation, but the variant is "
+            "'{}': choose compute-scatter, or turn scatter slots off",
+            s.variant);
+    }
 }
 
 namespace {

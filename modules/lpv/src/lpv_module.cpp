@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "direct/direct_lighting.hpp"
 #include "engine/util/error.hpp"
@@ -158,8 +159,18 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
             place_cascades(inputs.camera.position, cell, settings.cascades, settings.grid, bounds);
     }
 
+    const eng::scene::DirectionalLight& sun = inputs.sun;
+    // Any finite sun: the volumes are relative to it (volume_scale), so no upper limit here.
+    if (const auto problem =
+            eng::scene::light_problem(sun, std::numeric_limits<float>::infinity())) {
+        eng::fail("LPV: {}", *problem);
+    }
+    const glm::vec3 e = sun.color * sun.irradiance;
+    const float peak = std::max({e.r, e.g, e.b});
+    volume_scale_ = peak > 0.0f ? peak : 1.0f;
+
     Uniforms u;
-    const glm::vec3 travel = glm::normalize(inputs.sun.direction);
+    const glm::vec3 travel = glm::normalize(sun.direction);
     float max_area = 0.0f;
     for (size_t c = 0; c < cascades_.size(); ++c) {
         const CascadeGrid& g = cascades_[c];
@@ -183,20 +194,22 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     if (settings.emitter_mask) flags |= kFlagEmitterMask;
     u.dims = glm::uvec4(settings.grid, settings.cascades, settings.rsm_size, flags);
     u.sun_direction = glm::vec4(travel, 0.0f);
-    const glm::vec3 e = inputs.sun.color * inputs.sun.irradiance;
-    u.sun_irradiance = glm::vec4(e, 0.0f);
+    u.sun_irradiance = glm::vec4(e / volume_scale_, 0.0f);
     const uint32_t height = std::max(inputs.resolution.height, 1u);
     // About 256 G-buffer rows feed the geometry volume, whatever the resolution.
     const uint32_t stride = std::max(1u, height / 256u);
-    u.params = glm::vec4(settings.intensity, float(stride),
+    u.params = glm::vec4(settings.intensity * volume_scale_, float(stride),
                          2.0f * std::tan(inputs.camera.vertical_fov * 0.5f) / float(height), 1.0f);
     // Fixed point: the most flux a cascade can hold is everything its RSM sees reflected,
     // E * area (albedo <= 1); coefficients stay below a third of it, the emitter mask's W is at
     // most all of it (luminance <= the largest channel), and a compensated step changes the
     // total by at most kStepGrowth (tests/lpv/propagation_test.cpp). Keep 2x headroom below 2^31.
-    const float max_flux = settings.max_flux > 0.0f
-                               ? settings.max_flux
-                               : std::max(std::max({e.r, e.g, e.b}) * max_area, 1e-12f);
+    const float max_flux =
+        settings.max_flux > 0.0f
+            ? settings.max_flux
+            : std::max(
+                  std::max({u.sun_irradiance.r, u.sun_irradiance.g, u.sun_irradiance.b}) * max_area,
+                  1e-12f);
     const float growth = std::pow(kStepGrowth, float(settings.propagations));
     u.params.w = std::exp2(std::floor(std::log2(0.5f * 2147483647.0f / (max_flux * growth))));
     u.camera_inv_view_proj = inputs.camera.inv_view_proj;

@@ -1,6 +1,62 @@
 #include "samples/output.hpp"
 
+#include <cmath>
+#include <fstream>
+#include <system_error>
+
+#include "engine/util/error.hpp"
+
 namespace samples {
+
+namespace fs = std::filesystem;
+
+void prepare_folder(const fs::path& folder, const std::string& option) {
+    std::error_code ec;
+    if (fs::exists(folder, ec) && !fs::is_directory(folder, ec)) {
+        eng::fail("{} {}: is a file, not a folder; name a folder for the output", option,
+                  folder.string());
+    }
+    fs::create_directories(folder, ec);
+    if (ec)
+        eng::fail("{} {}: cannot create the folder ({})", option, folder.string(), ec.message());
+    // Permissions alone do not say (root, read-only mounts, /proc): try a file.
+    const fs::path probe = folder / ".write-test";
+    {
+        std::ofstream out(probe);
+        if (!out) eng::fail("{} {}: the folder is not writable", option, folder.string());
+    }
+    fs::remove(probe, ec);
+}
+
+void prepare_file(const fs::path& file, const std::string& option) {
+    std::error_code ec;
+    if (fs::is_directory(file, ec)) {
+        eng::fail("{} {}: is a folder, not a file", option, file.string());
+    }
+    const fs::path parent = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+    if (!fs::is_directory(parent, ec)) {
+        eng::fail("{} {}: the folder {} does not exist", option, file.string(), parent.string());
+    }
+    std::ofstream out(file);
+    if (!out) eng::fail("{} {}: cannot be written", option, file.string());
+}
+
+std::vector<std::string> non_finite_layers(const Renderer& renderer,
+                                           const std::vector<std::string>& layers) {
+    std::vector<std::string> bad;
+    for (const std::string& layer : layers) {
+        const eng::img::Image image = renderer.layer(layer);
+        size_t count = 0;
+        for (size_t i = 0; i < image.pixels.size(); i += 4) {
+            if (!std::isfinite(image.pixels[i]) || !std::isfinite(image.pixels[i + 1]) ||
+                !std::isfinite(image.pixels[i + 2])) {
+                ++count;
+            }
+        }
+        if (count > 0) bad.push_back(fmt::format("{} ({} pixels)", layer, count));
+    }
+    return bad;
+}
 
 eng::img::PngOptions png_options(const std::string& layer, const direct::ToneMapSettings& t) {
     if (layer == "albedo" || layer == "normal" || layer == "ldr")

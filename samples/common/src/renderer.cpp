@@ -1,6 +1,7 @@
 #include "samples/renderer.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "engine/graph/compiler.hpp"
 #include "engine/scene/builtin.hpp"
@@ -12,13 +13,18 @@ namespace samples {
 
 namespace names = direct::names;
 
-eng::scene::Scene load_scene(const std::string& name) {
+eng::scene::Scene load_scene(const std::string& name, const eng::scene::LoadOptions& options) {
     for (const auto& n : eng::scene::builtin_scene_names()) {
         if (n == name) return eng::scene::make_builtin_scene(name);
     }
     const std::filesystem::path p(name);
-    if (p.extension() == ".gltf" || p.extension() == ".glb" || std::filesystem::exists(p)) {
-        return eng::scene::load_gltf(p);
+    std::error_code ec;
+    if (p.extension() == ".gltf" || p.extension() == ".glb" || std::filesystem::exists(p, ec)) {
+        eng::scene::Scene scene = eng::scene::load_gltf(p, options);
+        for (const std::string& w : scene.warnings) {
+            std::fprintf(stderr, "warning: %s: %s\n", p.string().c_str(), w.c_str());
+        }
+        return scene;
     }
     return eng::scene::make_builtin_scene(name);  // throws, listing the built-in names
 }

@@ -24,8 +24,8 @@ layout(std140, binding = 0) uniform LpvFrame {
     LpvCascade cascade[LPV_MAX_CASCADES];
     uvec4 dims;                 // x: N, y: cascades, z: RSM size per cascade, w: flags
     vec4 sun_direction;         // xyz: direction of travel (unit)
-    vec4 sun_irradiance;        // rgb: colour * irradiance (W/m^2)
-    vec4 params;                // x: GI intensity, y: camera GV stride (pixels),
+    vec4 sun_irradiance;        // rgb: colour * irradiance / volume scale (peak channel 1)
+    vec4 params;                // x: GI intensity * volume scale (W/m^2), y: camera GV stride,
                                 // z: pixel angular size (2 tan(fov/2) / height), w: fixed-point scale
     mat4 camera_inv_view_proj;
     vec4 camera_position;

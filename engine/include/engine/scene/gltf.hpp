@@ -28,6 +28,17 @@
 // buffer view or buffer, a wrong accessor type, an index past the vertex count, a NaN or
 // infinite position, a node cycle, a required extension other than KHR_lights_punctual. Every
 // accessor is checked before it is read, so no input makes the loader read out of bounds.
+// Before tinygltf parses the JSON, what tinygltf would silently drop is an error too: an index
+// that is negative, not an integer or past its array; a vector of the wrong size (a 5-value
+// baseColorFactor); an extension or object of the wrong JSON type; a number that does not fit
+// in a float (gltf_json.hpp). A scene that keeps no triangles is an error naming what was
+// skipped.
+//
+// Hostile files cost bounded time and memory (LoadOptions): JSON nesting is limited before
+// parsing; only regular files are read (no directories, devices or FIFOs), each one's size
+// checked against the budget before it is read; image dimensions are checked before decoding;
+// URIs may not leave the asset's folder. Float results are checked after conversion, so a
+// translation of 1e300 or an intensity of 1e300 is an error, not an infinite vertex or light.
 //
 // Scene::name is the file's stem, Scene::node_count the number of nodes in the loaded scene,
 // Scene::meshes has one entry per glTF mesh (Draw::mesh is the glTF mesh index), and there is
@@ -38,6 +49,21 @@
 
 namespace eng::scene {
 
-Scene load_gltf(const std::filesystem::path& path);
+struct LoadOptions {
+    // Bytes one load may read in all: the file and every buffer and image file it names.
+    uint64_t max_bytes = uint64_t(2) << 30;
+    // Pixels of one decoded image (4 bytes each), checked from its header before decoding.
+    uint64_t max_image_pixels = uint64_t(8192) * 8192;
+    // Nesting of JSON arrays and objects (real files nest about 8 deep).
+    uint32_t max_json_depth = 64;
+    // The largest |coordinate| of a vertex after its node transforms, metres: a float keeps 1 m
+    // steps at 1e7, and the shadow and GI fits square distances.
+    float max_coordinate = 1.0e7f;
+    // When false (the default) a URI may name only a file inside the glTF's folder, after
+    // resolving "..", symlinks and percent-encoding; a file that names /etc/passwd is an error.
+    bool allow_external_uris = false;
+};
+
+Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options = {});
 
 }  // namespace eng::scene

@@ -54,12 +54,24 @@ struct MeshInfo {
     uint32_t primitives = 0;
 };
 
+// The most irradiance a light may carry, W/m^2 (100 suns). The frame's HDR targets are 16-bit
+// floats (largest 65504): a white surface facing 1e5 W/m^2 has radiance 1e5 / pi = 3.2e4, so
+// this keeps a lit frame finite with room for specular highlights. Loaders and hosts check it.
+inline constexpr float kMaxIrradiance = 1.0e5f;
+// The most emitted radiance a material may have, W/(m^2 sr): a 16-bit float's largest value.
+inline constexpr float kMaxEmission = 65504.0f;
+
 struct DirectionalLight {
     std::string name;
     glm::vec3 direction{0.0f, -1.0f, 0.0f};  // unit, direction of travel
     glm::vec3 color{1.0f};                   // linear, max component 1 by convention
     float irradiance = 3.14159265f;          // W/m^2
 };
+
+// What is wrong with `light` for a renderer, or nothing: a direction that is not a finite
+// non-zero vector, a colour x irradiance that is negative, not finite or above `max_irradiance`.
+std::optional<std::string> light_problem(const DirectionalLight& light,
+                                         float max_irradiance = kMaxIrradiance);
 
 struct Camera {
     std::string name;

@@ -74,6 +74,11 @@ public:
     bool float_atomics() const;
     // The fixed-point scale of the integer-atomics path for this frame.
     float fixed_point_scale() const { return uniforms_.params.w; }
+    // The RSM flux and the volumes are stored relative to the sun's largest colour channel of
+    // colour x irradiance (W/m^2), so that their 16-bit floats hold the same numbers for 1 W/m^2
+    // and 1e5 W/m^2; the resolve multiplies it back. Multiply a read-back volume or RSM flux by
+    // this for watts. 1 when the sun is black.
+    float volume_scale() const { return volume_scale_; }
 
 private:
     void add_rsm(eng::rg::RenderGraph& graph);
@@ -96,6 +101,7 @@ private:
     float auto_cell_size_ = 1.0f;
     std::vector<CascadeGrid> cascades_;
     Uniforms uniforms_;
+    float volume_scale_ = 1.0f;
     eng::vk::Sampler point_;
     eng::vk::Sampler linear_;
 };

@@ -39,7 +39,8 @@ struct Settings {
     // compute-scatter without atomics: each source writes its 6 contributions into slots of its
     // own, a second pass sums each cell's 6 incoming slots.
     bool scatter_slots = false;
-    // Fixed point: the most flux one cascade can hold; 0: what the sun can put into its RSM.
+    // Fixed point: the most flux one cascade can hold, in the volumes' units (relative to the sun,
+    // LpvModule::volume_scale); 0: what the sun can put into its RSM.
     float max_flux = 0.0f;
     std::string variant = "compute-gather";
 };

@@ -22,9 +22,9 @@ struct Uniforms {
     CascadeUniform cascade[kMaxCascades]{};
     glm::uvec4 dims{0u};  // N, cascades, RSM size, flags
     glm::vec4 sun_direction{0.0f};
-    glm::vec4 sun_irradiance{0.0f};
-    glm::vec4 params{1.0f, 1.0f, 0.0f,
-                     1.0f};  // intensity, camera GV stride, pixel angle, fixed-point scale
+    glm::vec4 sun_irradiance{0.0f};  // colour x irradiance / LpvModule::volume_scale()
+    // GI intensity x volume scale, camera GV stride, pixel angle, fixed-point scale
+    glm::vec4 params{1.0f, 1.0f, 0.0f, 1.0f};
     glm::mat4 camera_inv_view_proj{1.0f};
     glm::vec4 camera_position{0.0f};
     glm::uvec4 resolution{0u};

@@ -19,6 +19,18 @@ std::vector<WrittenFile> write_layers(const Renderer& renderer,
                                       const std::filesystem::path& folder,
                                       const std::string& prefix);
 
+// Output paths are checked before the first frame, so a bad one does not cost a whole run.
+// `folder` (the value of `option`, e.g. "--out") is created if needed and must take a file;
+// `file` (e.g. --graph-dot) is created empty in an existing folder. Both throw eng::Error
+// naming the option, the path and the problem.
+void prepare_folder(const std::filesystem::path& folder, const std::string& option);
+void prepare_file(const std::filesystem::path& file, const std::string& option);
+
+// The layers in `layers` that hold NaN or infinite pixels, as "layer (N pixels)": a frame that
+// overflowed must not pass as an image.
+std::vector<std::string> non_finite_layers(const Renderer& renderer,
+                                           const std::vector<std::string>& layers);
+
 // PNG encoding of a layer given the frame's tone mapping.
 eng::img::PngOptions png_options(const std::string& layer, const direct::ToneMapSettings& tonemap);
 

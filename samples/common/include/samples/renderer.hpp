@@ -14,6 +14,7 @@
 #include "engine/graph/readback.hpp"
 #include "engine/module/registry.hpp"
 #include "engine/scene/camera.hpp"
+#include "engine/scene/gltf.hpp"
 #include "engine/scene/gpu_scene.hpp"
 #include "lpv/lpv_module.hpp"
 
@@ -22,7 +23,8 @@ namespace samples {
 // Layers that can be captured: name -> blackboard resource.
 //   direct, indirect, albedo, normal, depth, final (HDR), ldr (tone-mapped, 8-bit sRGB)
 // A built-in scene by name, else a .gltf/.glb file (errors name the built-ins and the file).
-eng::scene::Scene load_scene(const std::string& name);
+// The loader's warnings (a skipped point light, a missing texture) go to stderr, one a line.
+eng::scene::Scene load_scene(const std::string& name, const eng::scene::LoadOptions& options = {});
 
 const std::vector<std::string>& layer_names();
 const char* layer_resource(const std::string& layer);
