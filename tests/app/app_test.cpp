@@ -129,6 +129,27 @@ TEST(App, TheLoadersWarningsArePrinted) {
     }
 }
 
+TEST(App, AFaultDuringAFrameEndsTheRunWithAClearErrorAndNoHang) {
+    // ENGINE_INJECT_FAULT (engine/include/engine/vk/faults.hpp) fails the second frame's
+    // submission as a lost device would, or the first block allocation as exhausted memory.
+    const std::string run = std::string(LPV_SCENES_EXE) +
+                            " --headless --scene cornell --width 64 --height 48 --frames 3" +
+                            " --layers none --validation";
+    const ProcessResult lost = run_command("ENGINE_INJECT_FAULT=device-lost:1 " + run);
+    EXPECT_EQ(lost.status, 1) << lost.output;
+    EXPECT_NE(lost.output.find("frame 1/3"), std::string::npos) << lost.output;
+    EXPECT_EQ(lost.output.find("frame 2/3"), std::string::npos) << lost.output;
+    EXPECT_NE(lost.output.find("lpv_scenes: error: the GPU device was lost"), std::string::npos)
+        << lost.output;
+    const ProcessResult memory = run_command("ENGINE_INJECT_FAULT=out-of-memory " + run);
+    EXPECT_EQ(memory.status, 1) << memory.output;
+    EXPECT_NE(memory.output.find("lpv_scenes: error: out of device memory"), std::string::npos)
+        << memory.output;
+    for (const ProcessResult* r : {&lost, &memory}) {
+        EXPECT_EQ(r->output.find("[vulkan error]"), std::string::npos) << r->output;
+    }
+}
+
 TEST(App, HelpDocumentsEveryOption) {
     const ProcessResult r = run_command(std::string(LPV_SCENES_EXE) + " --help");
     ASSERT_EQ(r.status, 0);

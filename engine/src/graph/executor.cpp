@@ -56,6 +56,7 @@ struct GraphExecutor::Frame {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     bool pending = false;
+    uint64_t number = 0;  // of the frame last submitted from this slot (1, 2, ...)
     VkQueryPool queries = VK_NULL_HANDLE;
     uint32_t query_capacity = 0;
     std::vector<std::pair<uint32_t, std::string>> timed;  // nodes, in the order of their queries
@@ -253,34 +254,48 @@ GraphExecutor::GraphExecutor(vk::Context& context, vk::PipelineCache& pipelines,
     : context_(context), pipelines_(pipelines), options_(options) {
     if (options_.frames_in_flight == 0) fail("ExecutorOptions::frames_in_flight must be >= 1");
     timestamp_bits_ = context.info().timestamp_valid_bits;
-    VkDevice device = context.device();
-    for (uint32_t i = 0; i < options_.frames_in_flight; ++i) {
-        auto frame = std::make_unique<Frame>();
-        VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-        pool.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
-        pool.queueFamilyIndex = context.queue_family();
-        ENG_VK_CHECK(vkCreateCommandPool(device, &pool, nullptr, &frame->pool));
-        context.name(frame->pool, fmt::format("graph frame {} pool", i));
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = frame->pool;
-        alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-        alloc.commandBufferCount = 1;
-        ENG_VK_CHECK(vkAllocateCommandBuffers(device, &alloc, &frame->cmd));
-        context.name(frame->cmd, fmt::format("graph frame {}", i));
-        VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        ENG_VK_CHECK(vkCreateFence(device, &fence, nullptr, &frame->fence));
-        context.name(frame->fence, fmt::format("graph frame {} fence", i));
-        frame->uniforms = std::make_unique<vk::Buffer>(
-            context,
-            vk::BufferDesc{options_.uniform_bytes,
-                           VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                           vk::MemoryUsage::Upload, fmt::format("uniform ring {}", i)});
-        frames_.push_back(std::move(frame));
+    // A constructor that throws has no destructor run: what was made so far is released here
+    // (a frame's objects are made into the frame already in frames_).
+    try {
+        for (uint32_t i = 0; i < options_.frames_in_flight; ++i) {
+            frames_.push_back(std::make_unique<Frame>());
+            create_frame(*frames_.back(), i);
+        }
+    } catch (...) {
+        release_frames();
+        throw;
     }
 }
 
+void GraphExecutor::create_frame(Frame& frame, uint32_t i) {
+    VkDevice device = context_.device();
+    VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+    pool.queueFamilyIndex = context_.queue_family();
+    ENG_VK_CHECK(vkCreateCommandPool(device, &pool, nullptr, &frame.pool));
+    context_.name(frame.pool, fmt::format("graph frame {} pool", i));
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = frame.pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    ENG_VK_CHECK(vkAllocateCommandBuffers(device, &alloc, &frame.cmd));
+    context_.name(frame.cmd, fmt::format("graph frame {}", i));
+    VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    ENG_VK_CHECK(vkCreateFence(device, &fence, nullptr, &frame.fence));
+    context_.name(frame.fence, fmt::format("graph frame {} fence", i));
+    frame.uniforms = std::make_unique<vk::Buffer>(
+        context_,
+        vk::BufferDesc{options_.uniform_bytes,
+                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                       vk::MemoryUsage::Upload, fmt::format("uniform ring {}", i)});
+}
+
 GraphExecutor::~GraphExecutor() {
-    vkDeviceWaitIdle(context_.device());
+    context_.wait_idle();  // not when the device is lost
+    release_frames();
+}
+
+void GraphExecutor::release_frames() {
     VkDevice device = context_.device();
     for (auto& frame : frames_) {
         for (VkImageView v : frame->temp_views) vkDestroyImageView(device, v, nullptr);
@@ -293,7 +308,28 @@ GraphExecutor::~GraphExecutor() {
 void GraphExecutor::finish(Frame& frame) {
     if (!frame.pending) return;
     VkDevice device = context_.device();
-    ENG_VK_CHECK(vkWaitForFences(device, 1, &frame.fence, VK_TRUE, UINT64_MAX));
+    if (context_.faults().lost()) {
+        frame.pending = false;  // never finishes: drop it
+        return;
+    }
+    const VkResult waited =
+        vkWaitForFences(device, 1, &frame.fence, VK_TRUE, options_.gpu_timeout_ns);
+    if (waited == VK_ERROR_DEVICE_LOST) {
+        context_.faults().mark_lost();
+        frame.pending = false;
+        vk::throw_device_lost(fmt::format("waiting for frame {}", frame.number));
+    }
+    if (waited == VK_TIMEOUT) {
+        context_.faults().mark_lost();
+        frame.pending = false;
+        throw vk::VulkanError(
+            VK_TIMEOUT,
+            fmt::format("the GPU has not finished frame {} after {} s (ExecutorOptions::"
+                        "gpu_timeout_ns): the device is hung, or these settings are far beyond "
+                        "it. The device counts as lost from here on.",
+                        frame.number, double(options_.gpu_timeout_ns) * 1e-9));
+    }
+    ENG_VK_CHECK(waited);
     ENG_VK_CHECK(vkResetFences(device, 1, &frame.fence));
     frame.pending = false;
     if (!frame.timed.empty()) {
@@ -318,9 +354,11 @@ void GraphExecutor::finish(Frame& frame) {
 }
 
 void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
+    if (context_.faults().lost()) vk::throw_device_lost("an earlier frame");
     Frame& frame = *frames_[frame_number_ % frames_.size()];
     finish(frame);
     ++frame_number_;
+    frame.number = frame_number_;
     VkDevice device = context_.device();
 
     // Timestamp queries: two per kept node.
@@ -433,7 +471,15 @@ void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
     submit.pCommandBufferInfos = &cmd_info;
     submit.signalSemaphoreInfoCount = static_cast<uint32_t>(sync.signal.size());
     submit.pSignalSemaphoreInfos = sync.signal.data();
-    ENG_VK_CHECK(vkQueueSubmit2(context_.queue(), 1, &submit, frame.fence));
+    VkResult submitted = context_.faults().take(vk::Fault::DeviceLost);
+    if (submitted == VK_SUCCESS) {
+        submitted = vkQueueSubmit2(context_.queue(), 1, &submit, frame.fence);
+    }
+    if (submitted == VK_ERROR_DEVICE_LOST) {
+        context_.faults().mark_lost();
+        vk::throw_device_lost(fmt::format("vkQueueSubmit2 of frame {}", frame.number));
+    }
+    ENG_VK_CHECK(submitted);
     frame.pending = true;
 }
 

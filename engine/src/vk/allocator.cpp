@@ -11,8 +11,9 @@ VkDeviceSize align_up(VkDeviceSize value, VkDeviceSize alignment) {
 
 }  // namespace
 
-Allocator::Allocator(VkPhysicalDevice physical, VkDevice device, VkDeviceSize block_size)
-    : device_(device), block_size_(block_size) {
+Allocator::Allocator(VkPhysicalDevice physical, VkDevice device, VkDeviceSize block_size,
+                     DeviceFaults* faults)
+    : device_(device), block_size_(block_size), faults_(faults) {
     vkGetPhysicalDeviceMemoryProperties(physical, &memory_properties_);
 }
 
@@ -76,8 +77,11 @@ uint32_t Allocator::new_block(uint32_t memory_type, VkDeviceSize size, bool line
     info.allocationSize = size;
     info.memoryTypeIndex = memory_type;
     Block block;
-    ENG_VK_CHECK_NAMED(vkAllocateMemory(device_, &info, nullptr, &block.memory),
-                       fmt::format("memory block of {} MiB", size >> 20));
+    const VkResult result = vkAllocateMemory(device_, &info, nullptr, &block.memory);
+    if (result == VK_ERROR_OUT_OF_DEVICE_MEMORY || result == VK_ERROR_OUT_OF_HOST_MEMORY) {
+        out_of_memory(result, size, memory_type);
+    }
+    check(result, "vkAllocateMemory", fmt::format("memory block of {} MiB", size >> 20));
     block.size = size;
     block.memory_type = memory_type;
     block.linear = linear;
@@ -97,10 +101,36 @@ uint32_t Allocator::new_block(uint32_t memory_type, VkDeviceSize size, bool line
     return static_cast<uint32_t>(blocks_.size() - 1);
 }
 
+void Allocator::out_of_memory(VkResult result, VkDeviceSize size, uint32_t memory_type) const {
+    // Nothing was allocated: the caller's resource creation fails and the device stays usable,
+    // so a host can free something (or lower its settings) and try again.
+    VkDeviceSize reserved = 0;
+    uint32_t blocks = 0;
+    for (const Block& b : blocks_) {
+        if (b.memory == VK_NULL_HANDLE) continue;
+        reserved += b.size;
+        ++blocks;
+    }
+    throw VulkanError(
+        result,
+        fmt::format("out of {} memory: a {} MiB block (memory type {}) could not be allocated "
+                    "({}), with {} MiB in {} blocks allocated already. Lower the resolution or "
+                    "the GI settings (--grid, --cascades, --rsm)",
+                    result == VK_ERROR_OUT_OF_HOST_MEMORY ? "host" : "device",
+                    (size + (1 << 20) - 1) >> 20, memory_type, result_name(result), reserved >> 20,
+                    blocks));
+}
+
 Allocation Allocator::allocate(const VkMemoryRequirements& requirements, MemoryUsage usage,
                                bool linear) {
     std::lock_guard lock(mutex_);
     const uint32_t type = find_memory_type(requirements.memoryTypeBits, usage);
+    // An injected fault fails the request as if the block it needs could not be allocated.
+    if (faults_) {
+        if (const VkResult r = faults_->take(Fault::OutOfDeviceMemory); r != VK_SUCCESS) {
+            out_of_memory(r, std::max(requirements.size, block_size_), type);
+        }
+    }
     const VkDeviceSize alignment = std::max<VkDeviceSize>(requirements.alignment, 1);
     uint32_t block_index = UINT32_MAX;
     VkDeviceSize offset = 0;

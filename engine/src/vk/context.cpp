@@ -212,6 +212,7 @@ void ValidationLog::record(VkDebugUtilsMessageSeverityFlagBitsEXT severity, cons
 // ---------------------------------------------------------------------------------------------
 
 Context::Context(const ContextDesc& desc) : log_(std::make_unique<ValidationLog>()) {
+    faults_.inject_from_environment();
     log_->print = desc.print_validation_messages;
     DeviceRequirements requirements = engine_requirements();
     requirements.merge(desc.requirements);
@@ -228,6 +229,7 @@ Context::Context(const ContextDesc& desc) : log_(std::make_unique<ValidationLog>
 
 Context::Context(const ExternalDevice& external, const DeviceRequirements& module_requirements)
     : log_(std::make_unique<ValidationLog>()) {
+    faults_.inject_from_environment();
     owns_ = false;
     if (!external.instance || !external.physical_device || !external.device || !external.queue) {
         fail("ExternalDevice: instance, physical_device, device and queue must all be set");
@@ -273,7 +275,7 @@ Context::Context(const ExternalDevice& external, const DeviceRequirements& modul
 }
 
 Context::~Context() {
-    if (device_) vkDeviceWaitIdle(device_);
+    wait_idle();
     if (immediate_pool_) vkDestroyCommandPool(device_, immediate_pool_, nullptr);
     allocator_.reset();
     if (!owns_) return;
@@ -483,7 +485,8 @@ void Context::load_functions() {
             "vkCmdPushDescriptorSetKHR is missing: the device must "
             "enable " VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
     }
-    allocator_ = std::make_unique<Allocator>(physical_, device_);
+    allocator_ =
+        std::make_unique<Allocator>(physical_, device_, Allocator::kDefaultBlockSize, &faults_);
 
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -524,6 +527,7 @@ void Context::end_label(VkCommandBuffer cmd) const {
 }
 
 void Context::immediate(const std::function<void(VkCommandBuffer)>& record) {
+    if (faults_.lost()) throw_device_lost("an earlier submission");
     std::lock_guard lock(immediate_mutex_);
     VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     alloc.commandPool = immediate_pool_;
@@ -545,15 +549,20 @@ void Context::immediate(const std::function<void(VkCommandBuffer)>& record) {
     VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
     submit.commandBufferInfoCount = 1;
     submit.pCommandBufferInfos = &cmd_info;
-    const VkResult result = vkQueueSubmit2(queue_, 1, &submit, fence);
-    if (result == VK_SUCCESS) vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX);
+    VkResult result = vkQueueSubmit2(queue_, 1, &submit, fence);
+    if (result == VK_SUCCESS) result = vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX);
     vkDestroyFence(device_, fence, nullptr);
     vkFreeCommandBuffers(device_, immediate_pool_, 1, &cmd);
+    if (result == VK_ERROR_DEVICE_LOST) {
+        faults_.mark_lost();
+        throw_device_lost("an upload or readback");
+    }
     ENG_VK_CHECK(result);
 }
 
 void Context::wait_idle() const {
-    vkDeviceWaitIdle(device_);
+    // A lost device has nothing left to wait for (and a hung one would not return).
+    if (device_ && !faults_.lost()) vkDeviceWaitIdle(device_);
 }
 
 }  // namespace eng::vk

@@ -64,7 +64,12 @@ eng::vk::DeviceRequirements Renderer::requirements() {
 }
 
 Renderer::~Renderer() {
-    executor_->wait_idle();
+    // A destructor must not throw: a lost device was reported by the call that met it, and the
+    // executor no longer waits on one.
+    try {
+        executor_->wait_idle();
+    } catch (const std::exception&) {
+    }
 }
 
 void Renderer::render(const eng::scene::Camera& camera, const eng::scene::DirectionalLight& sun,

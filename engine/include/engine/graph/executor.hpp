@@ -27,6 +27,10 @@ struct ExecutorOptions {
     uint32_t frames_in_flight = 2;
     VkDeviceSize uniform_bytes = 4u << 20;  // per frame
     bool timestamps = true;
+    // How long a wait for a frame may take before the device counts as hung (and lost): a
+    // driver that neither finishes nor reports VK_ERROR_DEVICE_LOST must not hang the program.
+    // Generous: lavapipe takes seconds for the largest benchmark frames.
+    uint64_t gpu_timeout_ns = 120'000'000'000ull;
 };
 
 struct NodeTiming {
@@ -49,14 +53,16 @@ public:
     GraphExecutor& operator=(const GraphExecutor&) = delete;
 
     // Waits until this frame slot's previous submission is done (collecting its timings), records
-    // the graph and submits it.
+    // the graph and submits it. A lost device (faults.hpp) is a VulkanError with
+    // VK_ERROR_DEVICE_LOST, here and for every later submit().
     void submit(const CompiledGraph& graph, const SubmitSync& sync = {});
     // Waits for the frame slot the next submit() will use (before acquiring a swapchain image
     // whose semaphore that slot's last submission waited on).
     void wait_for_slot();
     // submit() and wait for it.
     void run(const CompiledGraph& graph);
-    // Waits for every submission; their timings become available.
+    // Waits for every submission; their timings become available. Throws VulkanError if the
+    // device was lost meanwhile (Context::faults()); returns at once once it is lost.
     void wait_idle();
 
     // GPU time per node of the most recently finished frame, in execution order.
@@ -74,6 +80,8 @@ private:
     struct Frame;
     class Backend;
     void finish(Frame& frame);
+    void create_frame(Frame& frame, uint32_t index);
+    void release_frames();
 
     vk::Context& context_;
     vk::PipelineCache& pipelines_;

@@ -10,6 +10,8 @@
 #include <mutex>
 #include <vector>
 
+#include "engine/vk/faults.hpp"
+
 namespace eng::vk {
 
 enum class MemoryUsage {
@@ -41,8 +43,9 @@ class Allocator {
 public:
     static constexpr VkDeviceSize kDefaultBlockSize = 64ull << 20;
 
+    // `faults` (may be null): where an injected out-of-memory fault comes from.
     Allocator(VkPhysicalDevice physical, VkDevice device,
-              VkDeviceSize block_size = kDefaultBlockSize);
+              VkDeviceSize block_size = kDefaultBlockSize, DeviceFaults* faults = nullptr);
     ~Allocator();
     Allocator(const Allocator&) = delete;
     Allocator& operator=(const Allocator&) = delete;
@@ -72,10 +75,12 @@ private:
 
     bool try_place(Block& block, VkDeviceSize size, VkDeviceSize alignment, VkDeviceSize& offset);
     uint32_t new_block(uint32_t memory_type, VkDeviceSize size, bool linear, bool dedicated);
+    [[noreturn]] void out_of_memory(VkResult result, VkDeviceSize size, uint32_t memory_type) const;
 
     VkDevice device_;
     VkPhysicalDeviceMemoryProperties memory_properties_{};
     VkDeviceSize block_size_;
+    DeviceFaults* faults_ = nullptr;
     std::vector<Block> blocks_;
     mutable std::mutex mutex_;
 };

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/vk/faults.hpp"
 #include "engine/vk/features.hpp"
 
 namespace eng::vk {
@@ -111,6 +112,9 @@ public:
     ValidationLog& validation() { return *log_; }
 
     Allocator& allocator() { return *allocator_; }
+    // Lost-device state and fault injection (faults.hpp).
+    DeviceFaults& faults() { return faults_; }
+    const DeviceFaults& faults() const { return faults_; }
 
     // Debug-utils names (no-ops where the instance has no VK_EXT_debug_utils).
     void set_name(VkObjectType type, uint64_t handle, std::string_view name) const;
@@ -121,6 +125,7 @@ public:
 
     // Records `record` into a one-time command buffer, submits it and waits.
     void immediate(const std::function<void(VkCommandBuffer)>& record);
+    // Waits for the device to be idle; returns at once when the device is lost.
     void wait_idle() const;
 
     PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
@@ -151,6 +156,7 @@ private:
     std::vector<Feature> enabled_features_;
     std::vector<std::string> enabled_extensions_;
     std::unique_ptr<ValidationLog> log_;
+    DeviceFaults faults_;
     std::unique_ptr<Allocator> allocator_;
     std::mutex immediate_mutex_;
 
