@@ -8,6 +8,8 @@ project(lpv_engine VERSION 0.1.0 LANGUAGES C CXX)
 option(ENGINE_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(ENGINE_BUILD_TESTS "Build the test suite" ON)
 option(ENGINE_BUILD_SAMPLES "Build the sample programs" ON)
+option(ENGINE_FUZZ "Build the libFuzzer target gltf_fuzzer (clang; the sanitize preset)" OFF)
+option(ENGINE_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer (the sanitize preset)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,6 +17,14 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+if(ENGINE_SANITIZE)
+    # Any UB report fails (no recovery); frame pointers for the leak checker's stacks. How the
+    # tests run under it (suppressions, preloads): README, Tests.
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -7,7 +7,8 @@ target_include_directories(engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                          ${PROJECT_SOURCE_DIR}/shaders/include)
 target_link_libraries(engine
     PUBLIC Vulkan::Vulkan glm::glm fmt::fmt
-    PRIVATE glfw Threads::Threads OpenEXR::OpenEXR PkgConfig::stb TinyGLTF::TinyGLTF)
+    PRIVATE glfw Threads::Threads OpenEXR::OpenEXR PkgConfig::stb TinyGLTF::TinyGLTF
+            nlohmann_json::nlohmann_json)
 target_compile_definitions(engine PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 set_source_files_properties(src/vk/shaders.cpp PROPERTIES
     COMPILE_DEFINITIONS "ENGINE_SHADER_DIR=\"${ENGINE_SHADER_OUTPUT_DIR}\"")

@@ -10,13 +10,13 @@ target_compile_definitions(test_support PUBLIC
     SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 engine_set_warnings(test_support)
 
-# engine_add_test(<name> LABELS <labels> SOURCES <files> [LIBS <libs>])
+# engine_add_test(<name> LABELS <labels> SOURCES <files> [LIBS <libs>] [PROPERTIES <ctest props>])
 # Each test case runs as its own ctest test (gtest_discover_tests), labelled for selection:
 #   unit - no GPU (null backend, CPU maths)      gpu - runs on the Vulkan device (lavapipe)
 # RESOURCE_LOCK: tests that must not run at the same time (two xvfb-run -a can pick the same
 # display).
 function(engine_add_test name)
-    cmake_parse_arguments(ARG "" "RESOURCE_LOCK" "LABELS;SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "" "RESOURCE_LOCK" "LABELS;SOURCES;LIBS;PROPERTIES" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE test_support GTest::gtest_main ${ARG_LIBS})
     engine_set_warnings(${name})
@@ -24,8 +24,12 @@ function(engine_add_test name)
     if(ARG_RESOURCE_LOCK)
         set(lock RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
     endif()
+    if("unit" IN_LIST ARG_LABELS)
+        set_property(GLOBAL APPEND PROPERTY ENGINE_UNIT_TEST_TARGETS ${name})
+    endif()
     gtest_discover_tests(${name}
         PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" ${lock}
+                   ${ARG_PROPERTIES}
         DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -36,3 +40,8 @@ foreach(dir ${test_dirs})
         add_subdirectory(${dir})
     endif()
 endforeach()
+
+# unit_tests: every executable with unit-labelled tests, so that a build can make just those
+# (the sanitize job in .ci/test builds this and gltf_fuzzer, not the GPU tests and programs).
+get_property(unit_targets GLOBAL PROPERTY ENGINE_UNIT_TEST_TARGETS)
+add_custom_target(unit_tests DEPENDS ${unit_targets})

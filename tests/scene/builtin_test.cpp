@@ -292,12 +292,13 @@ TEST(BuiltinScenes, CornellFaceNormalsMatchSharedBlenderScene) {
         return out;
     };
     const auto mine = centroids(ours, true), theirs = centroids(blender, false);
-    for (const auto& [center, normal] : mine) {
+    for (const auto& face : mine) {
+        // (Not a structured binding: clang 14, the sanitize build's, cannot capture one.)
         const auto match = std::find_if(theirs.begin(), theirs.end(), [&](const auto& t) {
-            return glm::length(t.first - center) < 1e-5f;
+            return glm::length(t.first - face.first) < 1e-5f;
         });
         ASSERT_NE(match, theirs.end());
-        expect_vec3_near(normal, match->second, 1e-3f);
+        expect_vec3_near(face.second, match->second, 1e-3f);
     }
 }
 

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "engine/scene/gltf.hpp"
@@ -311,6 +312,36 @@ TEST(GltfHostile, ADanglingIndexInAnUnusedPartIsAWarning) {
     EXPECT_EQ(s.triangle_count(), 1u);
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_CONTAINS(s.warnings[0], "textures[0].source is 3, but the file has 0 images");
+}
+
+TEST(GltfFuzzRegressions, EveryInputTheFuzzerKeptLoadsOrFailsWithAnError) {
+    // tests/fuzz/regressions: inputs that crashed, hung or tripped a sanitizer once.
+    size_t files = 0;
+    for (const auto& entry : fs::directory_iterator(FUZZ_REGRESSIONS_DIR)) {
+        const fs::path& path = entry.path();
+        if (path.extension() != ".gltf" && path.extension() != ".glb") continue;
+        ++files;
+        std::ifstream in(path, std::ios::binary);
+        const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
+        LoadOptions fuzzing;  // tests/fuzz/gltf_fuzzer.cpp's limits
+        fuzzing.max_bytes = 16u << 20;
+        fuzzing.max_image_pixels = 1u << 20;
+        for (const bool from_memory : {false, true}) {
+            try {
+                if (from_memory) {
+                    eng::scene::load_gltf(bytes, path, fuzzing);
+                } else {
+                    eng::scene::load_gltf(path);
+                }
+            } catch (const eng::Error& e) {
+                EXPECT_STARTS_WITH(e.what(), path.string());
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << path << ": not an eng::Error: " << e.what();
+            }
+        }
+    }
+    EXPECT_GE(files, 1u) << "no regression inputs in " << FUZZ_REGRESSIONS_DIR;
 }
 
 }  // namespace

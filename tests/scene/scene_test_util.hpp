@@ -129,16 +129,30 @@ public:
         return int(views_.size() - 1);
     }
 
+    // `bounds` (e.g. R"(,"min":[0,0,0],"max":[1,1,1])") is appended to the accessor.
     int accessor(int view, int component_type, size_t count, const char* type,
-                 size_t byte_offset = 0) {
+                 size_t byte_offset = 0, const std::string& bounds = "") {
         accessors_.push_back(fmt::format(
-            R"({{"bufferView":{},"byteOffset":{},"componentType":{},"count":{},"type":"{}"}})",
-            view, byte_offset, component_type, count, type));
+            R"({{"bufferView":{},"byteOffset":{},"componentType":{},"count":{},"type":"{}"{}}})",
+            view, byte_offset, component_type, count, type, bounds));
         return int(accessors_.size() - 1);
     }
 
+    // With min and max, which glTF requires of POSITION (of the finite values: a test may
+    // store NaN on purpose, and JSON has no NaN).
     int vec3(const std::vector<glm::vec3>& v) {
-        return accessor(view(v.data(), v.size() * sizeof(glm::vec3)), 5126, v.size(), "VEC3");
+        glm::vec3 lo(0.0f), hi(0.0f);
+        bool any = false;
+        for (const glm::vec3& p : v) {
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+            lo = any ? glm::min(lo, p) : p;
+            hi = any ? glm::max(hi, p) : p;
+            any = true;
+        }
+        const std::string bounds = fmt::format(R"(,"min":[{},{},{}],"max":[{},{},{}])", lo.x, lo.y,
+                                               lo.z, hi.x, hi.y, hi.z);
+        return accessor(view(v.data(), v.size() * sizeof(glm::vec3)), 5126, v.size(), "VEC3", 0,
+                        bounds);
     }
     int indices16(const std::vector<uint16_t>& i) {
         return accessor(view(i.data(), i.size() * 2), 5123, i.size(), "SCALAR");

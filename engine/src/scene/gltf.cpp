@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <utility>
 
@@ -332,8 +333,15 @@ glm::dmat3 normal_matrix(const glm::dmat3& m) {
 
 class Loader {
 public:
-    Loader(const fs::path& path, const LoadOptions& options)
-        : path_(path), options_(options), budget_(options.max_bytes) {}
+    // Reads `path`, or takes `contents` as its bytes when given (URIs still resolve next to
+    // `path`).
+    Loader(const fs::path& path, const LoadOptions& options, std::span<const uint8_t> contents = {},
+           bool in_memory = false)
+        : path_(path)
+        , options_(options)
+        , budget_(options.max_bytes)
+        , contents_(contents)
+        , in_memory_(in_memory) {}
 
     Scene load() {
         parse();
@@ -462,7 +470,17 @@ private:
     }
 
     void parse() {
-        const std::vector<unsigned char> bytes = read_file();
+        std::vector<unsigned char> bytes;
+        if (in_memory_) {
+            if (contents_.size() > budget_) {
+                error("is {} bytes, more than the load's budget of {} (LoadOptions::max_bytes)",
+                      contents_.size(), budget_);
+            }
+            bytes.assign(contents_.begin(), contents_.end());
+            budget_ -= contents_.size();
+        } else {
+            bytes = read_file();
+        }
         if (bytes.empty()) error("the file is empty");
         if (bytes.size() > std::numeric_limits<unsigned int>::max()) {
             error("the file is larger than 4 GiB");
@@ -1008,8 +1026,8 @@ private:
         if (irradiance > double(kMaxIrradiance)) {
             error(
                 "{}: intensity {} lux (with its colour {} W/m^2) is more than the {} W/m^2 a "
-                "light may have (100 suns; the HDR targets are 16-bit floats); scale the light "
-                "down",
+                "light may have: brighter lights are not supported (100 suns; the HDR targets "
+                "are 16-bit floats); scale the light down",
                 where, l.intensity, irradiance, kMaxIrradiance);
         }
         out.irradiance = static_cast<float>(irradiance);
@@ -1065,8 +1083,10 @@ private:
         switch (prim.mode) {
             case TINYGLTF_MODE_TRIANGLES:
                 if (indices.size() % 3 != 0) {
-                    error("{}: {} {} is not a multiple of 3 (mode TRIANGLES)", where,
-                          indices.size(), prim.indices >= 0 ? "indices" : "vertices");
+                    error(
+                        "{}: {} {} is not a multiple of 3 (mode TRIANGLES): a partial triangle "
+                        "at the end is not supported",
+                        where, indices.size(), prim.indices >= 0 ? "indices" : "vertices");
                 }
                 return indices;
             case TINYGLTF_MODE_TRIANGLE_STRIP:
@@ -1183,7 +1203,18 @@ private:
         }
         if (need_normals) compute_normals(verts, tris);
 
-        if (const int uv_index = attribute("TEXCOORD_0"); uv_index >= 0) {
+        const int uv_index = attribute("TEXCOORD_0");
+        const bool textured =
+            prim.material >= 0 &&
+            model_.materials[size_t(prim.material)].pbrMetallicRoughness.baseColorTexture.index >=
+                0;
+        if (uv_index < 0 && textured) {
+            warn(
+                "{}: no TEXCOORD_0 for its material's baseColorTexture; the texture is sampled at "
+                "(0, 0)",
+                where);
+        }
+        if (uv_index >= 0) {
             const AccessorView v =
                 accessor(uv_index, where + " TEXCOORD_0", TINYGLTF_TYPE_VEC2,
                          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
@@ -1243,6 +1274,8 @@ private:
     fs::path path_;
     LoadOptions options_;
     uint64_t budget_ = 0;  // bytes left to read
+    std::span<const uint8_t> contents_;
+    bool in_memory_ = false;
     // Indices past their arrays; where the loader uses one it fails, the rest become warnings.
     std::vector<std::string> dangling_;
     tinygltf::Model model_;
@@ -1255,6 +1288,11 @@ private:
 
 Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
     return Loader(path, options).load();
+}
+
+Scene load_gltf(std::span<const uint8_t> contents, const std::filesystem::path& path,
+                const LoadOptions& options) {
+    return Loader(path, options, contents, true).load();
 }
 
 }  // namespace eng::scene

@@ -222,8 +222,8 @@ std::optional<std::string> check_numbers(const json& v, const std::string& path)
         const double d = v.get<double>();
         if (!std::isfinite(d) || std::abs(d) > double(FLT_MAX)) {
             return fmt::format(
-                "{} is {}, which does not fit in a 32-bit float (the engine keeps glTF numbers "
-                "as floats)",
+                "{} is {}, which does not fit in a 32-bit float: numbers beyond a float's range "
+                "are not supported (the engine keeps glTF numbers as floats)",
                 path, d);
         }
         return std::nullopt;

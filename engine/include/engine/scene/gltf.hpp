@@ -43,7 +43,9 @@
 // Scene::name is the file's stem, Scene::node_count the number of nodes in the loaded scene,
 // Scene::meshes has one entry per glTF mesh (Draw::mesh is the glTF mesh index), and there is
 // one Draw per primitive per node that instances it.
+#include <cstdint>
 #include <filesystem>
+#include <span>
 
 #include "engine/scene/scene.hpp"
 
@@ -65,5 +67,12 @@ struct LoadOptions {
 };
 
 Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options = {});
+
+// The same for a file already in memory (from an archive, a network, a fuzzer): `contents` are
+// the .gltf or .glb bytes; `path` names it in messages and is where its URIs resolve (its
+// folder) and whether it is binary (a .glb extension, or the GLB magic). Nothing is read for
+// the file itself.
+Scene load_gltf(std::span<const uint8_t> contents, const std::filesystem::path& path,
+                const LoadOptions& options = {});
 
 }  // namespace eng::scene
