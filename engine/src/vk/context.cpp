@@ -1,5 +1,8 @@
 #include "engine/vk/context.hpp"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -18,6 +21,38 @@ std::string lower(std::string_view s) {
     std::string out(s);
     for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return out;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define ENGINE_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ENGINE_ADDRESS_SANITIZER 1
+#endif
+#endif
+
+// Under AddressSanitizer only: keeps the Vulkan driver and layer libraries that are loaded now
+// loaded for the life of the process (RTLD_NODELETE). The Vulkan loader unloads them at
+// vkDestroyInstance, before the leak check at exit; their allocations would then be reported
+// with "<unknown module>" frames, which no suppression can match. Pinned, they keep their names,
+// and tests/sanitize/lsan.supp suppresses exactly those libraries. (Preloading them instead
+// would let the layer's exported vkGetInstanceProcAddr interpose the loader's in every process.)
+void pin_vulkan_libraries_for_leak_checks() {
+#ifdef ENGINE_ADDRESS_SANITIZER
+    std::vector<std::string> names;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void* out) {
+            const std::string_view path = info->dlpi_name ? info->dlpi_name : "";
+            const std::string_view file = path.substr(path.rfind('/') + 1);
+            if (file.starts_with("libVkLayer_") || file.starts_with("libvulkan_")) {
+                static_cast<std::vector<std::string>*>(out)->emplace_back(path);
+            }
+            return 0;
+        },
+        &names);
+    // After the iteration: dlopen must not run under dl_iterate_phdr's lock.
+    for (const auto& name : names) dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
 }
 
 bool env_flag(const char* name) {
@@ -358,6 +393,7 @@ void Context::create_instance(const ContextDesc& desc) {
                                                      : static_cast<void*>(&messenger);
     }
     ENG_VK_CHECK(vkCreateInstance(&info, nullptr, &instance_));
+    pin_vulkan_libraries_for_leak_checks();
 
     if (debug_utils_) {
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
@@ -465,6 +501,7 @@ void Context::create_device(const DeviceRequirements& requirements) {
     info.enabledExtensionCount = static_cast<uint32_t>(names.size());
     info.ppEnabledExtensionNames = names.data();
     ENG_VK_CHECK_NAMED(vkCreateDevice(physical_, &info, nullptr, &device_), info_.name);
+    pin_vulkan_libraries_for_leak_checks();
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
     load_functions();
 }
