@@ -1,14 +1,30 @@
-# Build-time GLSL -> SPIR-V. Shaders live under shaders/ and compile into
-# ${ENGINE_SHADER_OUTPUT_DIR} (the build folder, never the source tree), one .spv per variant.
+# Build-time GLSL -> SPIR-V, embedded in the library that owns the shaders.
+#
+# GLSL lives under shaders/<area>/ with a shaders.cmake per area; the target that owns an area
+# includes that list from its own CMakeLists.txt (so the build rules live beside the target) and
+# embeds what it compiled:
+#
+#   include(${PROJECT_SOURCE_DIR}/shaders/lpv/shaders.cmake)    # engine_add_shader(...) calls
+#   engine_embed_shaders(lpv_gi NAMESPACE lpv)                  # lpv::embedded_shaders()
 #
 #   engine_add_shader(<path under shaders/> [VARIANT <name>] [DEFINES A=1 B ...])
 #
 # The runtime name of shaders/lpv/propagate.comp is "lpv/propagate.comp"; with VARIANT gather it is
-# "lpv/propagate.gather.comp" (file lpv/propagate.gather.comp.spv). #include resolves against
+# "lpv/propagate.gather.comp". Each shader compiles into ${ENGINE_SHADER_OUTPUT_DIR} (the build
+# folder, never the source tree) twice over: <name>.spv, for tools and for ENGINE_SHADER_PATH,
+# and <name>.spv.h, the same words as a C array for embedding. #include resolves against
 # shaders/include and the shader's own folder; glslangValidator's depfile tracks included headers.
 # A compile error fails the build and glslangValidator prints "ERROR: <file>:<line>: ...".
 #
-#   engine_shader_target(<target>)  creates the target that builds every shader added so far.
+#   engine_embed_shaders(<target> NAMESPACE <ns>)
+#       adds to <target> a generated source defining
+#           std::span<const eng::vk::EmbeddedShader> <ns>::embedded_shaders();
+#       with every shader added since the last engine_embed_shaders call. The owner registers
+#       them (eng::vk::register_embedded_shaders, engine/vk/shaders.hpp) before it asks for them.
+#       Why embedded: an installed or relocated library then carries its SPIR-V with it, and no
+#       build-tree path compiled into it can shadow the copy that belongs to it.
+#
+#   engine_shader_target(<target>)  a target that only compiles the shaders added so far.
 
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
@@ -26,32 +42,79 @@ function(engine_add_shader source)
     string(REGEX MATCH "\\.[A-Za-z]+$" stage_ext ${file})
     string(REGEX REPLACE "\\.[A-Za-z]+$" "" stem ${file})
     if(ARG_VARIANT)
-        set(out_name "${stem}.${ARG_VARIANT}${stage_ext}.spv")
+        set(name "${stem}.${ARG_VARIANT}${stage_ext}")
     else()
-        set(out_name "${file}.spv")
+        set(name "${file}")
     endif()
     if(dir)
-        set(out ${ENGINE_SHADER_OUTPUT_DIR}/${dir}/${out_name})
-    else()
-        set(out ${ENGINE_SHADER_OUTPUT_DIR}/${out_name})
+        set(name "${dir}/${name}")
     endif()
+    set(out ${ENGINE_SHADER_OUTPUT_DIR}/${name}.spv)
+    string(MAKE_C_IDENTIFIER "spirv_${name}" symbol)
     set(defines "")
     foreach(d ${ARG_DEFINES})
         list(APPEND defines "-D${d}")
     endforeach()
     get_filename_component(src_dir ${src} DIRECTORY)
     get_filename_component(out_dir ${out} DIRECTORY)
+    set(compile ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.3
+                -I${ENGINE_SHADER_SOURCE_DIR}/include -I${src_dir} ${defines})
     add_custom_command(
-        OUTPUT ${out}
+        OUTPUT ${out} ${out}.h
         COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-        COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.3
-                -I${ENGINE_SHADER_SOURCE_DIR}/include -I${src_dir} ${defines}
-                --depfile ${out}.d -o ${out} ${src}
+        COMMAND ${compile} --depfile ${out}.d -o ${out} ${src}
+        COMMAND ${compile} --vn ${symbol} -o ${out}.h ${src}
         DEPENDS ${src}
         DEPFILE ${out}.d
         COMMENT "GLSL ${source} ${ARG_VARIANT}"
         VERBATIM)
     set_property(GLOBAL APPEND PROPERTY ENGINE_SHADER_OUTPUTS ${out})
+    set_property(GLOBAL APPEND PROPERTY ENGINE_SHADERS_PENDING "${name}|${symbol}|${out}.h")
+endfunction()
+
+function(engine_embed_shaders target)
+    cmake_parse_arguments(ARG "" "NAMESPACE" "" ${ARGN})
+    if(NOT ARG_NAMESPACE)
+        message(FATAL_ERROR "engine_embed_shaders(${target}): NAMESPACE is required")
+    endif()
+    get_property(pending GLOBAL PROPERTY ENGINE_SHADERS_PENDING)
+    set_property(GLOBAL PROPERTY ENGINE_SHADERS_PENDING "")
+    if(NOT pending)
+        message(FATAL_ERROR "engine_embed_shaders(${target}): no engine_add_shader since the last "
+                            "embedding; include the area's shaders.cmake first")
+    endif()
+    set(includes "")
+    set(entries "")
+    set(headers "")
+    foreach(entry ${pending})
+        string(REPLACE "|" ";" parts "${entry}")
+        list(GET parts 0 name)
+        list(GET parts 1 symbol)
+        list(GET parts 2 header)
+        string(APPEND includes "#include \"${header}\"\n")
+        string(APPEND entries "    {\"${name}\", ${symbol}},\n")
+        list(APPEND headers ${header})
+    endforeach()
+    set(generated ${CMAKE_CURRENT_BINARY_DIR}/${target}_embedded_shaders.cpp)
+    file(CONFIGURE OUTPUT ${generated} @ONLY CONTENT
+"// Generated by cmake/EngineShaders.cmake (engine_embed_shaders): the SPIR-V of ${target}.
+#include <cstdint>
+#include <span>
+
+#include \"engine/vk/shaders.hpp\"
+
+namespace {
+@includes@
+const eng::vk::EmbeddedShader kShaders[] = {
+@entries@};
+}  // namespace
+
+namespace @ARG_NAMESPACE@ {
+std::span<const eng::vk::EmbeddedShader> embedded_shaders();  // declared in the owner's header
+std::span<const eng::vk::EmbeddedShader> embedded_shaders() { return kShaders; }
+}  // namespace @ARG_NAMESPACE@
+")
+    target_sources(${target} PRIVATE ${generated} ${headers})
 endfunction()
 
 function(engine_shader_target target)

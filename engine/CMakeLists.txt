@@ -1,16 +1,37 @@
-# The engine core: Vulkan context, resources, render graph, module registry, scenes, images,
-# platform (window and swapchain). Every .cpp under src/ belongs to it.
-file(GLOB_RECURSE engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(engine STATIC ${engine_sources})
-add_library(eng::engine ALIAS engine)
-target_include_directories(engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                         ${PROJECT_SOURCE_DIR}/shaders/include)
-target_link_libraries(engine
-    PUBLIC Vulkan::Vulkan glm::glm fmt::fmt
-    PRIVATE glfw Threads::Threads OpenEXR::OpenEXR PkgConfig::stb TinyGLTF::TinyGLTF
-            nlohmann_json::nlohmann_json)
-target_compile_definitions(engine PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
-set_source_files_properties(src/vk/shaders.cpp PROPERTIES
-    COMPILE_DEFINITIONS "ENGINE_SHADER_DIR=\"${ENGINE_SHADER_OUTPUT_DIR}\"")
-engine_set_warnings(engine)
-add_dependencies(engine shaders)
+# lpv_engine (lpv::engine): the engine core. Vulkan context, resources, render graph, module
+# registry, scene data and its GPU upload, CPU images, swapchain. Needs Vulkan, GLM and {fmt}
+# only, so that a host links it without the app's libraries.
+set(core_sources
+    src/graph/compiler.cpp src/graph/dump.cpp src/graph/execute.cpp src/graph/executor.cpp
+    src/graph/node_context.cpp src/graph/null_backend.cpp src/graph/persistent.cpp
+    src/graph/readback.cpp src/graph/render_graph.cpp src/graph/usage.cpp
+    src/image/image.cpp
+    src/module/registry.cpp
+    src/platform/swapchain.cpp
+    src/scene/builtin.cpp src/scene/camera.cpp src/scene/gpu_scene.cpp src/scene/scene.cpp
+    src/vk/allocator.cpp src/vk/check.cpp src/vk/context.cpp src/vk/faults.cpp
+    src/vk/features.cpp src/vk/pipeline.cpp src/vk/resources.cpp src/vk/shaders.cpp
+    src/vk/transfer.cpp)
+# lpv_assets (lpv::assets): what programs add. glTF loading (tinygltf), image files (OpenEXR,
+# stb), the GLFW window. Not part of the GI's dependencies.
+set(asset_sources
+    src/image/image_files.cpp
+    src/platform/window.cpp
+    src/scene/gltf.cpp src/scene/gltf_json.cpp)
+
+# Every .cpp under src/ is in one of the two lists (a new file must be placed deliberately).
+file(GLOB_RECURSE all_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} src/*.cpp)
+list(REMOVE_ITEM all_sources ${core_sources} ${asset_sources})
+if(all_sources)
+    message(FATAL_ERROR "engine/CMakeLists.txt: ${all_sources} is in neither lpv_engine nor "
+                        "lpv_assets; add it to core_sources or asset_sources")
+endif()
+
+engine_add_library(lpv_engine EXPORT engine SOURCES ${core_sources})
+target_compile_features(lpv_engine PUBLIC cxx_std_20)
+target_link_libraries(lpv_engine PUBLIC Vulkan::Vulkan glm::glm fmt::fmt PRIVATE Threads::Threads)
+
+engine_add_library(lpv_assets EXPORT assets SOURCES ${asset_sources})
+target_link_libraries(lpv_assets
+    PUBLIC lpv_engine
+    PRIVATE glfw OpenEXR::OpenEXR PkgConfig::stb TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

@@ -4,7 +4,9 @@ include(GoogleTest)
 # Helpers shared by the tests: the GPU fixture (validation on, errors counted), image comparison.
 add_library(test_support STATIC support/gpu_fixture.cpp support/image_compare.cpp)
 target_include_directories(test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(test_support PUBLIC eng::engine eng::lpv GTest::gtest)
+target_link_libraries(test_support PUBLIC lpv::engine lpv::assets lpv::gi GTest::gtest)
+include(${PROJECT_SOURCE_DIR}/shaders/tests/shaders.cmake)
+engine_embed_shaders(test_support NAMESPACE eng::test)
 target_compile_definitions(test_support PUBLIC
     TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
     SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -1,14 +1,20 @@
-# Light Propagation Volumes. lpv_core: the maths shared with the shaders (lpv/lpv_math.hpp wraps
-# shaders/include/lpv/lpv_math.h, found through eng::engine's public include dirs), the grid
-# conventions and the CPU reference of injection, propagation and resolve. No GPU code.
-add_library(lpv_core STATIC src/cpu_reference.cpp)
-add_library(lpv::core ALIAS lpv_core)
-target_include_directories(lpv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lpv_core PUBLIC eng::engine)
-engine_set_warnings(lpv_core)
+# Light Propagation Volumes.
+#
+# lpv_gi_core (lpv::gi_core): the maths shared with the shaders (lpv/lpv_math.hpp wraps
+# shaders/include/lpv/lpv_math.h, which is installed beside it), the grid conventions and the
+# CPU reference of injection, propagation and resolve. No GPU code.
+engine_add_library(lpv_gi_core EXPORT gi_core SOURCES src/cpu_reference.cpp)
+target_include_directories(lpv_gi_core PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/glsl_shared>)
+target_link_libraries(lpv_gi_core PUBLIC lpv_engine)
+# The one GLSL header that C++ includes, alone in a folder of the build tree, so that the rest
+# of shaders/include stays off the include path of whoever links the module.
+configure_file(${PROJECT_SOURCE_DIR}/shaders/include/lpv/lpv_math.h
+               ${CMAKE_CURRENT_BINARY_DIR}/glsl_shared/lpv/lpv_math.h COPYONLY)
 
-# module_lpv: the GPU module (render-graph nodes and variants), on top of lpv_core.
-add_library(module_lpv STATIC
+# lpv_gi (lpv::gi): the GPU module (render-graph nodes and variants), on top of lpv_gi_core.
+# Its shaders (shaders/lpv/) are embedded in it.
+engine_add_library(lpv_gi EXPORT gi SOURCES
     src/cascades.cpp
     src/lpv_module.cpp
     src/node_inject_compute.cpp
@@ -18,7 +24,6 @@ add_library(module_lpv STATIC
     src/node_resolve.cpp
     src/node_rsm.cpp
     src/node_voxelize.cpp)
-add_library(eng::lpv ALIAS module_lpv)
-target_include_directories(module_lpv PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(module_lpv PUBLIC lpv_core eng::direct)
-engine_set_warnings(module_lpv)
+target_link_libraries(lpv_gi PUBLIC lpv_gi_core lpv_direct)
+include(${PROJECT_SOURCE_DIR}/shaders/lpv/shaders.cmake)
+engine_embed_shaders(lpv_gi NAMESPACE lpv)

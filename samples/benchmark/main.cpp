@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "engine/image/image_files.hpp"
 #include "engine/scene/builtin.hpp"
 #include "engine/scene/gltf.hpp"
 #include "engine/util/error.hpp"

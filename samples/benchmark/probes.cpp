@@ -9,6 +9,7 @@ namespace bench {
 DeviceLimits probe_device(eng::vk::Context& context, eng::vk::PipelineCache& pipelines,
                           size_t bytes, int repeats) {
     using namespace eng::rg;
+    eng::vk::register_embedded_shaders(embedded_shaders());
     const uint32_t count = uint32_t(bytes / 16);
     constexpr uint32_t kAluThreads = 256 * 1024, kAluIterations = 512;
     GraphExecutor executor(context, pipelines);

@@ -2,13 +2,18 @@
 // What the device can do at best, measured with the render graph's own timestamps: a compute
 // copy and a transfer copy of a large buffer (bandwidth), and independent FMA chains (arithmetic).
 #include <cstddef>
+#include <span>
+
+#include "engine/vk/shaders.hpp"
 
 namespace eng::vk {
-class Context;
 class PipelineCache;
 }  // namespace eng::vk
 
 namespace bench {
+
+// The benchmark's own SPIR-V (shaders/bench/), embedded in it; probe_device registers it.
+std::span<const eng::vk::EmbeddedShader> embedded_shaders();
 
 struct DeviceLimits {
     double compute_copy_gbps = 0;  // bytes read + written per second / 1e9

@@ -3,5 +3,5 @@
 add_library(sample_common STATIC
     src/cli.cpp src/gi_options.cpp src/output.cpp src/overlay.cpp src/renderer.cpp src/timing_stats.cpp)
 target_include_directories(sample_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sample_common PUBLIC eng::engine eng::direct eng::lpv PRIVATE PkgConfig::stb)
+target_link_libraries(sample_common PUBLIC lpv::engine lpv::assets lpv::direct lpv::gi PRIVATE PkgConfig::stb)
 engine_set_warnings(sample_common)

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "engine/image/image_files.hpp"
 #include "engine/platform/swapchain.hpp"
 #include "engine/platform/window.hpp"
 #include "engine/scene/builtin.hpp"

@@ -3,7 +3,7 @@
 # the engine and prints the scores.
 add_library(lpv_truth STATIC src/kit.cpp src/score.cpp)
 target_include_directories(lpv_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lpv_truth PUBLIC eng::engine PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(lpv_truth PUBLIC lpv::engine lpv::assets PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(lpv_truth PRIVATE
     LPV_TRUTH_KIT_DIR="${PROJECT_SOURCE_DIR}/tests/truth")
 engine_set_warnings(lpv_truth)

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "engine/image/image_files.hpp"
 #include "engine/scene/gltf.hpp"
 #include "engine/util/error.hpp"
 #include "engine/vk/context.hpp"

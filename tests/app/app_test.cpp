@@ -9,6 +9,7 @@
 
 #include "../scene/scene_test_util.hpp"
 #include "engine/image/image.hpp"
+#include "engine/image/image_files.hpp"
 #include "gpu_fixture.hpp"
 
 namespace eng::test {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/image/image.hpp"
+#include "engine/image/image_files.hpp"
 #include "gpu_fixture.hpp"
 
 namespace eng::test {

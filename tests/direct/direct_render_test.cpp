@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "engine/image/image_files.hpp"
 #include "engine/scene/builtin.hpp"
 #include "engine/scene/gltf.hpp"
 #include "gpu_fixture.hpp"

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include "engine/image/image_files.hpp"
 #include "engine/scene/builtin.hpp"
 #include "gpu_fixture.hpp"
 #include "image_compare.hpp"

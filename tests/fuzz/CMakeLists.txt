@@ -13,7 +13,6 @@ set(loader ${PROJECT_SOURCE_DIR}/engine/src/scene)
 add_executable(gltf_fuzzer gltf_fuzzer.cpp
     ${loader}/gltf.cpp ${loader}/gltf_json.cpp ${loader}/scene.cpp)
 target_include_directories(gltf_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/engine/include ${loader})
-target_compile_definitions(gltf_fuzzer PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 target_compile_options(gltf_fuzzer PRIVATE -fsanitize=fuzzer)
 target_link_options(gltf_fuzzer PRIVATE -fsanitize=fuzzer)
 target_link_libraries(gltf_fuzzer PRIVATE glm::glm fmt::fmt PkgConfig::stb TinyGLTF::TinyGLTF

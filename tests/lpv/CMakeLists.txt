@@ -7,5 +7,5 @@ engine_add_test(lpv_math_tests LABELS unit SOURCES
     propagation_test.cpp
     occlusion_test.cpp
     mask_test.cpp
-    LIBS lpv_core)
-engine_add_test(lpv_module_unit_tests LABELS unit SOURCES cascade_placement_test.cpp LIBS eng::lpv)
+    LIBS lpv::gi_core)
+engine_add_test(lpv_module_unit_tests LABELS unit SOURCES cascade_placement_test.cpp LIBS lpv::gi)

@@ -3,4 +3,4 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     propagation_gpu_test.cpp
     injection_gpu_test.cpp
     gi_test.cpp
-    LIBS eng::lpv lpv_core sample_common)
+    LIBS lpv::gi sample_common)

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "../lpv/occlusion_scene.hpp"
+#include "engine/image/image_files.hpp"
 #include "engine/scene/builtin.hpp"
 #include "engine/scene/gltf.hpp"
 #include "gpu_fixture.hpp"

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/image/image.hpp"
+#include "engine/image/image_files.hpp"
 #include "engine/scene/gltf.hpp"
 #include "gpu_fixture.hpp"
 #include "scene_test_util.hpp"

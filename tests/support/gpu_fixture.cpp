@@ -9,6 +9,7 @@ namespace eng::test {
 Gpu& gpu(const vk::DeviceRequirements& requirements) {
     static Gpu instance = [&] {
         Gpu g;
+        register_test_shaders();
         vk::ContextDesc desc;
         desc.app_name = "tests";
         desc.validation = true;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "engine/util/error.hpp"
@@ -20,6 +21,13 @@ struct Gpu {
     std::unique_ptr<vk::ShaderLibrary> shaders;
     std::unique_ptr<vk::PipelineCache> pipelines;
 };
+
+// The SPIR-V of shaders/tests/, embedded in test_support; register_test_shaders() makes it known
+// to every ShaderLibrary (gpu() does; tests that build their own library call it).
+std::span<const vk::EmbeddedShader> embedded_shaders();
+inline void register_test_shaders() {
+    vk::register_embedded_shaders(embedded_shaders());
+}
 
 // Created on first use with validation; `requirements` only matter on that first call.
 Gpu& gpu(const vk::DeviceRequirements& requirements = {});

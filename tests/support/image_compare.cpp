@@ -1,5 +1,6 @@
 #include "image_compare.hpp"
 
+#include "engine/image/image_files.hpp"
 #include "gpu_fixture.hpp"
 
 namespace eng::test {

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <span>
 
 #include "engine/graph/executor.hpp"
 #include "engine/graph/node_context.hpp"
@@ -97,6 +100,30 @@ TEST_F(Compute, ShaderVariantsComeFromPerVariantDefines) {
     const auto values =
         run_fill(*this, context(), pipelines(), "tests/fill.scaled.comp", w, h, 1.0f);
     for (uint32_t i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(values[i], float(i) * 3.0f + 1.0f);
+}
+
+TEST_F(Compute, ShaderPathFilesWinOverEmbeddedShadersAndOthersStayEmbedded) {
+    // The scaled variant's SPIR-V saved as tests/fill.comp.spv in a search folder: asked for,
+    // the file replaces the embedded tests/fill.comp; a shader it does not hold stays embedded.
+    const std::filesystem::path dir = output_dir() / "shader_path";
+    std::filesystem::create_directories(dir / "tests");
+    std::span<const uint32_t> scaled;
+    for (const vk::EmbeddedShader& s : embedded_shaders()) {
+        if (s.name == "tests/fill.scaled.comp") scaled = s.words;
+    }
+    ASSERT_FALSE(scaled.empty());
+    {
+        std::ofstream out(dir / "tests" / "fill.comp.spv", std::ios::binary);
+        out.write(reinterpret_cast<const char*>(scaled.data()),
+                  static_cast<std::streamsize>(scaled.size_bytes()));
+    }
+    vk::ShaderLibrary library(context(), {dir});
+    vk::PipelineCache cache(context(), library);
+    const uint32_t w = 16, h = 4;
+    const auto values = run_fill(*this, context(), cache, "tests/fill.comp", w, h, 1.0f);
+    for (uint32_t i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(values[i], float(i) * 3.0f + 1.0f);
+    EXPECT_EQ(library.get("tests/fill.comp").origin, (dir / "tests" / "fill.comp.spv").string());
+    EXPECT_EQ(library.get("tests/sum.comp").origin, "embedded");
 }
 
 TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {

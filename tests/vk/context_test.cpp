@@ -155,6 +155,7 @@ TEST(Context, RunsOnADeviceTheHostOwns) {
     {
         vk::Context ctx(host.lend(true), {});
         EXPECT_FALSE(ctx.owns_device());
+        register_test_shaders();
         vk::ShaderLibrary shaders(ctx);
         vk::PipelineCache pipelines(ctx, shaders);
         vk::Buffer out(

@@ -5,6 +5,7 @@
 #include "engine/graph/executor.hpp"
 #include "engine/graph/node_context.hpp"
 #include "engine/image/image.hpp"
+#include "engine/image/image_files.hpp"
 #include "engine/platform/swapchain.hpp"
 #include "engine/platform/window.hpp"
 #include "engine/vk/resources.hpp"
@@ -21,6 +22,7 @@ TEST(Window, PresentsFramesAndSurvivesAResize) {
     desc.instance_extensions = platform::Window::required_instance_extensions();
     desc.create_surface = [&](VkInstance instance) { return window.create_surface(instance); };
     vk::Context context(desc);
+    register_test_shaders();
     vk::ShaderLibrary shaders(context);
     vk::PipelineCache pipelines(context, shaders);
     rg::GraphExecutor executor(context, pipelines);

@@ -15,7 +15,7 @@ CameraMatrices camera_matrices(const Camera& camera, float aspect) {
     m.znear = camera.znear;
     m.zfar = camera.zfar;
     m.view = glm::lookAt(camera.position, camera.position + m.forward, camera.up);
-    m.proj = glm::perspective(camera.vertical_fov, m.aspect, camera.znear, camera.zfar);
+    m.proj = glm::perspectiveRH_ZO(camera.vertical_fov, m.aspect, camera.znear, camera.zfar);
     m.proj[1][1] *= -1.0f;  // Vulkan clip space has y down
     m.view_proj = m.proj * m.view;
     m.inv_view_proj = glm::inverse(m.view_proj);

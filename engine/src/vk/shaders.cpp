@@ -1,18 +1,14 @@
 #include "engine/vk/shaders.hpp"
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <unordered_map>
 
 #include "engine/util/error.hpp"
 #include "engine/vk/check.hpp"
 #include "engine/vk/context.hpp"
-
-#ifndef ENGINE_SHADER_DIR
-#define ENGINE_SHADER_DIR ""
-#endif
 
 namespace eng::vk {
 namespace {
@@ -283,6 +279,41 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
     return out;
 }
 
+namespace {
+
+struct EmbeddedRegistry {
+    std::mutex mutex;
+    std::map<std::string, std::span<const uint32_t>, std::less<>> shaders;
+};
+
+EmbeddedRegistry& embedded_registry() {
+    static EmbeddedRegistry registry;
+    return registry;
+}
+
+std::span<const uint32_t> find_embedded(std::string_view name) {
+    EmbeddedRegistry& r = embedded_registry();
+    const std::lock_guard lock(r.mutex);
+    const auto it = r.shaders.find(name);
+    return it == r.shaders.end() ? std::span<const uint32_t>() : it->second;
+}
+
+}  // namespace
+
+void register_embedded_shaders(std::span<const EmbeddedShader> shaders) {
+    EmbeddedRegistry& r = embedded_registry();
+    const std::lock_guard lock(r.mutex);
+    for (const EmbeddedShader& s : shaders) {
+        const auto [it, added] = r.shaders.emplace(std::string(s.name), s.words);
+        if (!added && it->second.data() != s.words.data()) {
+            fail(
+                "two libraries embed a shader named '{}'; each shader name must belong to one "
+                "library (cmake/EngineShaders.cmake)",
+                s.name);
+        }
+    }
+}
+
 std::vector<std::filesystem::path> default_shader_paths() {
     std::vector<std::filesystem::path> paths;
     if (const char* env = std::getenv("ENGINE_SHADER_PATH")) {
@@ -295,10 +326,6 @@ std::vector<std::filesystem::path> default_shader_paths() {
             s.remove_prefix(colon + 1);
         }
     }
-    if (*ENGINE_SHADER_DIR) paths.emplace_back(ENGINE_SHADER_DIR);
-    std::error_code ec;
-    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) paths.push_back(exe.parent_path() / "shaders");
     return paths;
 }
 
@@ -311,36 +338,54 @@ ShaderLibrary::~ShaderLibrary() {
     }
 }
 
-std::filesystem::path ShaderLibrary::find(std::string_view name) const {
-    const std::string file = std::string(name) + ".spv";
-    std::string searched;
-    for (const auto& dir : search_) {
-        const auto path = dir / file;
-        if (std::filesystem::exists(path)) return path;
-        searched += "\n  " + dir.string();
-    }
-    fail(
-        "shader '{}' not found ({} in:{}); build the 'shaders' target, or point "
-        "ENGINE_SHADER_PATH at the folder holding the compiled SPIR-V",
-        name, file, searched.empty() ? std::string(" (no search folders)") : searched);
-}
+namespace {
 
-const ShaderModule& ShaderLibrary::get(std::string_view name) {
-    if (auto it = modules_.find(name); it != modules_.end()) return *it->second;
-    const auto path = find(name);
+std::vector<uint32_t> read_spirv_file(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     const auto size = static_cast<size_t>(in.tellg());
     if (!in || size % 4 != 0) fail("shader file {} is unreadable or not SPIR-V", path.string());
     std::vector<uint32_t> words(size / 4);
     in.seekg(0);
     in.read(reinterpret_cast<char*>(words.data()), static_cast<std::streamsize>(size));
+    return words;
+}
 
+}  // namespace
+
+const ShaderModule& ShaderLibrary::get(std::string_view name) {
+    if (auto it = modules_.find(name); it != modules_.end()) return *it->second;
     auto module = std::make_unique<ShaderModule>();
     module->name = std::string(name);
-    module->path = path;
-    module->reflection = reflect_spirv(words, path.string());
+
+    const std::string file = std::string(name) + ".spv";
+    std::vector<uint32_t> from_file;
+    std::span<const uint32_t> words;
+    for (const auto& dir : search_) {
+        const auto path = dir / file;
+        if (std::filesystem::is_regular_file(path)) {
+            from_file = read_spirv_file(path);
+            words = from_file;
+            module->origin = path.string();
+            break;
+        }
+    }
+    if (module->origin.empty()) {
+        words = find_embedded(name);
+        module->origin = "embedded";
+    }
+    if (words.empty()) {
+        std::string searched;
+        for (const auto& dir : search_) searched += "\n  " + dir.string();
+        fail(
+            "shader '{}' not found: no library registered it (the module that owns it registers "
+            "its embedded SPIR-V when it is created), and no {} in the ENGINE_SHADER_PATH "
+            "folders:{}",
+            name, file, searched.empty() ? std::string(" (none set)") : searched);
+    }
+
+    module->reflection = reflect_spirv(words, module->origin + " (" + module->name + ")");
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    info.codeSize = size;
+    info.codeSize = words.size_bytes();
     info.pCode = words.data();
     ENG_VK_CHECK_NAMED(vkCreateShaderModule(context_.device(), &info, nullptr, &module->module),
                        module->name);

@@ -70,7 +70,7 @@ std::vector<Cascade> compute_cascades(const eng::scene::CameraMatrices& camera,
         const float z_min = std::min(c.z - radius, scene_c.z - scene_radius);
         // Light space looks down -Z: visible depths are -z.
         glm::mat4 proj =
-            glm::ortho(c.x - radius, c.x + radius, c.y - radius, c.y + radius, -z_max, -z_min);
+            glm::orthoRH_ZO(c.x - radius, c.x + radius, c.y - radius, c.y + radius, -z_max, -z_min);
         Cascade cascade;
         cascade.view_proj = proj * light_view;
         cascade.near_depth = split_near;

@@ -33,6 +33,7 @@ eng::vk::SamplerDesc sampler_desc(VkFilter filter, const char* name) {
 DirectLightingModule::DirectLightingModule(eng::vk::Context& context)
     : point_(context, sampler_desc(VK_FILTER_NEAREST, "point clamp"))
     , linear_(context, sampler_desc(VK_FILTER_LINEAR, "linear clamp")) {
+    eng::vk::register_embedded_shaders(embedded_shaders());
     eng::vk::SamplerDesc s = sampler_desc(VK_FILTER_LINEAR, "shadow compare");
     s.compare = true;
     s.compare_op = VK_COMPARE_OP_LESS_OR_EQUAL;

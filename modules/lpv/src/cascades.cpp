@@ -135,8 +135,8 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
         shi = glm::max(shi, p);
     }
     const float z_near = -shi.z - texel, z_far = -lo.z + texel;
-    const glm::mat4 proj = glm::ortho(centre.x - half, centre.x + half, centre.y - half,
-                                      centre.y + half, std::min(z_near, -hi.z), z_far);
+    const glm::mat4 proj = glm::orthoRH_ZO(centre.x - half, centre.x + half, centre.y - half,
+                                           centre.y + half, std::min(z_near, -hi.z), z_far);
     RsmView v;
     v.view_proj = proj * view;
     v.inv_view_proj = glm::inverse(v.view_proj);

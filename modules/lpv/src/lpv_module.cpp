@@ -29,7 +29,9 @@ eng::vk::SamplerDesc clamp_sampler(VkFilter filter, const char* name) {
 LpvModule::LpvModule(eng::vk::Context& context)
     : context_(context)
     , point_(context, clamp_sampler(VK_FILTER_NEAREST, "lpv point"))
-    , linear_(context, clamp_sampler(VK_FILTER_LINEAR, "lpv linear")) {}
+    , linear_(context, clamp_sampler(VK_FILTER_LINEAR, "lpv linear")) {
+    eng::vk::register_embedded_shaders(embedded_shaders());
+}
 
 eng::vk::DeviceRequirements LpvModule::requirements() const {
     return device_requirements();

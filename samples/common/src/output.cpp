@@ -4,6 +4,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "engine/image/image_files.hpp"
 #include "engine/util/error.hpp"
 
 namespace samples {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "engine/image/image_files.hpp"
 #include "engine/util/error.hpp"
 
 namespace truth {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/image/image_files.hpp"
 #include "engine/util/error.hpp"
 
 namespace truth {

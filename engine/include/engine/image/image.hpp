@@ -1,7 +1,7 @@
 #pragma once
-// CPU images: linear float RGBA, row 0 at the top. Written as OpenEXR (linear HDR, 32-bit float)
-// and as tone-mapped sRGB PNG; decoded from the texel formats the renderer reads back; compared
-// with tolerances for the image tests.
+// CPU images: linear float RGBA, row 0 at the top. Decoded from the texel formats the renderer
+// reads back; compared with tolerances for the image tests. Image files (OpenEXR, PNG):
+// engine/image/image_files.hpp, in lpv::assets.
 #include <vulkan/vulkan.h>
 
 #include <cstddef>
@@ -42,13 +42,6 @@ float linear_to_srgb(float linear);
 float srgb_to_linear(float encoded);
 float half_to_float(uint16_t bits);
 uint16_t float_to_half(float value);
-
-void write_exr(const std::filesystem::path& path, const Image& image);
-Image read_exr(const std::filesystem::path& path);
-void write_png(const std::filesystem::path& path, const Image& image,
-               const PngOptions& options = {});
-// 8-bit PNG, sRGB-decoded to linear unless `srgb` is false.
-Image read_png(const std::filesystem::path& path, bool srgb = true);
 
 struct Difference {
     double max_abs = 0;   // largest per-channel difference (RGB)

@@ -1,6 +1,6 @@
 #pragma once
 // Camera matrices for Vulkan (clip y down, depth 0..1) and a fly camera for interactive mode.
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 #include "engine/scene/scene.hpp"
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 namespace eng::scene {
 

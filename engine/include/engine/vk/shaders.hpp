@@ -1,9 +1,11 @@
 #pragma once
-// SPIR-V by name. Shaders are compiled at build time (cmake/EngineShaders.cmake) into the build
-// folder; the runtime finds "lpv/propagate.gather.comp" as lpv/propagate.gather.comp.spv under the
-// first folder of: $ENGINE_SHADER_PATH (':'-separated), the build's shader folder, and
-// <executable folder>/shaders. A small reflection of the SPIR-V gives each pipeline its
-// descriptor layout, push-constant size and workgroup size, so C++ never restates them.
+// SPIR-V by name. Shaders are compiled at build time (cmake/EngineShaders.cmake) and embedded in
+// the library that owns them, which registers them (register_embedded_shaders) before it asks
+// for them; "lpv/propagate.gather.comp" is then found wherever the library is installed. Asked
+// for by $ENGINE_SHADER_PATH (':'-separated folders, each holding lpv/propagate.gather.comp.spv
+// and the like), files there win over the embedded copies: that is how a shader is tried
+// without relinking. A small reflection of the SPIR-V gives each pipeline its descriptor layout,
+// push-constant size and workgroup size, so C++ never restates them.
 #include <vulkan/vulkan.h>
 
 #include <array>
@@ -41,11 +43,22 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
 
 struct ShaderModule {
     std::string name;
-    std::filesystem::path path;
+    std::string origin;  // the file it was read from, or "embedded"
     VkShaderModule module = VK_NULL_HANDLE;
     ShaderReflection reflection;
 };
 
+// A shader compiled into a library: its runtime name and its SPIR-V words (static storage).
+struct EmbeddedShader {
+    std::string_view name;
+    std::span<const uint32_t> words;
+};
+
+// Makes `shaders` known to every ShaderLibrary of the process. Registering the same table again
+// does nothing; another shader under a name already taken is an eng::Error naming it.
+void register_embedded_shaders(std::span<const EmbeddedShader> shaders);
+
+// The folders of $ENGINE_SHADER_PATH, in order; empty when it is not set.
 std::vector<std::filesystem::path> default_shader_paths();
 
 class ShaderLibrary {
@@ -56,9 +69,9 @@ public:
     ShaderLibrary(const ShaderLibrary&) = delete;
     ShaderLibrary& operator=(const ShaderLibrary&) = delete;
 
-    // Loads (once) and returns the shader; throws naming the folders searched.
+    // Loads (once) and returns the shader: from the first search folder holding <name>.spv, else
+    // the embedded copy; throws naming the folders searched when neither has it.
     const ShaderModule& get(std::string_view name);
-    std::filesystem::path find(std::string_view name) const;
     const std::vector<std::filesystem::path>& search_paths() const { return search_; }
 
 private:

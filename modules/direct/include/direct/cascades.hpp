@@ -5,7 +5,7 @@
 // (so shadows do not shimmer as the camera moves).
 #include <vector>
 
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 #include "engine/scene/camera.hpp"
 

@@ -23,6 +23,7 @@
 #include "engine/scene/camera.hpp"
 #include "engine/scene/gpu_scene.hpp"
 #include "engine/vk/resources.hpp"
+#include "engine/vk/shaders.hpp"
 
 namespace direct {
 
@@ -55,6 +56,9 @@ struct FrameInputs {
     eng::scene::DirectionalLight sun;
     VkExtent2D resolution{0, 0};
 };
+
+// The module's SPIR-V (shaders/direct/), embedded in it; the module's constructor registers it.
+std::span<const eng::vk::EmbeddedShader> embedded_shaders();
 
 class DirectLightingModule final : public eng::mod::Module {
 public:

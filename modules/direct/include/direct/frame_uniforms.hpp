@@ -1,7 +1,7 @@
 #pragma once
 // C++ side of shaders/include/direct/frame.glsl (std140: only vec4/mat4 members, so GLM's packing
 // matches). Change both together.
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 namespace direct {
 

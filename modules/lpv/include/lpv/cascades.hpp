@@ -5,7 +5,7 @@
 // view for its reflective shadow map, fitted to the cascade's cube and snapped to RSM texels.
 #include <vector>
 
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 #include "engine/scene/scene.hpp"
 #include "lpv/settings.hpp"

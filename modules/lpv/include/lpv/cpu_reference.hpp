@@ -5,7 +5,7 @@
 #include "lpv/grid.hpp"
 #include "lpv/lpv_math.hpp"
 
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 #include <span>
 

@@ -13,7 +13,7 @@
 //    grid's upper boundary faces never occlude.
 #include <engine/util/error.hpp>
 
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 #include <array>
 #include <cmath>

@@ -5,7 +5,7 @@
 // types and functions into scope, so the CPU reference and the GPU passes cannot drift apart.
 // LPV_FN marks every function of the header: `inline` here (header-only, one definition across
 // translation units), empty in GLSL.
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 #define LPV_FN inline
 

@@ -24,6 +24,7 @@
 #include "engine/scene/camera.hpp"
 #include "engine/scene/gpu_scene.hpp"
 #include "engine/vk/resources.hpp"
+#include "engine/vk/shaders.hpp"
 #include "lpv/cascades.hpp"
 #include "lpv/settings.hpp"
 #include "lpv/uniforms.hpp"
@@ -50,6 +51,9 @@ struct FrameInputs {
     // Cascade placement; empty: centred on the camera (tests place them explicitly).
     std::vector<CascadeGrid> cascades;
 };
+
+// The module's SPIR-V (shaders/lpv/), embedded in it; the module's constructor registers it.
+std::span<const eng::vk::EmbeddedShader> embedded_shaders();
 
 // What the module's nodes need from the device (also LpvModule::requirements()).
 eng::vk::DeviceRequirements device_requirements();

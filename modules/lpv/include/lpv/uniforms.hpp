@@ -1,7 +1,7 @@
 #pragma once
 // C++ side of shaders/include/lpv/frame.glsl (std140; only vec4/mat4 members). Change both
 // together.
-#include <glm/glm.hpp>
+#include "engine/util/glm.hpp"
 
 namespace lpv {
 

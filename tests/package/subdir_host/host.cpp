@@ -1,0 +1,3 @@
+int host_function() {
+    return 0;
+}
