@@ -8,6 +8,7 @@
 
 #include "engine/graph/executor.hpp"
 #include "engine/graph/node_context.hpp"
+#include "engine/vk/check.hpp"
 #include "engine/vk/resources.hpp"
 #include "engine/vk/transfer.hpp"
 #include "gpu_fixture.hpp"
@@ -35,13 +36,21 @@ rg::BufferHandle import_readback(RenderGraph& g, const vk::Buffer& buffer) {
     return g.import_buffer("readback", imp);
 }
 
-// fill (compute, storage image) -> copy to a host buffer (transfer).
-std::vector<float> run_fill(GpuTest& t, vk::Context& ctx, vk::PipelineCache& pipelines,
-                            const std::string& shader, uint32_t w, uint32_t h, float offset) {
-    (void)t;
-    vk::Buffer host(ctx, {VkDeviceSize(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                          vk::MemoryUsage::Readback, "readback"});
-    RenderGraph g;
+vk::Buffer readback_buffer(vk::Context& ctx, uint32_t w, uint32_t h) {
+    return vk::Buffer(ctx, {VkDeviceSize(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            vk::MemoryUsage::Readback, "readback"});
+}
+
+std::vector<float> read_values(const vk::Buffer& host, uint32_t w, uint32_t h) {
+    std::vector<float> out(size_t(w) * h);
+    host.invalidate();
+    std::memcpy(out.data(), host.mapped(), out.size() * 4);
+    return out;
+}
+
+// fill (compute, storage image) -> copy to `host` (transfer).
+void add_fill(RenderGraph& g, const vk::Buffer& host, const std::string& shader, uint32_t w,
+              uint32_t h, float offset) {
     struct Fill {
         ImageHandle image;
     };
@@ -51,7 +60,7 @@ std::vector<float> run_fill(GpuTest& t, vk::Context& ctx, vk::PipelineCache& pip
             d.image = b.write(
                 b.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h)));
         },
-        [&, shader](const Fill& d, rg::NodeContext& c) {
+        [shader, offset, w, h](const Fill& d, rg::NodeContext& c) {
             const auto& p = c.compute_pipeline(shader);
             c.bind(p, {{0, d.image}});
             c.push(FillPush{offset, w, h});
@@ -75,13 +84,60 @@ std::vector<float> run_fill(GpuTest& t, vk::Context& ctx, vk::PipelineCache& pip
             vkCmdCopyImageToBuffer(c.cmd(), c.image(d.src), c.layout(d.src), c.buffer(d.dst), 1,
                                    &region);
         });
+}
+
+std::vector<float> run_fill(GpuTest& t, vk::Context& ctx, vk::PipelineCache& pipelines,
+                            const std::string& shader, uint32_t w, uint32_t h, float offset) {
+    (void)t;
+    vk::Buffer host = readback_buffer(ctx, w, h);
+    RenderGraph g;
+    add_fill(g, host, shader, w, h, offset);
     rg::GraphExecutor executor(ctx, pipelines);
     executor.run(g.compile());
-    std::vector<float> out(size_t(w) * h);
-    host.invalidate();
-    std::memcpy(out.data(), host.mapped(), out.size() * 4);
-    return out;
+    return read_values(host, w, h);
 }
+
+// A host's own command pool, command buffer and fence on the context's queue.
+struct HostCommands {
+    vk::Context& ctx;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+
+    explicit HostCommands(vk::Context& context) : ctx(context) {
+        VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pi.queueFamilyIndex = ctx.queue_family();
+        ENG_VK_CHECK(vkCreateCommandPool(ctx.device(), &pi, nullptr, &pool));
+        VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        ai.commandPool = pool;
+        ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        ai.commandBufferCount = 1;
+        ENG_VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd));
+        VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        ENG_VK_CHECK(vkCreateFence(ctx.device(), &fi, nullptr, &fence));
+    }
+    ~HostCommands() {
+        vkDestroyFence(ctx.device(), fence, nullptr);
+        vkDestroyCommandPool(ctx.device(), pool, nullptr);
+    }
+    void begin() {
+        VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+        ENG_VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    }
+    void submit_and_wait() {
+        ENG_VK_CHECK(vkEndCommandBuffer(cmd));
+        VkCommandBufferSubmitInfo ci{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+        ci.commandBuffer = cmd;
+        VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+        si.commandBufferInfoCount = 1;
+        si.pCommandBufferInfos = &ci;
+        ENG_VK_CHECK(vkQueueSubmit2(ctx.queue(), 1, &si, fence));
+        ENG_VK_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+        ENG_VK_CHECK(vkResetFences(ctx.device(), 1, &fence));
+    }
+};
 
 class Compute : public GpuTest {};
 
@@ -124,6 +180,58 @@ TEST_F(Compute, ShaderPathFilesWinOverEmbeddedShadersAndOthersStayEmbedded) {
     for (uint32_t i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(values[i], float(i) * 3.0f + 1.0f);
     EXPECT_EQ(library.get("tests/fill.comp").origin, (dir / "tests" / "fill.comp.spv").string());
     EXPECT_EQ(library.get("tests/sum.comp").origin, "embedded");
+}
+
+TEST_F(Compute, AGraphRecordedIntoAHostCommandBufferRunsWhenTheHostSubmitsIt) {
+    // Three frames through two slots: the third reuses the first's transients and uniforms,
+    // which is right only because the host reported the first one completed.
+    const uint32_t w = 16, h = 8;
+    HostCommands host(context());
+    rg::GraphExecutor executor(context(), pipelines());
+    for (int frame = 0; frame < 3; ++frame) {
+        vk::Buffer out = readback_buffer(context(), w, h);
+        RenderGraph g;
+        add_fill(g, out, "tests/fill.comp", w, h, float(frame));
+        host.begin();
+        const uint64_t number = executor.record(g.compile(), host.cmd);
+        EXPECT_EQ(number, uint64_t(frame + 1));
+        host.submit_and_wait();
+        executor.completed(number);
+        const auto values = read_values(out, w, h);
+        for (uint32_t i = 0; i < w * h; ++i) ASSERT_FLOAT_EQ(values[i], float(i + frame));
+        if (executor.timestamps_supported()) {
+            EXPECT_EQ(executor.timings().size(), 2u);  // fill and copy, timed by the host's frame
+        }
+    }
+    EXPECT_EQ(executor.frames_submitted(), 3u);
+}
+
+TEST_F(Compute, AHostFrameNotReportedCompletedIsAnErrorWhenItsSlotComesRound) {
+    const uint32_t w = 8, h = 8;
+    HostCommands host(context());
+    rg::GraphExecutor executor(context(), pipelines());
+    // Two frames in one host command buffer, each writing its own buffer.
+    vk::Buffer out_a = readback_buffer(context(), w, h), out_b = readback_buffer(context(), w, h);
+    RenderGraph a, b;
+    add_fill(a, out_a, "tests/fill.comp", w, h, 0.0f);
+    add_fill(b, out_b, "tests/fill.comp", w, h, 1.0f);
+    const rg::CompiledGraph frame_a = a.compile(), frame_b = b.compile();
+    host.begin();
+    const uint64_t first = executor.record(frame_a, host.cmd);
+    executor.record(frame_b, host.cmd);
+    try {
+        executor.record(frame_a, host.cmd);  // the first frame's slot, never reported
+        FAIL() << "a slot still in use was recorded into";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("completed(" + std::to_string(first) + ")"), std::string::npos) << m;
+    }
+    EXPECT_THROW(executor.completed(99), Error);
+    host.submit_and_wait();  // both recorded frames run; then the host reports them
+    executor.completed(first);
+    EXPECT_THROW(executor.completed(first), Error);  // twice
+    executor.completed(first + 1);
+    EXPECT_FLOAT_EQ(read_values(out_b, w, h)[5], 6.0f);
 }
 
 TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {

@@ -55,8 +55,9 @@ struct GraphExecutor::Frame {
     VkCommandPool pool = VK_NULL_HANDLE;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
-    bool pending = false;
-    uint64_t number = 0;  // of the frame last submitted from this slot (1, 2, ...)
+    bool pending = false;     // submitted (or recorded for the host) and not yet finished
+    bool host_owned = false;  // recorded into a host command buffer: the host reports completion
+    uint64_t number = 0;      // of the frame last submitted from this slot (1, 2, ...)
     VkQueryPool queries = VK_NULL_HANDLE;
     uint32_t query_capacity = 0;
     std::vector<std::pair<uint32_t, std::string>> timed;  // nodes, in the order of their queries
@@ -71,30 +72,31 @@ struct GraphExecutor::Frame {
 
 class GraphExecutor::Backend final : public GraphBackend, public GpuServices {
 public:
-    Backend(GraphExecutor& executor, Frame& frame) : executor_(executor), frame_(frame) {}
+    Backend(GraphExecutor& executor, Frame& frame, VkCommandBuffer cmd)
+        : executor_(executor), frame_(frame), cmd_(cmd) {}
 
     void begin_graph(const CompiledGraph& graph) override {
         if (timing() && !graph.order.empty()) {
-            vkCmdResetQueryPool(frame_.cmd, frame_.queries, 0,
+            vkCmdResetQueryPool(cmd_, frame_.queries, 0,
                                 static_cast<uint32_t>(graph.order.size() * 2));
         }
     }
     void end_graph(const CompiledGraph&) override {}
 
     void begin_node(const CompiledGraph& graph, uint32_t node) override {
-        executor_.context_.begin_label(frame_.cmd, graph.graph->node(node).name);
+        executor_.context_.begin_label(cmd_, graph.graph->node(node).name);
         if (timing()) {
-            vkCmdWriteTimestamp2(frame_.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, frame_.queries,
+            vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, frame_.queries,
                                  static_cast<uint32_t>(frame_.timed.size() * 2));
         }
     }
     void end_node(const CompiledGraph& graph, uint32_t node) override {
         if (timing()) {
-            vkCmdWriteTimestamp2(frame_.cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, frame_.queries,
+            vkCmdWriteTimestamp2(cmd_, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, frame_.queries,
                                  static_cast<uint32_t>(frame_.timed.size() * 2 + 1));
             frame_.timed.emplace_back(node, graph.graph->node(node).name);
         }
-        executor_.context_.end_label(frame_.cmd);
+        executor_.context_.end_label(cmd_);
     }
 
     void barriers(const CompiledGraph& graph, std::span<const Barrier> barriers) override {
@@ -134,7 +136,7 @@ public:
         dep.pImageMemoryBarriers = images.data();
         dep.bufferMemoryBarrierCount = static_cast<uint32_t>(buffers.size());
         dep.pBufferMemoryBarriers = buffers.data();
-        vkCmdPipelineBarrier2(frame_.cmd, &dep);
+        vkCmdPipelineBarrier2(cmd_, &dep);
     }
 
     VkImageView target_view(const RenderTarget& t, uint32_t layers) {
@@ -173,9 +175,9 @@ public:
         info.colorAttachmentCount = static_cast<uint32_t>(colors.size());
         info.pColorAttachments = colors.data();
         info.pDepthAttachment = r.depth ? &depth : nullptr;
-        vkCmdBeginRendering(frame_.cmd, &info);
+        vkCmdBeginRendering(cmd_, &info);
     }
-    void end_rendering() override { vkCmdEndRendering(frame_.cmd); }
+    void end_rendering() override { vkCmdEndRendering(cmd_); }
 
     VkImage image(uint32_t physical) override { return frame_.images.at(physical).image; }
 
@@ -204,7 +206,7 @@ public:
     }
 
     VkBuffer buffer(uint32_t physical) override { return frame_.buffers.at(physical); }
-    VkCommandBuffer command_buffer() override { return frame_.cmd; }
+    VkCommandBuffer command_buffer() override { return cmd_; }
     GpuServices* gpu() override { return this; }
 
     vk::Context& context() override { return executor_.context_; }
@@ -247,6 +249,7 @@ private:
 
     GraphExecutor& executor_;
     Frame& frame_;
+    VkCommandBuffer cmd_;
 };
 
 GraphExecutor::GraphExecutor(vk::Context& context, vk::PipelineCache& pipelines,
@@ -291,7 +294,19 @@ void GraphExecutor::create_frame(Frame& frame, uint32_t i) {
 }
 
 GraphExecutor::~GraphExecutor() {
-    context_.wait_idle();  // not when the device is lost
+    // On a device the engine owns, wait for it to be idle (not when it is lost). On a device a
+    // host lends, no implicit device-wide wait: only this executor's own submissions are waited
+    // for; frames recorded into host command buffers are the host's to finish first.
+    if (context_.owns_device()) {
+        context_.wait_idle();
+    } else {
+        for (auto& frame : frames_) {
+            if (frame->pending && !frame->host_owned && !context_.faults().lost()) {
+                vkWaitForFences(context_.device(), 1, &frame->fence, VK_TRUE,
+                                options_.gpu_timeout_ns);
+            }
+        }
+    }
     release_frames();
 }
 
@@ -307,6 +322,13 @@ void GraphExecutor::release_frames() {
 
 void GraphExecutor::finish(Frame& frame) {
     if (!frame.pending) return;
+    if (frame.host_owned) {
+        fail(
+            "frame {} was recorded into a host command buffer and its slot is needed again, but "
+            "the host has not reported it finished: call GraphExecutor::completed({}) once the "
+            "host's fence for that submission has signalled ({} frames in flight)",
+            frame.number, frame.number, frames_.size());
+    }
     VkDevice device = context_.device();
     if (context_.faults().lost()) {
         frame.pending = false;  // never finishes: drop it
@@ -331,7 +353,13 @@ void GraphExecutor::finish(Frame& frame) {
     }
     ENG_VK_CHECK(waited);
     ENG_VK_CHECK(vkResetFences(device, 1, &frame.fence));
+    collect(frame);
+}
+
+void GraphExecutor::collect(Frame& frame) {
+    VkDevice device = context_.device();
     frame.pending = false;
+    frame.host_owned = false;
     if (!frame.timed.empty()) {
         std::vector<uint64_t> ticks(frame.timed.size() * 2);
         ENG_VK_CHECK(
@@ -353,7 +381,7 @@ void GraphExecutor::finish(Frame& frame) {
     frame.temp_views.clear();
 }
 
-void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
+GraphExecutor::Frame& GraphExecutor::prepare(const CompiledGraph& graph) {
     if (context_.faults().lost()) vk::throw_device_lost("an earlier frame");
     Frame& frame = *frames_[frame_number_ % frames_.size()];
     finish(frame);
@@ -447,17 +475,57 @@ void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
         return !p.taken && p.last_used + kKeepFrames < frame_number_;
     });
 
-    ENG_VK_CHECK(vkResetCommandPool(device, frame.pool, 0));
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    ENG_VK_CHECK(vkBeginCommandBuffer(frame.cmd, &begin));
     frame.uniform_offset = 0;
-    Backend backend(*this, frame);
+    return frame;
+}
+
+void GraphExecutor::record_graph(Frame& frame, const CompiledGraph& graph, VkCommandBuffer cmd) {
+    Backend backend(*this, frame, cmd);
     try {
         execute(graph, backend);
     } catch (...) {
-        vkEndCommandBuffer(frame.cmd);
         frame.timed.clear();
+        throw;
+    }
+}
+
+uint64_t GraphExecutor::record(const CompiledGraph& graph, VkCommandBuffer cmd) {
+    if (cmd == VK_NULL_HANDLE) fail("GraphExecutor::record: the command buffer is null");
+    Frame& frame = prepare(graph);
+    record_graph(frame, graph, cmd);
+    frame.host_owned = true;
+    frame.pending = true;
+    return frame.number;
+}
+
+void GraphExecutor::completed(uint64_t frame_number) {
+    for (auto& frame : frames_) {
+        if (frame->number != frame_number) continue;
+        if (!frame->host_owned || !frame->pending) {
+            fail(
+                "GraphExecutor::completed({}): that frame is not a host-recorded frame waiting "
+                "for completion (already reported, or submitted by the executor itself)",
+                frame_number);
+        }
+        collect(*frame);
+        return;
+    }
+    fail(
+        "GraphExecutor::completed({}): no frame in flight has that number (frames recorded so "
+        "far: {}; each must be reported before its slot comes round again, {} frames later)",
+        frame_number, frame_number_, frames_.size());
+}
+
+void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
+    Frame& frame = prepare(graph);
+    ENG_VK_CHECK(vkResetCommandPool(context_.device(), frame.pool, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    ENG_VK_CHECK(vkBeginCommandBuffer(frame.cmd, &begin));
+    try {
+        record_graph(frame, graph, frame.cmd);
+    } catch (...) {
+        vkEndCommandBuffer(frame.cmd);
         throw;
     }
     ENG_VK_CHECK(vkEndCommandBuffer(frame.cmd));
@@ -493,9 +561,13 @@ void GraphExecutor::run(const CompiledGraph& graph) {
 }
 
 void GraphExecutor::wait_idle() {
-    // Oldest first, so that timings() ends up holding the newest frame.
+    // Oldest first, so that timings() ends up holding the newest frame. Host-recorded frames are
+    // the host's to wait for (completed()).
     const size_t n = frames_.size();
-    for (size_t i = 0; i < n; ++i) finish(*frames_[(frame_number_ + i) % n]);
+    for (size_t i = 0; i < n; ++i) {
+        Frame& frame = *frames_[(frame_number_ + i) % n];
+        if (!frame.host_owned) finish(frame);
+    }
 }
 
 std::vector<double> GraphExecutor::timings_by_node(size_t node_count) const {

@@ -8,6 +8,11 @@
 //   executor.submit(graph.compile());   // or run(): submit and wait
 //   executor.wait_idle();
 //   for (const NodeTiming& t : executor.timings()) ...
+//
+// Or the host submits (its own command buffer, queue submission and fence):
+//   const uint64_t frame = executor.record(graph.compile(), host_cmd);  // host_cmd is recording
+//   ... host ends host_cmd, submits it with its fence; later, once that fence has signalled:
+//   executor.completed(frame);                                         // timings, slot reuse
 #include <vulkan/vulkan.h>
 
 #include <memory>
@@ -48,6 +53,8 @@ struct SubmitSync {
 class GraphExecutor {
 public:
     GraphExecutor(vk::Context& context, vk::PipelineCache& pipelines, ExecutorOptions options = {});
+    // On a device the engine owns: waits for the device to be idle. On a lent device: waits only
+    // for the executor's own submissions; host-recorded frames must have finished before.
     ~GraphExecutor();
     GraphExecutor(const GraphExecutor&) = delete;
     GraphExecutor& operator=(const GraphExecutor&) = delete;
@@ -59,10 +66,23 @@ public:
     // Waits for the frame slot the next submit() will use (before acquiring a swapchain image
     // whose semaphore that slot's last submission waited on).
     void wait_for_slot();
+    // Host-owned frames: records the graph into `cmd`, a primary command buffer of the context's
+    // queue family that the host has begun and will end and submit itself (with whatever waits,
+    // signals and fence it likes). Returns the frame's number. The frame uses a slot like
+    // submit() does (transient resources, uniform ring, timestamps), which comes round again
+    // ExecutorOptions::frames_in_flight frames later: the host reports completed(number) once its
+    // submission has finished, before then. Recording into a slot still in use is an eng::Error
+    // that says so, not a race. Nothing is submitted or waited for here.
+    uint64_t record(const CompiledGraph& graph, VkCommandBuffer cmd);
+    // The host's submission of frame `number` (from record()) has finished on the GPU: its
+    // timings become timings(), its slot may be reused. An unknown or repeated number is an
+    // eng::Error.
+    void completed(uint64_t number);
     // submit() and wait for it.
     void run(const CompiledGraph& graph);
-    // Waits for every submission; their timings become available. Throws VulkanError if the
-    // device was lost meanwhile (Context::faults()); returns at once once it is lost.
+    // Waits for every submission of the executor's own (not host-recorded frames); their timings
+    // become available. Throws VulkanError if the device was lost meanwhile (Context::faults());
+    // returns at once once it is lost.
     void wait_idle();
 
     // GPU time per node of the most recently finished frame, in execution order.
@@ -80,6 +100,9 @@ private:
     struct Frame;
     class Backend;
     void finish(Frame& frame);
+    void collect(Frame& frame);
+    Frame& prepare(const CompiledGraph& graph);
+    void record_graph(Frame& frame, const CompiledGraph& graph, VkCommandBuffer cmd);
     void create_frame(Frame& frame, uint32_t index);
     void release_frames();
 
