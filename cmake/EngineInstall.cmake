@@ -4,14 +4,15 @@
 #   target_link_libraries(host PRIVATE lpv::gi)
 #
 # Targets: lpv::engine (core), lpv::direct (direct lighting), lpv::gi_core (LPV maths and CPU
-# reference), lpv::gi (the GI module). The SPIR-V is embedded in the libraries: nothing to find at
+# reference, needing only lpv::util: GLM and {fmt}), lpv::gi (the GI module, which needs the
+# engine but not lpv::direct). The SPIR-V is embedded in the libraries: nothing to find at
 # run time. lpv::assets (glTF, image files, window) and the programs stay in the build tree: a
 # host has its own. docs: README, "Using it from another project".
 include(CMakePackageConfigHelpers)
 
 set(LPV_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/lpv)
 
-install(TARGETS lpv_engine lpv_direct lpv_gi_core lpv_gi
+install(TARGETS lpv_util lpv_engine lpv_direct lpv_gi_core lpv_gi
         EXPORT lpvTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -27,9 +27,19 @@ if(all_sources)
                         "lpv_assets; add it to core_sources or asset_sources")
 endif()
 
+# lpv_util (lpv::util): the header-only basics every library shares (eng::Error and fail(), GLM
+# as the public headers use it), so that the CPU maths (lpv::gi_core) builds without the engine.
+add_library(lpv_util INTERFACE)
+add_library(lpv::util ALIAS lpv_util)
+set_target_properties(lpv_util PROPERTIES EXPORT_NAME util)
+target_include_directories(lpv_util INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${LPV_INSTALL_INCLUDEDIR}>)
+target_compile_features(lpv_util INTERFACE cxx_std_20)
+target_link_libraries(lpv_util INTERFACE glm::glm fmt::fmt)
+
 engine_add_library(lpv_engine EXPORT engine SOURCES ${core_sources})
-target_compile_features(lpv_engine PUBLIC cxx_std_20)
-target_link_libraries(lpv_engine PUBLIC Vulkan::Vulkan glm::glm fmt::fmt PRIVATE Threads::Threads)
+target_link_libraries(lpv_engine PUBLIC lpv_util Vulkan::Vulkan PRIVATE Threads::Threads)
 
 engine_add_library(lpv_assets EXPORT assets SOURCES ${asset_sources})
 target_link_libraries(lpv_assets

@@ -2,11 +2,12 @@
 #
 # lpv_gi_core (lpv::gi_core): the maths shared with the shaders (lpv/lpv_math.hpp wraps
 # shaders/include/lpv/lpv_math.h, which is installed beside it), the grid conventions and the
-# CPU reference of injection, propagation and resolve. No GPU code.
+# CPU reference of injection, propagation and resolve. No GPU code, and no engine: it needs
+# only lpv::util (GLM, {fmt}).
 engine_add_library(lpv_gi_core EXPORT gi_core SOURCES src/cpu_reference.cpp)
 target_include_directories(lpv_gi_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/glsl_shared>)
-target_link_libraries(lpv_gi_core PUBLIC lpv_engine)
+target_link_libraries(lpv_gi_core PUBLIC lpv_util)
 # The one GLSL header that C++ includes, alone in a folder of the build tree, so that the rest
 # of shaders/include stays off the include path of whoever links the module.
 configure_file(${PROJECT_SOURCE_DIR}/shaders/include/lpv/lpv_math.h
@@ -24,6 +25,6 @@ engine_add_library(lpv_gi EXPORT gi SOURCES
     src/node_resolve.cpp
     src/node_rsm.cpp
     src/node_voxelize.cpp)
-target_link_libraries(lpv_gi PUBLIC lpv_gi_core lpv_direct)
+target_link_libraries(lpv_gi PUBLIC lpv_gi_core lpv_engine)
 include(${PROJECT_SOURCE_DIR}/shaders/lpv/shaders.cmake)
 engine_embed_shaders(lpv_gi NAMESPACE lpv)

@@ -23,5 +23,7 @@ step("configure the host" ${CMAKE_COMMAND} -S ${HOST_SOURCE} -B ${WORK}/host -G 
      -DCMAKE_CXX_FLAGS=${HOST_FLAGS} -DCMAKE_EXE_LINKER_FLAGS=${HOST_FLAGS})
 step("build the host" ${CMAKE_COMMAND} --build ${WORK}/host)
 # Run from elsewhere than either tree: the SPIR-V travels inside the libraries.
+step("run the CPU maths alone" ${WORK}/host/lpv_core_check)
+message(STATUS "${step_output}")
 step("run the host" ${WORK}/host/lpv_host_check)
 message(STATUS "${step_output}")

@@ -310,7 +310,9 @@ Context::Context(const ExternalDevice& external, const DeviceRequirements& modul
 }
 
 Context::~Context() {
-    wait_idle();
+    // A lent device is the host's to wait for: no implicit vkDeviceWaitIdle on it (the engine's
+    // own submissions through immediate() have finished when immediate() returned).
+    if (owns_) wait_idle();
     if (immediate_pool_) vkDestroyCommandPool(device_, immediate_pool_, nullptr);
     allocator_.reset();
     if (!owns_) return;

@@ -4,14 +4,14 @@
 #include <cmath>
 #include <limits>
 
-#include "direct/direct_lighting.hpp"
+#include "engine/frame/gbuffer.hpp"
 #include "engine/util/error.hpp"
 #include "engine/vk/context.hpp"
 
 namespace lpv {
 
 using eng::rg::RenderGraph;
-namespace dn = direct::names;
+namespace dn = eng::frame;
 
 namespace {
 

@@ -1,6 +1,6 @@
 // lpv.resolve: indirect diffuse light from the accumulated volumes at every pixel of the
 // G-buffer (see shaders/lpv/resolve.comp). Writes lighting.indirect, which direct.compose adds.
-#include "direct/direct_lighting.hpp"
+#include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
 #include "lpv/lpv_module.hpp"
 #include "volumes.hpp"
@@ -8,7 +8,7 @@
 namespace lpv {
 
 using eng::rg::ImageHandle;
-namespace dn = direct::names;
+namespace dn = eng::frame;
 
 void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
     auto& bb = graph.blackboard();
@@ -23,9 +23,9 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
             d.normal = b.read(bb.image(dn::kNormal));
             d.depth = b.read(bb.image(dn::kDepth));
             for (int i = 0; i < kVolumeImages; ++i) d.acc[i] = b.read(bb.image(names::kAccum[i]));
-            d.out =
-                b.write(b.create_image(dn::kIndirect, eng::rg::ImageInfo::image_2d(
-                                                          direct::kHdrFormat, r.width, r.height)));
+            d.out = b.write(b.create_image(
+                dn::kIndirect,
+                eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, r.width, r.height)));
         },
         [this, r](const Data& d, eng::rg::NodeContext& ctx) {
             ctx.bind(ctx.compute_pipeline("lpv/resolve.comp"), {{0, ctx.uniform(uniforms_)},

@@ -27,4 +27,7 @@ endforeach()
 
 set(CMAKE_CXX_STANDARD 20)
 add_executable(lpv_host_check main.cpp)
-target_link_libraries(lpv_host_check PRIVATE lpv::gi)
+target_link_libraries(lpv_host_check PRIVATE lpv::gi lpv::direct)
+# The CPU maths alone: links without the engine or Vulkan.
+add_executable(lpv_core_check core_check.cpp)
+target_link_libraries(lpv_core_check PRIVATE lpv::gi_core)

@@ -1,15 +1,13 @@
-// A host of the installed lpv package: the GI module's requirements before any device, the CPU
-// maths, and every embedded shader of the GI and direct modules turned into a VkShaderModule on a
+// A host of the installed lpv package: the GI module's requirements before any device and every
+// embedded shader of the GI and direct modules turned into a VkShaderModule on a
 // device made from the package alone (tests/package). Exits 0 when all of that works with zero
 // validation errors; prints what failed otherwise.
-#include <cmath>
 #include <cstdio>
 #include <exception>
 
 #include "direct/direct_lighting.hpp"
 #include "engine/vk/context.hpp"
 #include "engine/vk/shaders.hpp"
-#include "lpv/cpu_reference.hpp"
 #include "lpv/lpv_module.hpp"
 
 #ifdef GLM_FORCE_DEPTH_ZERO_TO_ONE
@@ -22,18 +20,6 @@ int main() {
         const eng::vk::DeviceRequirements needs = lpv::device_requirements();
         std::printf("lpv::gi needs %zu device features and %zu extensions\n", needs.features.size(),
                     needs.extensions.size());
-
-        // CPU maths (lpv::gi_core): one VPL's flux survives a propagation step in open space.
-        lpv::ShGrid grid(8, 1.0f, glm::vec3(0.0f));
-        const lpv::Vpl vpl{glm::vec3(4.2f, 4.3f, 4.4f), glm::vec3(0, 0, 1), glm::vec3(1.0f)};
-        lpv::inject_vpls(grid, std::span(&vpl, 1));
-        const lpv::ShGrid after = lpv::propagate(grid, lpv::GvGrid(), 1, false);
-        double sum = 0;
-        for (const glm::vec4& c : after.r) sum += std::abs(c.x);
-        if (!(sum > 0)) {
-            std::printf("error: the CPU propagation gave no light\n");
-            return 1;
-        }
 
         eng::vk::ContextDesc desc;
         desc.app_name = "lpv host check";

@@ -18,6 +18,7 @@
 
 #include "direct/cascades.hpp"
 #include "direct/frame_uniforms.hpp"
+#include "engine/frame/gbuffer.hpp"
 #include "engine/image/image.hpp"
 #include "engine/module/registry.hpp"
 #include "engine/scene/camera.hpp"
@@ -29,20 +30,21 @@ namespace direct {
 
 namespace names {
 inline constexpr const char* kShadowMap = "shadow.map";
-inline constexpr const char* kAlbedo = "gbuffer.albedo";
-inline constexpr const char* kNormal = "gbuffer.normal";
-inline constexpr const char* kDepth = "gbuffer.depth";
-inline constexpr const char* kDirect = "lighting.direct";
-inline constexpr const char* kIndirect = "lighting.indirect";
+// The G-buffer and lighting layers: the frame contract (engine/frame/gbuffer.hpp).
+inline constexpr const char* kAlbedo = eng::frame::kAlbedo;
+inline constexpr const char* kNormal = eng::frame::kNormal;
+inline constexpr const char* kDepth = eng::frame::kDepth;
+inline constexpr const char* kDirect = eng::frame::kDirect;
+inline constexpr const char* kIndirect = eng::frame::kIndirect;
 inline constexpr const char* kFrameHdr = "frame.hdr";
 inline constexpr const char* kFrameTarget = "frame.target";
 inline constexpr const char* kFrameLdr = "frame.ldr";
 }  // namespace names
 
-inline constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
-inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
-inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr VkFormat kAlbedoFormat = eng::frame::kAlbedoFormat;
+inline constexpr VkFormat kNormalFormat = eng::frame::kNormalFormat;
+inline constexpr VkFormat kDepthFormat = eng::frame::kDepthFormat;
+inline constexpr VkFormat kHdrFormat = eng::frame::kHdrFormat;
 inline constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
 struct ToneMapSettings {
