@@ -5,9 +5,11 @@
 
 #include "engine/graph/executor.hpp"
 #include "engine/graph/node_context.hpp"
+#include "engine/module/registry.hpp"
 #include "engine/vk/check.hpp"
 #include "engine/vk/resources.hpp"
 #include "gpu_fixture.hpp"
+#include "lpv/lpv_module.hpp"
 
 namespace eng::test {
 namespace {
@@ -201,6 +203,22 @@ TEST(Context, AHostDeviceWithoutTheEngineFeaturesIsRefusedByName) {
                              VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME}) {
         EXPECT_NE(m.find(what), std::string::npos) << m;
     }
+}
+
+TEST(Context, AModuleWhoseNeedsTheLentDeviceLacksIsRefusedWhenRegistered) {
+    // The host enabled what the engine needs but not what the GI module needs, and lent the
+    // device with no module requirements: the registry refuses the module by name.
+    HostDevice host(true);
+    vk::Context ctx(host.lend(true), {});
+    mod::Registry registry(&ctx);
+    const std::string m = error_of([&] { registry.add<lpv::LpvModule>(ctx); });
+    EXPECT_NE(m.find("module 'lpv' needs"), std::string::npos) << m;
+    for (vk::Feature f : lpv::device_requirements().features) {
+        if (!ctx.has(f)) {
+            EXPECT_NE(m.find(vk::feature_name(f)), std::string::npos) << m;
+        }
+    }
+    EXPECT_EQ(registry.module("lpv"), nullptr);
 }
 
 }  // namespace

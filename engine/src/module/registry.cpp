@@ -1,5 +1,7 @@
 #include "engine/module/registry.hpp"
 
+#include "engine/vk/context.hpp"
+
 #include "engine/util/error.hpp"
 
 namespace eng::mod {
@@ -17,6 +19,25 @@ std::string keys(const Map& map) {
 Module& Registry::add(std::unique_ptr<Module> module) {
     if (!module) fail("Registry::add: null module");
     if (this->module(module->name())) fail("module '{}' is registered twice", module->name());
+    if (context_) {
+        const vk::DeviceRequirements needs = module->requirements();
+        std::vector<std::string> missing;
+        for (const std::string& e : needs.extensions) {
+            if (!context_->has_extension(e)) missing.push_back(e);
+        }
+        for (vk::Feature f : needs.features) {
+            if (!context_->has(f)) missing.push_back(vk::feature_name(f));
+        }
+        if (!missing.empty()) {
+            std::string list;
+            for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+            fail(
+                "module '{}' needs {}, which device '{}' was created without: pass the module's "
+                "requirements to the Context (ContextDesc::requirements), or enable them when "
+                "the host creates the device it lends",
+                module->name(), list, context_->info().name);
+        }
+    }
     modules_.push_back(std::move(module));
     Module& m = *modules_.back();
     m.register_nodes(*this);

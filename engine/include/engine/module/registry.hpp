@@ -18,6 +18,10 @@
 #include "engine/graph/render_graph.hpp"
 #include "engine/vk/features.hpp"
 
+namespace eng::vk {
+class Context;
+}  // namespace eng::vk
+
 namespace eng::mod {
 
 class Registry;
@@ -49,7 +53,12 @@ public:
 
 class Registry {
 public:
-    // Takes ownership and calls register_nodes once.
+    // With a context, add() checks each module's requirements() against the device the context
+    // holds, so that a device made (or lent) without what a module needs is refused when the
+    // module is registered, by name, not later as a validation error or a missing function.
+    explicit Registry(const vk::Context* context = nullptr) : context_(context) {}
+
+    // Takes ownership, checks its requirements (with a context) and calls register_nodes once.
     Module& add(std::unique_ptr<Module> module);
     template <typename M, typename... Args>
     M& add(Args&&... args) {
@@ -74,6 +83,7 @@ public:
     vk::DeviceRequirements requirements() const;
 
 private:
+    const vk::Context* context_ = nullptr;
     std::vector<std::unique_ptr<Module>> modules_;
     std::map<std::string, NodeFactory, std::less<>> nodes_;
     std::map<std::string, std::map<std::string, Variant, std::less<>>, std::less<>> variants_;

@@ -93,7 +93,7 @@ private:
     std::unique_ptr<eng::vk::PipelineCache> pipelines_;
     std::unique_ptr<eng::rg::GraphExecutor> executor_;
     std::unique_ptr<eng::scene::GpuScene> gpu_scene_;
-    eng::mod::Registry registry_;
+    eng::mod::Registry registry_{&context_};
     direct::DirectLightingModule* direct_ = nullptr;
     lpv::LpvModule* lpv_ = nullptr;
     std::map<std::string, std::unique_ptr<eng::rg::ImageReadback>> readbacks_;
