@@ -103,11 +103,20 @@ struct HostDevice {
     VkQueue queue = VK_NULL_HANDLE;
     uint32_t family = 0;
 
-    explicit HostDevice(bool enable_engine_features) {
+    // `validated`: the host's instance has the validation layer and VK_EXT_debug_utils.
+    explicit HostDevice(bool enable_engine_features, bool validated = false) {
         VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
         app.apiVersion = VK_API_VERSION_1_3;
         VkInstanceCreateInfo ii{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
         ii.pApplicationInfo = &app;
+        const char* layer = "VK_LAYER_KHRONOS_validation";
+        const char* debug_utils = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+        if (validated) {
+            ii.enabledLayerCount = 1;
+            ii.ppEnabledLayerNames = &layer;
+            ii.enabledExtensionCount = 1;
+            ii.ppEnabledExtensionNames = &debug_utils;
+        }
         ENG_VK_CHECK(vkCreateInstance(&ii, nullptr, &instance));
         uint32_t count = 1;
         vkEnumeratePhysicalDevices(instance, &count, &physical);
@@ -203,6 +212,32 @@ TEST(Context, AHostDeviceWithoutTheEngineFeaturesIsRefusedByName) {
                              VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME}) {
         EXPECT_NE(m.find(what), std::string::npos) << m;
     }
+}
+
+TEST(Context, ValidationMessagesOfALentDeviceAreCountedWhenTheHostHasDebugUtils) {
+    HostDevice host(true, /*validated=*/true);
+    vk::ExternalDevice lent = host.lend(true);
+    lent.debug_utils = true;
+    vk::Context ctx(lent, {});
+    EXPECT_TRUE(ctx.validation().sees_messages());
+    ctx.validation().print = false;
+    VkBufferCreateInfo bad{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bad.size = 64;
+    bad.usage = 0;  // VUID-VkBufferCreateInfo-usage-requiredbitmask
+    VkBuffer buffer = VK_NULL_HANDLE;
+    vkCreateBuffer(ctx.device(), &bad, nullptr, &buffer);
+    if (buffer) vkDestroyBuffer(ctx.device(), buffer, nullptr);
+    EXPECT_GE(ctx.validation().errors(), 1u);
+}
+
+TEST(Context, ALentDeviceWithoutDebugUtilsSaysItsLogCannotSeeValidation) {
+    HostDevice host(true);
+    vk::Context ctx(host.lend(true), {});
+    EXPECT_FALSE(ctx.validation().sees_messages());
+    const auto messages = ctx.validation().messages();
+    ASSERT_FALSE(messages.empty());
+    EXPECT_NE(messages.front().find("cannot see validation messages"), std::string::npos);
+    EXPECT_EQ(ctx.validation().errors(), 0u);
 }
 
 TEST(Context, AModuleWhoseNeedsTheLentDeviceLacksIsRefusedWhenRegistered) {

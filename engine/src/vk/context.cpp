@@ -244,6 +244,13 @@ void ValidationLog::record(VkDebugUtilsMessageSeverityFlagBitsEXT severity, cons
     if (print) std::fprintf(stderr, "[vulkan %s] %s\n", error ? "error" : "warning", message);
 }
 
+void ValidationLog::cannot_see(const std::string& why) {
+    sees_messages_ = false;
+    std::lock_guard lock(mutex_);
+    messages_.push_back("note: " + why);
+    if (print) std::fprintf(stderr, "[vulkan note] %s\n", why.c_str());
+}
+
 // ---------------------------------------------------------------------------------------------
 
 Context::Context(const ContextDesc& desc) : log_(std::make_unique<ValidationLog>()) {
@@ -307,6 +314,20 @@ Context::Context(const ExternalDevice& external, const DeviceRequirements& modul
         fail("ExternalDevice: queue_family {} does not exist", queue_family_);
     info_.timestamp_valid_bits = families[queue_family_].timestampValidBits;
     load_functions();
+    pin_vulkan_libraries_for_leak_checks();  // the host's driver and layers, likewise
+    if (debug_utils_) {
+        // Our own messenger on the host's instance: the host's messengers keep theirs.
+        VkDebugUtilsMessengerCreateInfoEXT messenger = messenger_info(log_.get());
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+        if (!create) fail("ExternalDevice::debug_utils is set but the host's instance lacks it");
+        ENG_VK_CHECK(create(instance_, &messenger, nullptr, &messenger_));
+    } else {
+        log_->cannot_see(
+            "the device is lent by a host whose instance was not described with "
+            "VK_EXT_debug_utils (ExternalDevice::debug_utils): the engine cannot see validation "
+            "messages, which reach only the host's own messenger");
+    }
 }
 
 Context::~Context() {
@@ -315,7 +336,14 @@ Context::~Context() {
     if (owns_) wait_idle();
     if (immediate_pool_) vkDestroyCommandPool(device_, immediate_pool_, nullptr);
     allocator_.reset();
-    if (!owns_) return;
+    if (!owns_) {
+        if (messenger_) {
+            auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+                vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+            destroy(instance_, messenger_, nullptr);
+        }
+        return;
+    }
     if (device_) vkDestroyDevice(device_, nullptr);
     destroy_instance();
 }

@@ -51,7 +51,10 @@ struct ExternalDevice {
     uint32_t queue_family = 0;
     std::vector<Feature> enabled_features;
     std::vector<std::string> enabled_extensions;
-    bool debug_utils = false;  // VK_EXT_debug_utils enabled on the host's instance
+    // VK_EXT_debug_utils enabled on the host's instance: the Context then adds its own messenger
+    // there, so that validation messages (when the host enabled the layer) are counted in
+    // Context::validation() as well. Without it the engine cannot see them (see ValidationLog).
+    bool debug_utils = false;
 };
 
 struct DeviceInfo {
@@ -74,8 +77,13 @@ public:
     void reset();
     void record(VkDebugUtilsMessageSeverityFlagBitsEXT severity, const char* message);
     bool print = true;
+    // False on a lent device whose instance has no VK_EXT_debug_utils: messages then reach only
+    // the host's own messenger, errors() stays 0 whatever happens, and messages() says so.
+    bool sees_messages() const { return sees_messages_; }
+    void cannot_see(const std::string& why);
 
 private:
+    bool sees_messages_ = true;
     std::atomic<uint32_t> errors_{0};
     std::atomic<uint32_t> warnings_{0};
     mutable std::mutex mutex_;
