@@ -179,45 +179,46 @@ std::vector<lpv::ShGrid> run_propagation(vk::Context& context, vk::PipelineCache
     return out;
 }
 
-double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b) {
-    double max_diff = 0, max_ref = 0;
+namespace {
+
+// Calls f(x, y) for every pair of coefficients of a and b (all channels, all cells, all four
+// SH terms). False when the grids differ in shape or a coefficient is NaN or infinite: a
+// mismatch, never a small error (std::max would drop a NaN).
+template <typename F>
+bool for_each_coefficient_pair(const lpv::ShGrid& a, const lpv::ShGrid& b, F f) {
     const auto pa = a.channels();
     const auto pb = b.channels();
     for (size_t c = 0; c < pa.size(); ++c) {
-        if (pa[c]->size() != pb[c]->size()) return std::numeric_limits<double>::infinity();
+        if (pa[c]->size() != pb[c]->size()) return false;
         for (size_t i = 0; i < pa[c]->size(); ++i) {
             for (int k = 0; k < 4; ++k) {
                 const double x = (*pa[c])[i][k], y = (*pb[c])[i][k];
-                // A NaN or an infinity anywhere is a mismatch, never a small error: std::max
-                // would drop a NaN.
-                if (!std::isfinite(x) || !std::isfinite(y)) {
-                    return std::numeric_limits<double>::infinity();
-                }
-                max_diff = std::max(max_diff, std::abs(x - y));
-                max_ref = std::max(max_ref, std::abs(y));
+                if (!std::isfinite(x) || !std::isfinite(y)) return false;
+                f(x, y);
             }
         }
     }
+    return true;
+}
+
+}  // namespace
+
+double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b) {
+    double max_diff = 0, max_ref = 0;
+    const bool comparable = for_each_coefficient_pair(a, b, [&](double x, double y) {
+        max_diff = std::max(max_diff, std::abs(x - y));
+        max_ref = std::max(max_ref, std::abs(y));
+    });
+    if (!comparable) return std::numeric_limits<double>::infinity();
     return max_ref > 0 ? max_diff / max_ref : max_diff;
 }
 
 double coefficient_error(const lpv::ShGrid& a, const lpv::ShGrid& b, double atol, double rtol) {
     double worst = 0;
-    const auto pa = a.channels();
-    const auto pb = b.channels();
-    for (size_t c = 0; c < pa.size(); ++c) {
-        if (pa[c]->size() != pb[c]->size()) return std::numeric_limits<double>::infinity();
-        for (size_t i = 0; i < pa[c]->size(); ++i) {
-            for (int k = 0; k < 4; ++k) {
-                const double x = (*pa[c])[i][k], y = (*pb[c])[i][k];
-                if (!std::isfinite(x) || !std::isfinite(y)) {
-                    return std::numeric_limits<double>::infinity();
-                }
-                worst = std::max(worst, std::abs(x - y) / (atol + rtol * std::abs(y)));
-            }
-        }
-    }
-    return worst;
+    const bool comparable = for_each_coefficient_pair(a, b, [&](double x, double y) {
+        worst = std::max(worst, std::abs(x - y) / (atol + rtol * std::abs(y)));
+    });
+    return comparable ? worst : std::numeric_limits<double>::infinity();
 }
 
 double largest_coefficient(const lpv::ShGrid& g) {
