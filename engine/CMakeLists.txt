@@ -5,6 +5,7 @@ set(core_sources
     src/graph/compiler.cpp src/graph/dump.cpp src/graph/execute.cpp src/graph/executor.cpp
     src/graph/node_context.cpp src/graph/null_backend.cpp src/graph/persistent.cpp
     src/graph/readback.cpp src/graph/render_graph.cpp src/graph/usage.cpp
+    src/frame/gbuffer.cpp src/frame/geometry.cpp
     src/image/image.cpp
     src/module/registry.cpp
     src/platform/swapchain.cpp

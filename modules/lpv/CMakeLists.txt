@@ -17,6 +17,7 @@ configure_file(${PROJECT_SOURCE_DIR}/shaders/include/lpv/lpv_math.h
 # Its shaders (shaders/lpv/) are embedded in it.
 engine_add_library(lpv_gi EXPORT gi SOURCES
     src/cascades.cpp
+    src/geometry_pass.cpp
     src/lpv_module.cpp
     src/node_inject_compute.cpp
     src/node_inject_graphics.cpp
@@ -24,7 +25,8 @@ engine_add_library(lpv_gi EXPORT gi SOURCES
     src/node_propagate_graphics.cpp
     src/node_resolve.cpp
     src/node_rsm.cpp
-    src/node_voxelize.cpp)
+    src/node_voxelize.cpp
+    src/settings.cpp)
 target_link_libraries(lpv_gi PUBLIC lpv_gi_core lpv_engine)
 include(${PROJECT_SOURCE_DIR}/shaders/lpv/shaders.cmake)
 engine_embed_shaders(lpv_gi NAMESPACE lpv)

@@ -33,14 +33,15 @@ const std::vector<std::string> kVariants{"graphics-gather", "graphics-scatter", 
 const std::vector<std::string> kColumns{"graphics-gather", "graphics-scatter", "compute-gather",
                                         "compute-scatter", "compute-scatter-slots"};
 
+// A column is a propagator; its injection is the paper's pairing (compute for the slots).
 void configure(samples::RenderSettings& s, const std::string& column) {
-    s.lpv.scatter_slots = column == "compute-scatter-slots";
-    s.lpv.variant = s.lpv.scatter_slots ? "compute-scatter" : column;
+    s.lpv.propagator = lpv::parse_propagator(column);
+    s.lpv.injection =
+        column.starts_with("graphics") ? lpv::Injection::Graphics : lpv::Injection::Compute;
 }
 
 std::string propagation_node(const std::string& column) {
-    return column == "compute-scatter-slots" ? "lpv.propagate.compute-scatter"
-                                             : "lpv.propagate." + column;
+    return "lpv.propagate." + column;
 }
 
 struct Options {
@@ -207,7 +208,7 @@ int run(const Options& o) {
     for (int rsm : o.rsm_sizes) {
         samples::RenderSettings s = bench.base;
         s.lpv.rsm_size = uint32_t(rsm);
-        s.lpv.variant = "graphics-gather";
+        lpv::apply_variant(s.lpv, "graphics-gather");
         s.extra_nodes = {"lpv.inject.compute"};
         auto m = bench.measure(s);
         const auto paper = std::find_if(bench::paper_table1().begin(), bench::paper_table1().end(),
@@ -415,7 +416,7 @@ int run(const Options& o) {
     std::vector<bench::Panel> fig4;
     for (const auto& v : kVariants) {
         samples::RenderSettings s = bench.base;
-        s.lpv.variant = v;
+        lpv::apply_variant(s.lpv, v);
         fig4.push_back({v, frame(s)});
     }
     eng::img::write_png(o.out / "figure3.png", bench::montage(fig3, 2));

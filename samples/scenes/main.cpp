@@ -141,7 +141,7 @@ Cli make_cli(Options& o) {
     cli.option(
         "--layers", "LIST",
         "layers written: final, ldr, direct, indirect, albedo, normal, depth, any blackboard "
-        "image (rsm.flux), or none [final,ldr,direct,indirect,albedo,normal]",
+        "image (lpv.rsm.flux), or none [final,ldr,direct,indirect,albedo,normal]",
         [&](const std::string& v) {
             o.layers = v == "none" ? std::vector<std::string>{} : split(v);
             o.layers_given = true;
@@ -415,8 +415,9 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
         const lpv::Settings& gi = renderer.settings.lpv;
         target.panel.push_back(
             renderer.settings.gi
-                ? fmt::format("GI: {}, {} cascades of {}^3, {} propagations, RSM {}^2", gi.variant,
-                              gi.cascades, gi.grid, gi.propagations, gi.rsm_size)
+                ? fmt::format("GI: {}, {} cascades of {}^3, {} propagations, RSM {}^2",
+                              lpv::variant_name(gi), gi.cascades, gi.grid, gi.propagations,
+                              gi.rsm_size)
                 : std::string("GI: off"));
         target.panel.push_back(fmt::format("    intensity {:.2f}, damping {}, occlusion {}",
                                            gi.intensity, gi.damping ? "on" : "off",
@@ -432,8 +433,10 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
         if (window.key_pressed(GLFW_KEY_G)) renderer.settings.gi = !renderer.settings.gi;
         if (window.key_pressed(GLFW_KEY_V)) {
             const auto& names = lpv::variant_names();
-            const auto it = std::find(names.begin(), names.end(), change.variant);
-            change.variant = names[(size_t(it - names.begin()) + 1) % names.size()];
+            const auto it = std::find(names.begin(), names.end(), lpv::variant_name(change));
+            lpv::apply_variant(
+                change,
+                names[it == names.end() ? 0 : (size_t(it - names.begin()) + 1) % names.size()]);
         }
         if (window.key_pressed(GLFW_KEY_RIGHT_BRACKET)) {
             change.propagations = std::min(std::max(change.propagations * 2, 1u), 64u);

@@ -61,7 +61,8 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
     float depth = texelFetch(gbuffer_depth, px, 0).r;
-    if (depth >= 1.0) {
+    bool reversed = (lpv.dims.w & LPV_FLAG_REVERSED_DEPTH) != 0u;
+    if (reversed ? depth <= 0.0 : depth >= 1.0) {  // nothing drawn there
         imageStore(out_indirect, px, vec4(0.0, 0.0, 0.0, 1.0));
         return;
     }

@@ -11,7 +11,11 @@ layout(location = 0) out vec4 out_flux;
 layout(location = 1) out vec4 out_normal;
 
 layout(binding = 1) uniform sampler2D base_color_texture;
-layout(push_constant) uniform Material { vec4 base_color; } material;
+// The draw's model matrix (rsm.vert), its linear base colour.
+layout(push_constant) uniform Draw {
+    mat4 model;
+    vec4 base_color;
+} material;
 
 void main() {
     // What the sun sees first is lit on the side facing it: a surface whose normal points away

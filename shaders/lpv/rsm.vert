@@ -11,6 +11,11 @@ layout(location = 0) out vec3 v_normal;
 layout(location = 1) out vec2 v_uv;
 layout(location = 2) out flat int v_cascade;
 
+layout(push_constant) uniform Draw {
+    mat4 model;  // model to world (engine/frame/geometry.hpp)
+    vec4 base_color;
+} draw;
+
 out gl_PerVertex {
     vec4 gl_Position;
     float gl_ClipDistance[4];
@@ -18,14 +23,14 @@ out gl_PerVertex {
 
 void main() {
     int c = gl_InstanceIndex;
-    vec4 clip = lpv.cascade[c].rsm_view_proj * vec4(in_position, 1.0);  // orthographic: w = 1
+    vec4 clip = lpv.cascade[c].rsm_view_proj * (draw.model * vec4(in_position, 1.0));  // orthographic: w = 1
     gl_ClipDistance[0] = clip.x + 1.0;
     gl_ClipDistance[1] = 1.0 - clip.x;
     gl_ClipDistance[2] = clip.y + 1.0;
     gl_ClipDistance[3] = 1.0 - clip.y;
     clip.x = (clip.x + 1.0 + 2.0 * float(c)) / float(lpv_cascades()) - 1.0;
     gl_Position = clip;
-    v_normal = in_normal;
+    v_normal = transpose(inverse(mat3(draw.model))) * in_normal;
     v_uv = in_uv;
     v_cascade = c;
 }

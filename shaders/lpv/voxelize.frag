@@ -20,7 +20,8 @@ layout(binding = 1, std430) buffer Coverage { int coverage[]; };
 layout(binding = 1, std430) buffer Coverage { float coverage[]; };
 #endif
 layout(push_constant) uniform Push {
-    float fragment_coverage;  // (N / R)^2
+    mat4 model;               // voxelize.vert
+    vec4 fragment_coverage;  // x: (N / R)^2
 } push;
 
 void main() {
@@ -31,8 +32,8 @@ void main() {
     if (!lpv_inside(t)) return;
     int at = lpv_index(c, t) * LPV_GV_FLOATS + a;
 #ifdef INTEGER_ATOMICS
-    atomicAdd(coverage[at], int(round(push.fragment_coverage * LPV_COVERAGE_SCALE)));
+    atomicAdd(coverage[at], int(round(push.fragment_coverage.x * LPV_COVERAGE_SCALE)));
 #else
-    atomicAdd(coverage[at], push.fragment_coverage);
+    atomicAdd(coverage[at], push.fragment_coverage.x);
 #endif
 }

@@ -11,6 +11,11 @@ layout(location = 0) in vec3 in_position;
 layout(location = 0) out vec3 v_position;
 layout(location = 1) out flat int v_instance;
 
+layout(push_constant) uniform Push {
+    mat4 model;  // model to world (engine/frame/geometry.hpp)
+    vec4 fragment_coverage;
+} push;
+
 out gl_PerVertex {
     vec4 gl_Position;
     float gl_ClipDistance[4];
@@ -19,7 +24,8 @@ out gl_PerVertex {
 void main() {
     int c = gl_InstanceIndex / 3, a = gl_InstanceIndex % 3;
     float extent = float(lpv_n()) * lpv.cascade[c].origin_cell.w;
-    vec3 l = (in_position - lpv.cascade[c].origin_cell.xyz) / extent;  // the cube: [0, 1]^3
+    vec3 world = (push.model * vec4(in_position, 1.0)).xyz;
+    vec3 l = (world - lpv.cascade[c].origin_cell.xyz) / extent;  // the cube: [0, 1]^3
     vec2 uv = vec2(l[(a + 1) % 3], l[(a + 2) % 3]) * 2.0 - 1.0;
     gl_ClipDistance[0] = uv.x + 1.0;
     gl_ClipDistance[1] = 1.0 - uv.x;
@@ -27,6 +33,6 @@ void main() {
     gl_ClipDistance[3] = 1.0 - uv.y;
     float tiles = float(3 * lpv_cascades());
     gl_Position = vec4((uv.x + 1.0 + 2.0 * float(gl_InstanceIndex)) / tiles - 1.0, uv.y, l[a], 1.0);
-    v_position = in_position;
+    v_position = world;
     v_instance = gl_InstanceIndex;
 }

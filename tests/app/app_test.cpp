@@ -87,7 +87,7 @@ TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
         {"--graph-dot " + dir.string() + "/missing/x.dot", {"--graph-dot", "does not exist"}},
         {"--layers final,final", {"--layers", "'final' is listed twice"}},
         {"--screenshot x.png", {"--screenshot", "needs a window"}},
-        {"--scatter-slots on", {"scatter slots", "compute-scatter"}},
+        {"--propagator magic", {"propagator 'magic'", "compute-scatter-slots"}},
     };
     for (const auto& c : cases) {
         const ProcessResult r = run_command(run + c.arguments);

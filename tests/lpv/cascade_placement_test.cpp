@@ -62,9 +62,8 @@ TEST(CascadePlacement, AbsurdSettingsAreRefusedByName) {
     s.grid = 1000;
     EXPECT_THROW(lpv::validate(s), eng::Error);
     s = {};
-    s.variant = "magic";
     try {
-        lpv::validate(s);
+        lpv::apply_variant(s, "magic");
         FAIL();
     } catch (const eng::Error& e) {
         EXPECT_NE(std::string(e.what()).find("compute-gather"), std::string::npos);

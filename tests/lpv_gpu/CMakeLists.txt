@@ -3,4 +3,5 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     propagation_gpu_test.cpp
     injection_gpu_test.cpp
     gi_test.cpp
-    LIBS lpv::gi sample_common)
+    host_contract_test.cpp
+    LIBS lpv::gi lpv::direct sample_common)

@@ -247,7 +247,7 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     std::map<std::string, std::pair<img::Image, img::Image>> frames;
     for (const char* v :
          {"compute-gather", "compute-scatter", "graphics-gather", "graphics-scatter"}) {
-        r.settings.lpv.variant = v;
+        lpv::apply_variant(r.settings.lpv, v);
         r.render(atrium.cameras[0], atrium.lights[0], {"final", "indirect"});
         frames[v] = {r.layer("final"), r.layer("indirect")};
         img::write_png(output_dir() / (std::string(v) + ".png"), frames[v].first);

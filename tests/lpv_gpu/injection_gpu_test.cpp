@@ -44,7 +44,7 @@ std::vector<glm::vec4> cells(const rg::ImageReadback& rb) {
 // The frame's volumes with GI variant `variant` (graphics-* inject with lpv.inject.graphics,
 // compute-* with lpv.inject.compute).
 Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& variant) {
-    r.settings.lpv.variant = variant;
+    lpv::apply_variant(r.settings.lpv, variant);
     std::vector<std::string> capture = kSh;
     capture.push_back(kGv);
     capture.insert(capture.end(), kAccum.begin(), kAccum.end());
@@ -126,12 +126,13 @@ TEST_F(Injection, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
     const scene::Scene atrium = scene::atrium();
     samples::Renderer r(context(), atrium);
     small_frame(r, lpv::VolumeFormat::Float32);
-    r.settings.lpv.variant = "compute-gather";
+    lpv::apply_variant(r.settings.lpv, "compute-gather");
     std::vector<std::string> capture = kSh;
-    for (const char* layer : {"rsm.flux", "rsm.normal", "rsm.depth"}) capture.push_back(layer);
+    for (const char* layer : {"lpv.rsm.flux", "lpv.rsm.normal", "lpv.rsm.depth"})
+        capture.push_back(layer);
     r.render(atrium.cameras[0], atrium.lights[0], capture);
-    const img::Image flux = r.layer("rsm.flux"), normal = r.layer("rsm.normal"),
-                     depth = r.layer("rsm.depth");
+    const img::Image flux = r.layer("lpv.rsm.flux"), normal = r.layer("lpv.rsm.normal"),
+                     depth = r.layer("lpv.rsm.depth");
     const auto& cascades = r.lpv().cascades();
     const lpv::Uniforms& u = r.lpv().uniforms();
     const uint32_t size = r.settings.lpv.rsm_size;
@@ -271,7 +272,7 @@ TEST_F(Injection, FixedPointAtomicsInjectLikeFloatAtomics) {
     samples::Renderer r(context(), cornell);
     small_frame(r, lpv::VolumeFormat::Float32);
     const Frame floats = render(r, cornell, "compute-scatter");
-    r.settings.lpv.integer_atomics = true;
+    r.settings.lpv.atomics = lpv::Atomics::FixedPoint;
     const Frame fixed = render(r, cornell, "compute-scatter");
     const double sh = relative_error(fixed.sh, floats.sh, 4);
     const double accum = relative_error(fixed.accum, floats.accum, 4);
@@ -309,7 +310,7 @@ TEST_F(Injection, HalfFloatVolumesAreBlendedWithinHalfPrecision) {
     small_frame(r, lpv::VolumeFormat::Float16);
     const std::vector<std::string> capture = kSh;
     auto half_frame = [&](const std::string& variant) {
-        r.settings.lpv.variant = variant;
+        lpv::apply_variant(r.settings.lpv, variant);
         r.render(cornell.cameras[0], cornell.lights[0], capture);
         Frame f;
         auto read = [&](const std::string& layer) {

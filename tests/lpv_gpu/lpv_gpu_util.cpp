@@ -152,14 +152,14 @@ std::vector<lpv::ShGrid> run_propagation(vk::Context& context, vk::PipelineCache
     rg::RenderGraph graph;
     auto& bb = graph.blackboard();
     for (int ch = 0; ch < 4; ++ch) {
-        bb.put(lpv::names::kInjected[ch],
-               import_volume(graph, inputs[size_t(ch)], lpv::names::kInjected[ch]));
+        const std::string& name = module.names().injected[size_t(ch)];
+        bb.put(name, import_volume(graph, inputs[size_t(ch)], name.c_str()));
     }
-    bb.put(lpv::names::kGv, import_volume(graph, gv, "gv"));
+    bb.put(module.names().gv, import_volume(graph, gv, "gv"));
     registry.build_node(graph, "lpv.propagate." + variant);
     std::vector<std::unique_ptr<rg::ImageReadback>> readbacks;
     for (int ch = 0; ch < 4; ++ch) {
-        const rg::ImageHandle h = bb.image(lpv::names::kAccum[ch]);
+        const rg::ImageHandle h = bb.image(module.names().accum[size_t(ch)]);
         readbacks.push_back(std::make_unique<rg::ImageReadback>(
             context, graph.resource(h.index).image, std::string("accum ") + "rgbm"[ch]));
         readbacks.back()->add_to(graph, h);

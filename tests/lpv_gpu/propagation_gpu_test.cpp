@@ -40,14 +40,11 @@ TEST_P(Propagation, MatchesTheCpuReference) {
     std::string node = variant;
     if (variant == "compute-scatter-int") {
         node = "compute-scatter";
-        module.settings.integer_atomics = true;
+        module.settings.atomics = lpv::Atomics::FixedPoint;
         const glm::vec3 f = lpv::total_flux(v.injected);
         module.settings.max_flux = std::max({f.r, f.g, f.b});
-    } else if (variant == "compute-scatter-slots") {
-        node = "compute-scatter";
-        module.settings.scatter_slots = true;
     }
-    module.settings.variant = node;
+    module.settings.propagator = lpv::parse_propagator(node);
     const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
     const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
     const double error = relative_error(gpu, cpu);

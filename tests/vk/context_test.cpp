@@ -207,7 +207,11 @@ TEST(Context, RunsOnADeviceTheHostOwns) {
 
 TEST(Context, AHostDeviceWithoutTheEngineFeaturesIsRefusedByName) {
     HostDevice host(false);
-    const std::string m = error_of([&] { vk::Context ctx(host.lend(false), {}); });
+    // The engine's own needs, and what the host says its modules need (geometry shaders for the
+    // GI's graphics paths).
+    vk::DeviceRequirements modules;
+    modules.require(vk::Feature::GeometryShader);
+    const std::string m = error_of([&] { vk::Context ctx(host.lend(false), modules); });
     for (const char* what : {"dynamicRendering", "synchronization2", "geometryShader",
                              VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME}) {
         EXPECT_NE(m.find(what), std::string::npos) << m;

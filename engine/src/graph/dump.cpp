@@ -4,7 +4,6 @@
 #include "engine/graph/compiler.hpp"
 
 namespace eng::rg {
-namespace {
 
 const char* format_name(VkFormat f) {
     switch (f) {
@@ -50,6 +49,8 @@ const char* format_name(VkFormat f) {
             return "format?";
     }
 }
+
+namespace {
 
 std::string describe(const ResourceDecl& r) {
     if (r.kind == ResourceKind::Buffer) return fmt::format("buffer {} bytes", r.buffer.size);

@@ -92,4 +92,32 @@ void GpuScene::draw(rg::NodeContext& ctx,
     }
 }
 
+frame::Geometry GpuScene::geometry() const {
+    frame::MeshBuffers mesh;
+    mesh.vertex_buffer = vertices_.handle();
+    mesh.stride = sizeof(Vertex);
+    mesh.position_offset = offsetof(Vertex, position);
+    mesh.normal_offset = offsetof(Vertex, normal);
+    mesh.uv_offset = offsetof(Vertex, uv);
+    mesh.index_buffer = indices_.handle();
+    frame::Geometry g;
+    g.bounds = scene_.bounds();
+    g.draw = [this, mesh](frame::GeometryPass& pass) {
+        static const Material fallback{};
+        for (const Draw& d : scene_.draws) {
+            const Material& m =
+                d.material < scene_.materials.size() ? scene_.materials[d.material] : fallback;
+            frame::MeshDraw draw;
+            draw.mesh = mesh;
+            draw.mesh.first_index = d.first_index;
+            draw.mesh.index_count = d.index_count;
+            draw.base_color = m.base_color;
+            draw.base_color_texture = texture(m.base_color_texture);
+            draw.sampler = sampler_.handle();
+            pass.draw(draw);
+        }
+    };
+    return g;
+}
+
 }  // namespace eng::scene

@@ -163,11 +163,10 @@ DeviceRequirements& DeviceRequirements::merge(const DeviceRequirements& other) {
 
 DeviceRequirements engine_requirements() {
     DeviceRequirements r;
-    // Every feature here is one that Vulkan 1.3 devices must support.
+    // Every feature here is one that Vulkan 1.3 devices must support; what only some nodes use
+    // (geometry shaders, independent blending) their modules require.
     r.require(Feature::DynamicRendering)
         .require(Feature::Synchronization2)
-        .require(Feature::GeometryShader)
-        .require(Feature::IndependentBlend)
         .require(
             Feature::Maintenance4)  // SPIR-V 1.6 (glslang --target-env vulkan1.3) uses LocalSizeId
         .require_extension(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);

@@ -139,7 +139,8 @@ void DirectLightingModule::add_shadows(RenderGraph& graph) {
             }
             d.map = h;
         },
-        [this](const Data&, NodeContext& ctx) {
+        // Captured by value: a later set_frame() must not reach this frame's record.
+        [cascades = cascades_, bias = shadows, s = &scene()](const Data&, NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/shadow.vert";
             desc.vertex_input = eng::scene::GpuScene::position_input();
@@ -148,10 +149,9 @@ void DirectLightingModule::add_shadows(RenderGraph& graph) {
             for (uint32_t i = 0; i < ctx.pass_count(); ++i) {
                 ctx.begin_pass(i);
                 ctx.bind(ctx.graphics_pipeline(desc), {});
-                vkCmdSetDepthBias(ctx.cmd(), shadows.depth_bias_constant, 0.0f,
-                                  shadows.depth_bias_slope);
-                ctx.push(cascades_[i].view_proj);
-                scene().draw(ctx, [](const eng::scene::Draw&, const eng::scene::Material&) {});
+                vkCmdSetDepthBias(ctx.cmd(), bias.depth_bias_constant, 0.0f, bias.depth_bias_slope);
+                ctx.push(cascades[i].view_proj);
+                s->draw(ctx, [](const eng::scene::Draw&, const eng::scene::Material&) {});
                 ctx.end_pass();
             }
         });
@@ -178,17 +178,16 @@ void DirectLightingModule::add_gbuffer(RenderGraph& graph) {
                 b.create_image(names::kDepth, ImageInfo::image_2d(kDepthFormat, r.width, r.height)),
                 Attachment::cleared_depth(1.0f));
         },
-        [this](const Data&, NodeContext& ctx) {
+        [u = uniforms_, scene = &scene()](const Data&, NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/gbuffer.vert";
             desc.fragment = "direct/gbuffer.frag";
             desc.vertex_input = eng::scene::GpuScene::vertex_input();
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
-            const eng::scene::GpuScene& s = scene();
-            ctx.bind(
-                ctx.graphics_pipeline(desc),
-                {{0, ctx.uniform(uniforms_)}, Binding::texture(1, s.texture(-1), s.sampler())});
+            const eng::scene::GpuScene& s = *scene;
+            ctx.bind(ctx.graphics_pipeline(desc),
+                     {{0, ctx.uniform(u)}, Binding::texture(1, s.texture(-1), s.sampler())});
             s.draw(ctx, [&](const eng::scene::Draw&, const eng::scene::Material& m) {
                 ctx.push_bindings(
                     {Binding::texture(1, s.texture(m.base_color_texture), s.sampler())});
@@ -220,8 +219,8 @@ void DirectLightingModule::add_shade(RenderGraph& graph) {
             d.out = b.write(
                 b.create_image(names::kDirect, ImageInfo::image_2d(kHdrFormat, r.width, r.height)));
         },
-        [this, r](const Data& d, NodeContext& ctx) {
-            ctx.bind(ctx.compute_pipeline("direct/shade.comp"), {{0, ctx.uniform(uniforms_)},
+        [this, r, u = uniforms_](const Data& d, NodeContext& ctx) {
+            ctx.bind(ctx.compute_pipeline("direct/shade.comp"), {{0, ctx.uniform(u)},
                                                                  {1, d.albedo, point_.handle()},
                                                                  {2, d.normal, point_.handle()},
                                                                  {3, d.depth, point_.handle()},
@@ -278,7 +277,7 @@ void DirectLightingModule::add_tonemap(RenderGraph& graph) {
                                      ImageInfo::image_2d(kLdrFormat, r.width, r.height));
             d.target = b.color(target, Attachment::cleared());
         },
-        [this](const Data& d, NodeContext& ctx) {
+        [this, tm = tonemap](const Data& d, NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/fullscreen.vert";
             desc.fragment = "direct/tonemap.frag";
@@ -287,8 +286,7 @@ void DirectLightingModule::add_tonemap(RenderGraph& graph) {
                 float exposure;
                 int32_t op;
                 int32_t encode_srgb;
-            } push{tonemap.exposure, int32_t(tonemap.op),
-                   is_srgb(ctx.info(d.target).format) ? 0 : 1};
+            } push{tm.exposure, int32_t(tm.op), is_srgb(ctx.info(d.target).format) ? 0 : 1};
             ctx.push(push);
             ctx.draw(3);
         });

@@ -8,49 +8,6 @@
 
 namespace lpv {
 
-const std::vector<std::string>& variant_names() {
-    static const std::vector<std::string> names{"compute-gather", "compute-scatter",
-                                                "graphics-gather", "graphics-scatter"};
-    return names;
-}
-
-void validate(const Settings& s) {
-    if (s.cascades < 1 || s.cascades > 8) eng::fail("LPV cascades = {}: choose 1 to 8", s.cascades);
-    if (s.grid < 4 || s.grid > 128) {
-        eng::fail("LPV grid = {}^3: choose 4 to 128 cells per axis", s.grid);
-    }
-    if (s.grid * s.cascades > 1024) {
-        eng::fail(
-            "LPV {} cascades of {}^3 need a {}-texel-wide volume; keep cascades x grid <= 1024",
-            s.cascades, s.grid, s.grid * s.cascades);
-    }
-    if (s.propagations > 256) eng::fail("LPV propagations = {}: choose 0 to 256", s.propagations);
-    if (s.rsm_size < 4 || s.rsm_size > 2048 || s.rsm_size * s.cascades > 8192) {
-        eng::fail("LPV RSM size = {}^2 per cascade: choose 4 to 2048 (and cascades x size <= 8192)",
-                  s.rsm_size);
-    }
-    if (!(s.cell_size >= 0.0f) || !std::isfinite(s.cell_size)) {
-        eng::fail("LPV cell size = {}: give a positive size in metres, or 0 for automatic",
-                  s.cell_size);
-    }
-    if (!(s.intensity >= 0.0f) || !std::isfinite(s.intensity)) {
-        eng::fail("GI intensity = {}: must be a non-negative number", s.intensity);
-    }
-    const auto& v = variant_names();
-    if (std::find(v.begin(), v.end(), s.variant) == v.end()) {
-        eng::fail(
-            "LPV variant '{}' does not exist; choose compute-gather, compute-scatter, "
-            "graphics-gather or graphics-scatter",
-            s.variant);
-    }
-    if (s.scatter_slots && s.variant != "compute-scatter") {
-        eng::fail(
-            "LPV scatter slots are a form of the compute-scatter propagation, but the variant is "
-            "'{}': choose compute-scatter, or turn scatter slots off",
-            s.variant);
-    }
-}
-
 namespace {
 
 float smallest_extent(const eng::scene::Bounds& b) {

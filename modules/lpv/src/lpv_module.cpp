@@ -7,11 +7,11 @@
 #include "engine/frame/gbuffer.hpp"
 #include "engine/util/error.hpp"
 #include "engine/vk/context.hpp"
+#include "frame.hpp"
 
 namespace lpv {
 
 using eng::rg::RenderGraph;
-namespace dn = eng::frame;
 
 namespace {
 
@@ -26,139 +26,295 @@ eng::vk::SamplerDesc clamp_sampler(VkFilter filter, const char* name) {
 
 }  // namespace
 
-LpvModule::LpvModule(eng::vk::Context& context)
+Names::Names(std::string_view name) : instance(name) {
+    rsm_flux = (*this)("rsm.flux");
+    rsm_normal = (*this)("rsm.normal");
+    rsm_depth = (*this)("rsm.depth");
+    gv = (*this)("gv");
+    for (int i = 0; i < 4; ++i) {
+        const char c[2] = {"rgbm"[i], 0};
+        injected[size_t(i)] = (*this)(std::string("injected.") + c);
+        accum[size_t(i)] = (*this)(std::string("accum.") + c);
+    }
+}
+
+std::string Names::operator()(std::string_view what) const {
+    return instance + "." + std::string(what);
+}
+
+LpvModule::LpvModule(eng::vk::Context& context, Instance instance)
     : context_(context)
+    , instance_(std::move(instance))
+    , names_(instance_.name)
     , point_(context, clamp_sampler(VK_FILTER_NEAREST, "lpv point"))
     , linear_(context, clamp_sampler(VK_FILTER_LINEAR, "lpv linear")) {
+    if (instance_.name.empty() || instance_.stage.empty()) {
+        eng::fail("LPV instance: give it a name and a stage (got '{}' and '{}')", instance_.name,
+                  instance_.stage);
+    }
+    const Bindings& b = instance_.bindings;
+    for (const std::string* name : {&b.albedo, &b.normal, &b.depth, &b.indirect}) {
+        if (name->empty())
+            eng::fail("LPV instance '{}': a G-buffer binding is empty", instance_.name);
+    }
     eng::vk::register_embedded_shaders(embedded_shaders());
 }
 
-eng::vk::DeviceRequirements LpvModule::requirements() const {
-    return device_requirements();
-}
+LpvModule::~LpvModule() = default;
 
-eng::vk::DeviceRequirements device_requirements() {
+namespace {
+
+// Everything: RSM (clip distances of its tiles), voxelization (fragment atomics), compute
+// injection and propagation, resolve.
+eng::vk::DeviceRequirements common_requirements() {
     eng::vk::DeviceRequirements r;
-    r.require(eng::vk::Feature::GeometryShader)       // layered rendering of the graphics variants
-        .require(eng::vk::Feature::IndependentBlend)  // additive SH targets beside a MAX GV target
-        .require(eng::vk::Feature::ShaderClipDistance)  // instanced RSM tiles
-        .require(eng::vk::Feature::FragmentStoresAndAtomics);
-    // Float atomics make compute injection and scatter exact adds; without them they fall back
-    // to fixed point with integer atomics.
+    r.require(eng::vk::Feature::ShaderClipDistance)  // instanced RSM and voxelization tiles
+        .require(eng::vk::Feature::FragmentStoresAndAtomics);  // voxelization
+    // Float atomics make compute injection, voxelization and scatter exact adds; without them
+    // they fall back to fixed point with integer atomics (Settings::atomics).
     r.want(eng::vk::Feature::ShaderBufferFloat32AtomicAdd);
     return r;
 }
 
-bool LpvModule::float_atomics() const {
-    return !settings.integer_atomics &&
-           context_.has(eng::vk::Feature::ShaderBufferFloat32AtomicAdd);
+bool graphics(Propagator p) {
+    return p == Propagator::GraphicsGather || p == Propagator::GraphicsScatter;
 }
 
+}  // namespace
+
+eng::vk::DeviceRequirements device_requirements(Injection injection, Propagator propagator) {
+    eng::vk::DeviceRequirements r = common_requirements();
+    if (injection == Injection::Graphics || graphics(propagator)) {
+        r.require(eng::vk::Feature::GeometryShader);  // points into cells, passes into layers
+    }
+    if (graphics(propagator)) {
+        r.require(eng::vk::Feature::IndependentBlend);  // overwritten next volume, added accum
+    }
+    return r;
+}
+
+eng::vk::DeviceRequirements device_requirements() {
+    return device_requirements(Injection::Graphics, Propagator::GraphicsGather);
+}
+
+eng::vk::DeviceRequirements LpvModule::requirements() const {
+    return common_requirements();
+}
+
+void LpvModule::check_graphics_path(const char* what) const {
+    for (eng::vk::Feature f :
+         {eng::vk::Feature::GeometryShader, eng::vk::Feature::IndependentBlend}) {
+        if (std::string_view(what).find("inject") != std::string_view::npos &&
+            f == eng::vk::Feature::IndependentBlend) {
+            continue;
+        }
+        if (!context_.has(f)) {
+            eng::fail(
+                "{} needs the device feature {}, which this device was created without; use the "
+                "compute injection and propagators, or create the device with "
+                "lpv::device_requirements(Injection::Graphics, Propagator::GraphicsGather)",
+                what, eng::vk::feature_name(f));
+        }
+    }
+}
+
+const Frame& LpvModule::last_frame() const {
+    if (!frame_) eng::fail("LPV '{}': no frame yet (call set_frame() or add())", instance_.name);
+    return *frame_;
+}
+
+LpvModule::FramePtr LpvModule::frame_for_setup(std::string_view node) const {
+    if (!frame_) {
+        eng::fail("{}: call set_frame() on the LPV module before building its nodes", names_(node));
+    }
+    return frame_;
+}
+
+const std::vector<CascadeGrid>& LpvModule::cascades() const {
+    return last_frame().cascades;
+}
+const Uniforms& LpvModule::uniforms() const {
+    return last_frame().uniforms;
+}
 VkFormat LpvModule::volume_format() const {
-    return settings.format == VolumeFormat::Float32 ? VK_FORMAT_R32G32B32A32_SFLOAT
-                                                    : VK_FORMAT_R16G16B16A16_SFLOAT;
+    return last_frame().volume_format();
 }
-
-const char* LpvModule::format_suffix() const {
-    return settings.format == VolumeFormat::Float32 ? "f32" : "f16";
+bool LpvModule::float_atomics() const {
+    return last_frame().float_atomics;
 }
-
-eng::rg::ImageInfo LpvModule::volume_info() const {
-    const uint32_t n = settings.grid;
-    // Layered: the graphics variants render into the slices.
-    return eng::rg::ImageInfo::image_3d(volume_format(), n * settings.cascades, n, n, true);
+float LpvModule::fixed_point_scale() const {
+    return last_frame().uniforms.params.w;
+}
+float LpvModule::volume_scale() const {
+    return last_frame().volume_scale;
 }
 
 void LpvModule::register_nodes(eng::mod::Registry& registry) {
-    using names::kAccum, names::kGv, names::kInjected, names::kRsmDepth, names::kRsmFlux,
-        names::kRsmNormal;
-    const std::vector<std::string> volumes{kInjected[0], kInjected[1], kInjected[2], kInjected[3]};
+    const Names& n = names_;
+    const Bindings& io = instance_.bindings;
+    const std::vector<std::string> rsm{n.rsm_flux, n.rsm_normal, n.rsm_depth};
+    const std::vector<std::string> volumes(n.injected.begin(), n.injected.end());
     std::vector<std::string> injected = volumes;
-    injected.push_back(kGv);
-    const std::vector<std::string> accum{kAccum[0], kAccum[1], kAccum[2], kAccum[3]};
-    registry.add_node({"lpv.rsm",
-                       {},
-                       {kRsmFlux, kRsmNormal, kRsmDepth},
-                       [this](RenderGraph& g) { add_rsm(g); },
-                       "reflective shadow maps of every cascade, instanced into tiles"});
-    registry.add_node({"lpv.voxelize",
-                       {},
-                       {kGv},
-                       [this](RenderGraph& g) { add_voxelize(g); },
-                       "the scene's geometry into the geometry volume's face coverage"});
-    registry.add_node({"lpv.inject.compute",
-                       {kRsmFlux, kRsmNormal, kRsmDepth},
-                       volumes,
-                       [this](RenderGraph& g) { add_inject_compute(g); },
-                       "VPLs into the volumes with compute atomics"});
-    registry.add_node(
-        {"lpv.resolve",
-         {dn::kAlbedo, dn::kNormal, dn::kDepth, kAccum[0], kAccum[1], kAccum[2], kAccum[3]},
-         {dn::kIndirect},
-         [this](RenderGraph& g) { add_resolve(g); },
-         "indirect diffuse light at every pixel"});
-    registry.add_node({"lpv.propagate.compute-gather", injected, accum,
-                       [this](RenderGraph& g) { add_propagate_compute_gather(g); },
-                       "compute: every cell gathers from its 6 neighbours"});
-    registry.add_node({"lpv.propagate.compute-scatter", injected, accum,
-                       [this](RenderGraph& g) { add_propagate_compute_scatter(g); },
-                       "compute: every cell adds into its 6 neighbours with atomics"});
-    registry.add_node({"lpv.inject.graphics",
-                       {kRsmFlux, kRsmNormal, kRsmDepth},
-                       volumes,
-                       [this](RenderGraph& g) { add_inject_graphics(g); },
-                       "VPLs into the volumes as points with additive blending"});
-    registry.add_node({"lpv.propagate.graphics-gather", injected, accum,
-                       [this](RenderGraph& g) { add_propagate_graphics_gather(g); },
-                       "graphics: a layered full-screen pass per iteration, every cell gathers"});
-    registry.add_node({"lpv.propagate.graphics-scatter", injected, accum,
-                       [this](RenderGraph& g) { add_propagate_graphics_scatter(g); },
-                       "graphics: a point per cell per iteration, scattered with blending"});
-    registry.add_variant({"gi",
-                          "compute-gather",
-                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.compute",
-                           "lpv.propagate.compute-gather", "lpv.resolve"},
-                          "LPV, compute injection and gather propagation"});
-    registry.add_variant({"gi",
-                          "compute-scatter",
-                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.compute",
-                           "lpv.propagate.compute-scatter", "lpv.resolve"},
-                          "LPV, compute injection and atomic scatter propagation"});
-    registry.add_variant({"gi",
-                          "graphics-gather",
-                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.graphics",
-                           "lpv.propagate.graphics-gather", "lpv.resolve"},
-                          "LPV, graphics injection and layered gather propagation"});
-    registry.add_variant({"gi",
-                          "graphics-scatter",
-                          {"lpv.rsm", "lpv.voxelize", "lpv.inject.graphics",
-                           "lpv.propagate.graphics-scatter", "lpv.resolve"},
-                          "LPV, graphics injection and point scatter propagation"});
+    injected.push_back(n.gv);
+    const std::vector<std::string> accum(n.accum.begin(), n.accum.end());
+    const auto node = [&](const char* what, std::vector<std::string> in,
+                          std::vector<std::string> out, auto build, const char* description) {
+        registry.add_node(
+            {n(what), std::move(in), std::move(out),
+             [this, build, what](RenderGraph& g) { (this->*build)(g, frame_for_setup(what)); },
+             description});
+    };
+    node("rsm", {}, rsm, &LpvModule::add_rsm,
+         "reflective shadow maps of every cascade, instanced into tiles");
+    node("voxelize", {}, {n.gv}, &LpvModule::add_voxelize,
+         "the frame's geometry into the geometry volume's face coverage");
+    node("resolve", {io.albedo, io.normal, io.depth, accum[0], accum[1], accum[2], accum[3]},
+         {io.indirect}, &LpvModule::add_resolve, "indirect diffuse light at every pixel");
+    const std::string& stage = instance_.stage;
+    for (Injection i : all_injections()) {
+        const std::string what = std::string("inject.") + to_string(i);
+        registry.add_node(
+            {n(what), rsm, volumes,
+             [this, i, what](RenderGraph& g) { add_injection(g, frame_for_setup(what), i); },
+             i == Injection::Compute ? "VPLs into the volumes with compute atomics"
+                                     : "VPLs into the volumes as points with additive blending"});
+        registry.add_variant({stage + ".injection",
+                              to_string(i),
+                              {n(what)},
+                              std::string(to_string(i)) + " injection"});
+    }
+    for (Propagator p : all_propagators()) {
+        const std::string what = std::string("propagate.") + to_string(p);
+        static const char* const descriptions[] = {
+            "compute: every cell gathers from its 6 neighbours",
+            "compute: every cell adds into its 6 neighbours with atomics",
+            "compute: every cell writes its 6 contributions into slots, a pass sums them",
+            "graphics: a layered full-screen pass per iteration, every cell gathers",
+            "graphics: a point per cell per iteration, scattered with blending"};
+        registry.add_node(
+            {n(what), injected, accum,
+             [this, p, what](RenderGraph& g) { add_propagation(g, frame_for_setup(what), p); },
+             descriptions[int(p)]});
+        registry.add_variant(
+            {stage + ".propagation", to_string(p), {n(what)}, descriptions[int(p)]});
+    }
+    for (const std::string& v : variant_names()) {
+        Settings pair;
+        apply_variant(pair, v);
+        registry.add_variant(
+            {stage,
+             v,
+             {n("rsm"), n("voxelize"), n(std::string("inject.") + to_string(pair.injection)),
+              n(std::string("propagate.") + to_string(pair.propagator)), n("resolve")},
+             std::string("LPV, ") + to_string(pair.injection) + " injection and " +
+                 to_string(pair.propagator) + " propagation"});
+    }
+}
+
+void LpvModule::add_injection(RenderGraph& graph, const FramePtr& f, Injection injection) {
+    if (injection == Injection::Compute) {
+        add_inject_compute(graph, f);
+    } else {
+        add_inject_graphics(graph, f);
+    }
+}
+
+void LpvModule::add_propagation(RenderGraph& graph, const FramePtr& f, Propagator propagator) {
+    switch (propagator) {
+        case Propagator::ComputeGather:
+            return add_propagate_compute_gather(graph, f);
+        case Propagator::ComputeScatter:
+            return add_propagate_compute_scatter(graph, f, false);
+        case Propagator::ComputeScatterSlots:
+            return add_propagate_compute_scatter(graph, f, true);
+        case Propagator::GraphicsGather:
+            return add_propagate_graphics_gather(graph, f);
+        case Propagator::GraphicsScatter:
+            return add_propagate_graphics_scatter(graph, f);
+    }
+    eng::fail("LPV: propagator {} is not one of the enum's values", int(propagator));
+}
+
+eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& inputs) {
+    set_frame(inputs);
+    const FramePtr f = frame_;
+    add_rsm(graph, f);
+    add_voxelize(graph, f);
+    add_injection(graph, f, f->settings.injection);
+    add_propagation(graph, f, f->settings.propagator);
+    add_resolve(graph, f);
+    return graph.blackboard().image(instance_.bindings.indirect);
 }
 
 void LpvModule::set_frame(const FrameInputs& inputs) {
     validate(settings);
-    if (!inputs.scene && inputs.cascades.empty()) {
-        eng::fail("LPV: set_frame() needs a scene (or explicit cascades)");
+    auto f = std::make_shared<Frame>();
+    f->settings = settings;
+    f->names = names_;
+    f->bindings = instance_.bindings;
+    f->resolution = inputs.resolution;
+    if (inputs.scene && inputs.geometry) {
+        eng::fail("LPV '{}': FrameInputs has both a scene and host geometry; give one",
+                  instance_.name);
     }
-    frame_ = inputs;
-    if (inputs.scene && inputs.scene != auto_cell_scene_) {
-        const eng::scene::Scene& scene = inputs.scene->scene();
-        auto_cell_size_ = auto_cell_size(scene.bounds(), robust_bounds(scene));
-        auto_cell_scene_ = inputs.scene;
+    if (!inputs.scene && !inputs.geometry && inputs.cascades.empty()) {
+        eng::fail(
+            "LPV '{}': set_frame() needs geometry (FrameInputs::scene or ::geometry) or "
+            "explicit cascades",
+            instance_.name);
     }
-    const eng::scene::Bounds bounds =
-        inputs.scene ? inputs.scene->scene().bounds() : eng::scene::Bounds{};
+    // The robust bounds of an engine scene take a pass over its vertices: once per scene.
+    if (inputs.scene) {
+        f->geometry = inputs.scene->geometry();
+        if (auto_cell_.scene != inputs.scene) {
+            auto_cell_.scene = inputs.scene;
+            auto_cell_.robust = robust_bounds(inputs.scene->scene());
+        }
+        f->geometry->robust_bounds = auto_cell_.robust;
+    } else if (inputs.geometry) {
+        f->geometry = inputs.geometry;
+        if (!f->geometry->draw) {
+            eng::fail("LPV '{}': FrameInputs::geometry has no draw function", instance_.name);
+        }
+        const eng::scene::Bounds& b = f->geometry->bounds;
+        for (int i = 0; i < 3; ++i) {
+            if (!std::isfinite(b.min[i]) || !std::isfinite(b.max[i]) || b.min[i] > b.max[i]) {
+                eng::fail(
+                    "LPV '{}': the geometry's bounds ({}, {}, {}) .. ({}, {}, {}) are not a box",
+                    instance_.name, b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+            }
+        }
+    }
+    const eng::scene::Bounds bounds = f->geometry ? f->geometry->bounds : eng::scene::Bounds{};
     if (!inputs.cascades.empty()) {
-        cascades_ = inputs.cascades;
-        if (cascades_.size() != settings.cascades) {
-            eng::fail("LPV: {} cascades given, settings ask for {}", cascades_.size(),
+        f->cascades = inputs.cascades;
+        if (f->cascades.size() != settings.cascades) {
+            eng::fail("LPV: {} cascades given, settings ask for {}", f->cascades.size(),
                       settings.cascades);
         }
     } else {
-        const float cell = settings.cell_size > 0.0f ? settings.cell_size : auto_cell_size_;
-        cascades_ =
+        float cell = settings.cell_size;
+        if (cell <= 0.0f) {
+            cell = auto_cell_size(bounds, f->geometry->robust_bounds.value_or(bounds));
+        }
+        f->cascades =
             place_cascades(inputs.camera.position, cell, settings.cascades, settings.grid, bounds);
+    }
+    switch (settings.atomics) {
+        case Atomics::Auto:
+            f->float_atomics = context_.has(eng::vk::Feature::ShaderBufferFloat32AtomicAdd);
+            break;
+        case Atomics::Float:
+            if (!context_.has(eng::vk::Feature::ShaderBufferFloat32AtomicAdd)) {
+                eng::fail(
+                    "LPV atomics = float, but the device has no shaderBufferFloat32AtomicAdd "
+                    "(VK_EXT_shader_atomic_float); choose auto or fixed-point");
+            }
+            f->float_atomics = true;
+            break;
+        case Atomics::FixedPoint:
+            f->float_atomics = false;
+            break;
     }
 
     const eng::scene::DirectionalLight& sun = inputs.sun;
@@ -169,16 +325,16 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     }
     const glm::vec3 e = sun.color * sun.irradiance;
     const float peak = std::max({e.r, e.g, e.b});
-    volume_scale_ = peak > 0.0f ? peak : 1.0f;
+    f->volume_scale = peak > 0.0f ? peak : 1.0f;
 
     Uniforms u;
     const glm::vec3 travel = glm::normalize(sun.direction);
     float max_area = 0.0f;
-    for (size_t c = 0; c < cascades_.size(); ++c) {
-        const CascadeGrid& g = cascades_[c];
+    for (size_t c = 0; c < f->cascades.size(); ++c) {
+        const CascadeGrid& g = f->cascades[c];
         CascadeUniform& cu = u.cascade[c];
         cu.origin_cell = glm::vec4(g.origin, g.cell_size);
-        if (inputs.scene) {
+        if (f->geometry) {
             const RsmView view = rsm_view(g, travel, settings.rsm_size, bounds);
             cu.rsm_view_proj = view.view_proj;
             cu.rsm_inv_view_proj = view.inv_view_proj;
@@ -194,13 +350,14 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     if (settings.damping) flags |= kFlagDamping;
     if (settings.propagation == Propagation::DirectionPreserving) flags |= kFlagDirectionPreserving;
     if (settings.emitter_mask) flags |= kFlagEmitterMask;
+    if (inputs.depth == DepthConvention::Reversed) flags |= kFlagReversedDepth;
     u.dims = glm::uvec4(settings.grid, settings.cascades, settings.rsm_size, flags);
     u.sun_direction = glm::vec4(travel, 0.0f);
-    u.sun_irradiance = glm::vec4(e / volume_scale_, 0.0f);
+    u.sun_irradiance = glm::vec4(e / f->volume_scale, 0.0f);
     const uint32_t height = std::max(inputs.resolution.height, 1u);
     // About 256 G-buffer rows feed the geometry volume, whatever the resolution.
     const uint32_t stride = std::max(1u, height / 256u);
-    u.params = glm::vec4(settings.intensity * volume_scale_, float(stride),
+    u.params = glm::vec4(settings.intensity * f->volume_scale, float(stride),
                          2.0f * std::tan(inputs.camera.vertical_fov * 0.5f) / float(height), 1.0f);
     // Fixed point: the most flux a cascade can hold is everything its RSM sees reflected,
     // E * area (albedo <= 1); coefficients stay below a third of it, the emitter mask's W is at
@@ -217,7 +374,8 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     u.camera_inv_view_proj = inputs.camera.inv_view_proj;
     u.camera_position = glm::vec4(inputs.camera.position, 1.0f);
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);
-    uniforms_ = u;
+    f->uniforms = u;
+    frame_ = std::move(f);
 }
 
 }  // namespace lpv

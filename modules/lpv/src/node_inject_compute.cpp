@@ -3,7 +3,7 @@
 // atomics, or fixed point), 2 pack the buffer into the volume images. The geometry volume comes
 // from lpv.voxelize.
 #include "engine/graph/node_context.hpp"
-#include "lpv/lpv_module.hpp"
+#include "frame.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
@@ -12,37 +12,38 @@ using eng::rg::BufferHandle;
 using eng::rg::ImageHandle;
 using eng::rg::Usage;
 
-void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph) {
+void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
-    const uint32_t n = settings.grid, count = settings.cascades;
+    const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count;
     struct Data {
         ImageHandle flux, normal, depth;
         BufferHandle sh;
         ImageHandle out[kVolumeImages];  // r, g, b, m
     };
-    const std::string kind = float_atomics() ? "float." : "int.";
+    const std::string kind = f->atomics_kind();
     const std::string inject_shader = "lpv/inject_rsm." + kind + "comp";
-    const std::string pack_shader = "lpv/inject_pack." + kind + format_suffix() + ".comp";
+    const std::string pack_shader = "lpv/inject_pack." + kind + f->format_suffix() + ".comp";
     const Data& data = graph.add_multipass_node<Data>(
-        "lpv.inject.compute", eng::rg::NodeKind::Compute, 3,
+        f->names("inject.compute"), eng::rg::NodeKind::Compute, 3,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             BufferHandle sh =
-                graph.create_buffer("lpv.inject.sh", {cells * kCellFloats * sizeof(float)});
+                graph.create_buffer(f->names("inject.sh"), {cells * kCellFloats * sizeof(float)});
             sh = node.pass(0).write(sh, Usage::TransferDst);
             eng::rg::NodeBuilder rsm = node.pass(1);
-            d.flux = rsm.read(bb.image(names::kRsmFlux));
-            d.normal = rsm.read(bb.image(names::kRsmNormal));
-            d.depth = rsm.read(bb.image(names::kRsmDepth));
+            d.flux = rsm.read(bb.image(f->names.rsm_flux));
+            d.normal = rsm.read(bb.image(f->names.rsm_normal));
+            d.depth = rsm.read(bb.image(f->names.rsm_depth));
             sh = rsm.modify(sh, Usage::Atomic);
             eng::rg::NodeBuilder pack = node.pass(2);
             d.sh = pack.read(sh, Usage::StorageRead);
             for (int i = 0; i < kVolumeImages; ++i) {
-                d.out[i] = pack.write(graph.create_image(names::kInjected[i], volume_info()));
+                d.out[i] =
+                    pack.write(graph.create_image(f->names.injected[size_t(i)], f->volume_info()));
             }
         },
-        [this, n, count, inject_shader, pack_shader](const Data& d, eng::rg::NodeContext& ctx) {
-            const auto uniforms = ctx.uniform(uniforms_);
+        [this, f, n, count, inject_shader, pack_shader](const Data& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(f->uniforms);
             ctx.begin_pass(0);
             vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.sh), 0, VK_WHOLE_SIZE, 0);
             ctx.end_pass();
@@ -53,7 +54,7 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph) {
                                                            {2, d.normal, point_.handle()},
                                                            {3, d.depth, point_.handle()},
                                                            {4, d.sh}});
-            ctx.dispatch_threads(settings.rsm_size * count, settings.rsm_size);
+            ctx.dispatch_threads(f->settings.rsm_size * count, f->settings.rsm_size);
             ctx.end_pass();
 
             ctx.begin_pass(2);
@@ -66,7 +67,7 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph) {
             ctx.dispatch_threads(n * count, n, n);
             ctx.end_pass();
         });
-    for (int i = 0; i < kVolumeImages; ++i) bb.put(names::kInjected[i], data.out[i]);
+    for (int i = 0; i < kVolumeImages; ++i) bb.put(f->names.injected[size_t(i)], data.out[i]);
 }
 
 }  // namespace lpv

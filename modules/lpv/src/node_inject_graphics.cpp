@@ -7,7 +7,7 @@
 // in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp). The geometry volume comes
 // from lpv.voxelize.
 #include "engine/graph/node_context.hpp"
-#include "lpv/lpv_module.hpp"
+#include "frame.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
@@ -15,28 +15,30 @@ namespace lpv {
 using eng::rg::Attachment;
 using eng::rg::ImageHandle;
 
-void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph) {
+void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr& f) {
+    const std::string node = f->names("inject.graphics");
+    check_graphics_path(node.c_str());
     auto& bb = graph.blackboard();
-    const uint32_t count = settings.cascades, rsm = settings.rsm_size;
+    const uint32_t count = f->settings.cascades, rsm = f->settings.rsm_size;
     struct Data {
         ImageHandle flux, normal, depth;
         ImageHandle out[kVolumeImages];  // r, g, b, m
     };
     const Data& data = graph.add_graphics_node<Data>(
-        "lpv.inject.graphics",
+        node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
-            d.flux = b.read(bb.image(names::kRsmFlux));
-            d.normal = b.read(bb.image(names::kRsmNormal));
-            d.depth = b.read(bb.image(names::kRsmDepth));
+            d.flux = b.read(bb.image(f->names.rsm_flux));
+            d.normal = b.read(bb.image(f->names.rsm_normal));
+            d.depth = b.read(bb.image(f->names.rsm_depth));
             // Declared cleared although the pipeline blends into them: a cleared target does
             // not read its previous contents (Attachment::blended would declare a read of a
             // version nobody wrote).
             for (int i = 0; i < kVolumeImages; ++i) {
-                d.out[i] = b.color(b.create_image(names::kInjected[i], volume_info()),
+                d.out[i] = b.color(b.create_image(f->names.injected[size_t(i)], f->volume_info()),
                                    Attachment::cleared());
             }
         },
-        [this, count, rsm](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, count, rsm](const Data& d, eng::rg::NodeContext& ctx) {
             const VkSampler point = point_.handle();
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/inject_points.vert";
@@ -44,13 +46,13 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph) {
             desc.fragment = "lpv/inject_points.frag";
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             desc.blend.assign(kVolumeImages, eng::vk::blend_additive());  // VPLs of a cell add up
-            ctx.bind(ctx.graphics_pipeline(desc), {{0, ctx.uniform(uniforms_)},
+            ctx.bind(ctx.graphics_pipeline(desc), {{0, ctx.uniform(f->uniforms)},
                                                    {1, d.flux, point},
                                                    {2, d.normal, point},
                                                    {3, d.depth, point}});
             ctx.draw(rsm * count * rsm);  // one point per RSM texel
         });
-    for (int i = 0; i < kVolumeImages; ++i) bb.put(names::kInjected[i], data.out[i]);
+    for (int i = 0; i < kVolumeImages; ++i) bb.put(f->names.injected[size_t(i)], data.out[i]);
 }
 
 }  // namespace lpv

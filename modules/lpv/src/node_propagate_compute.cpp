@@ -12,28 +12,29 @@ using eng::rg::BufferHandle;
 using eng::rg::ImageHandle;
 using eng::rg::Usage;
 
-void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
+void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
-    const Volume injected = blackboard_volume(bb, names::kInjected);
-    const uint32_t k_count = settings.propagations;
-    if (nothing_to_propagate(bb, k_count)) return;
-    const uint32_t n = settings.grid, count = settings.cascades;
+    const Volume injected = blackboard_volume(bb, f->names.injected);
+    const uint32_t k_count = f->settings.propagations;
+    if (nothing_to_propagate(bb, f->names, k_count)) return;
+    const uint32_t n = f->settings.grid, count = f->settings.cascades;
+    const eng::rg::ImageInfo info = f->volume_info();
     struct Data {
         std::vector<Volume> src, dst, acc;  // per pass
         ImageHandle gv;
     };
     const Data& data = graph.add_multipass_node<Data>(
-        "lpv.propagate.compute-gather", eng::rg::NodeKind::Compute, k_count,
+        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, k_count,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             Volume ping, pong, acc;
             for (int i = 0; i < kVolumeImages; ++i) {
-                ping.c[i] = graph.create_image(fmt::format("lpv.gather.a.{}", kVolumeSuffix[i]),
-                                               volume_info());
-                pong.c[i] = graph.create_image(fmt::format("lpv.gather.b.{}", kVolumeSuffix[i]),
-                                               volume_info());
-                acc.c[i] = graph.create_image(names::kAccum[i], volume_info());
+                ping.c[i] = graph.create_image(
+                    f->names(fmt::format("gather.a.{}", kVolumeSuffix[i])), info);
+                pong.c[i] = graph.create_image(
+                    f->names(fmt::format("gather.b.{}", kVolumeSuffix[i])), info);
+                acc.c[i] = graph.create_image(f->names.accum[size_t(i)], info);
             }
-            d.gv = bb.image(names::kGv);
+            d.gv = bb.image(f->names.gv);
             Volume src = injected;
             for (uint32_t k = 0; k < k_count; ++k) {
                 eng::rg::NodeBuilder p = node.pass(k);
@@ -54,10 +55,10 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
                 src = t;
             }
         },
-        [this, n, count](const Data& d, eng::rg::NodeContext& ctx) {
-            const auto uniforms = ctx.uniform(uniforms_);
+        [f, n, count](const Data& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(f->uniforms);
             const auto& pipeline = ctx.compute_pipeline(std::string("lpv/propagate_gather.") +
-                                                        format_suffix() + ".comp");
+                                                        f->format_suffix() + ".comp");
             for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
                 ctx.begin_pass(k);
                 const Volume &s = d.src[k], &t = d.dst[k], &a = d.acc[k];
@@ -80,20 +81,20 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph) {
                 ctx.end_pass();
             }
         });
-    publish_accum(bb, data.acc.back());
+    publish_accum(bb, f->names, data.acc.back());
 }
 
-void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
+void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const FramePtr& f,
+                                              bool slots) {
     auto& bb = graph.blackboard();
-    const Volume injected = blackboard_volume(bb, names::kInjected);
-    const uint32_t k_count = settings.propagations;
-    if (nothing_to_propagate(bb, k_count)) return;
-    const uint32_t n = settings.grid, count = settings.cascades;
+    const Volume injected = blackboard_volume(bb, f->names.injected);
+    const uint32_t k_count = f->settings.propagations;
+    if (nothing_to_propagate(bb, f->names, k_count)) return;
+    const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count,
                        bytes = cells * kCellFloats * sizeof(float);
     // Passes: load, then per iteration two (atomics: clear the next volume, scatter into it;
     // slots: scatter into per-source slots, sum them per destination), then pack.
-    const bool slots = settings.scatter_slots;
     const uint32_t passes = 2 * k_count + 2;
     struct Data {
         Volume injected, out;
@@ -102,17 +103,18 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
         BufferHandle load_cur, pack_cur, acc, slots;
     };
     // The slot form never uses atomics: float buffers whatever the device has.
-    const std::string kind = slots || float_atomics() ? "float." : "int.";
-    const std::string suffix = kind + format_suffix() + ".comp";
+    const std::string kind = slots || f->float_atomics ? "float." : "int.";
+    const std::string suffix = kind + f->format_suffix() + ".comp";
     const Data& data = graph.add_multipass_node<Data>(
-        "lpv.propagate.compute-scatter", eng::rg::NodeKind::Compute, passes,
+        f->names(slots ? "propagate.compute-scatter-slots" : "propagate.compute-scatter"),
+        eng::rg::NodeKind::Compute, passes,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             BufferHandle a = graph.create_buffer("lpv.scatter.a", {bytes});
             BufferHandle b = graph.create_buffer("lpv.scatter.b", {bytes});
             BufferHandle acc = graph.create_buffer("lpv.scatter.accum", {bytes});
             BufferHandle slot =
                 slots ? graph.create_buffer("lpv.scatter.slots", {bytes * 6}) : BufferHandle{};
-            d.gv = bb.image(names::kGv);
+            d.gv = bb.image(f->names.gv);
             eng::rg::NodeBuilder load = node.pass(0);
             for (int i = 0; i < kVolumeImages; ++i)
                 d.injected.c[i] = load.read(injected.c[i], Usage::StorageRead);
@@ -146,12 +148,13 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
             d.pack_cur = pack.read(k_count % 2 == 0 ? a : b, Usage::StorageRead);
             d.acc = pack.read(acc, Usage::StorageRead);
             for (int i = 0; i < kVolumeImages; ++i) {
-                d.out.c[i] = pack.write(graph.create_image(names::kAccum[i], volume_info()),
-                                        Usage::StorageWrite);
+                d.out.c[i] =
+                    pack.write(graph.create_image(f->names.accum[size_t(i)], f->volume_info()),
+                               Usage::StorageWrite);
             }
         },
-        [this, n, count, k_count, suffix, slots](const Data& d, eng::rg::NodeContext& ctx) {
-            const auto uniforms = ctx.uniform(uniforms_);
+        [f, n, count, k_count, suffix, slots](const Data& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(f->uniforms);
             ctx.begin_pass(0);
             ctx.bind(ctx.compute_pipeline("lpv/scatter_load." + suffix), {{0, uniforms},
                                                                           {1, d.injected.c[0]},
@@ -166,7 +169,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
                 ctx.begin_pass(1 + 2 * k);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline(std::string("lpv/scatter_slots.") +
-                                                  format_suffix() + ".comp"),
+                                                  f->format_suffix() + ".comp"),
                              {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.slots}, {4, d.acc}});
                     ctx.dispatch_threads(n * count, n, n);
                 } else {
@@ -195,7 +198,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph) {
             ctx.dispatch_threads(n * count, n, n);
             ctx.end_pass();
         });
-    publish_accum(bb, data.out);
+    publish_accum(bb, f->names, data.out);
 }
 
 }  // namespace lpv

@@ -18,7 +18,6 @@
 //            only).
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
-#include "lpv/lpv_module.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
@@ -41,13 +40,16 @@ struct GraphicsPropagation {
 // not (Attachment::blended would declare a read of a version that, for a fresh transient, nobody
 // wrote).
 void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, GraphicsPropagation& d,
-                    const Volume& injected, ImageHandle gv, const eng::rg::ImageInfo& info,
-                    uint32_t k_count, const char* prefix) {
+                    const Volume& injected, ImageHandle gv, const Frame& f, const char* prefix) {
+    const uint32_t k_count = f.settings.propagations;
+    const eng::rg::ImageInfo info = f.volume_info();
     Volume ping, pong, acc;
     for (int i = 0; i < kVolumeImages; ++i) {
-        ping.c[i] = graph.create_image(fmt::format("{}.a.{}", prefix, kVolumeSuffix[i]), info);
-        pong.c[i] = graph.create_image(fmt::format("{}.b.{}", prefix, kVolumeSuffix[i]), info);
-        acc.c[i] = graph.create_image(names::kAccum[i], info);
+        ping.c[i] =
+            graph.create_image(f.names(fmt::format("{}.a.{}", prefix, kVolumeSuffix[i])), info);
+        pong.c[i] =
+            graph.create_image(f.names(fmt::format("{}.b.{}", prefix, kVolumeSuffix[i])), info);
+        acc.c[i] = graph.create_image(f.names.accum[size_t(i)], info);
     }
     d.gv = gv;
     Volume src = injected;
@@ -89,19 +91,20 @@ void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d,
 
 }  // namespace
 
-void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
+void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const FramePtr& f) {
+    const std::string node = f->names("propagate.graphics-gather");
+    check_graphics_path(node.c_str());
     auto& bb = graph.blackboard();
-    const Volume injected = blackboard_volume(bb, names::kInjected);
-    const uint32_t k_count = settings.propagations;
-    if (nothing_to_propagate(bb, k_count)) return;
-    const uint32_t n = settings.grid;
+    const Volume injected = blackboard_volume(bb, f->names.injected);
+    const uint32_t k_count = f->settings.propagations;
+    if (nothing_to_propagate(bb, f->names, k_count)) return;
+    const uint32_t n = f->settings.grid;
     const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
-        "lpv.propagate.graphics-gather", eng::rg::NodeKind::Graphics, k_count,
-        [&](eng::rg::NodeBuilder& node, GraphicsPropagation& d) {
-            declare_passes(graph, node, d, injected, bb.image(names::kGv), volume_info(), k_count,
-                           "lpv.gather.gs");
+        node, eng::rg::NodeKind::Graphics, k_count,
+        [&](eng::rg::NodeBuilder& b, GraphicsPropagation& d) {
+            declare_passes(graph, b, d, injected, bb.image(f->names.gv), *f, "gather.gs");
         },
-        [this, n](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
+        [this, f, n](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/layer.vert";
             desc.geometry = "lpv/layer.geom";
@@ -109,24 +112,26 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph) {
             // Every fragment overwrites its cell of the next volume and adds to the accumulation.
             desc.blend.assign(kVolumeImages, eng::vk::blend_disabled());
             desc.blend.resize(2 * kVolumeImages, eng::vk::blend_additive());
-            record_passes(ctx, d, desc, point_.handle(), uniforms_, 3, n);  // a triangle per slice
+            record_passes(ctx, d, desc, point_.handle(), f->uniforms, 3,
+                          n);  // a triangle per slice
         });
-    publish_accum(bb, data.acc);
+    publish_accum(bb, f->names, data.acc);
 }
 
-void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
+void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, const FramePtr& f) {
+    const std::string node = f->names("propagate.graphics-scatter");
+    check_graphics_path(node.c_str());
     auto& bb = graph.blackboard();
-    const Volume injected = blackboard_volume(bb, names::kInjected);
-    const uint32_t k_count = settings.propagations;
-    if (nothing_to_propagate(bb, k_count)) return;
-    const uint32_t n = settings.grid, count = settings.cascades;
+    const Volume injected = blackboard_volume(bb, f->names.injected);
+    const uint32_t k_count = f->settings.propagations;
+    if (nothing_to_propagate(bb, f->names, k_count)) return;
+    const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
-        "lpv.propagate.graphics-scatter", eng::rg::NodeKind::Graphics, k_count,
-        [&](eng::rg::NodeBuilder& node, GraphicsPropagation& d) {
-            declare_passes(graph, node, d, injected, bb.image(names::kGv), volume_info(), k_count,
-                           "lpv.scatter.gs");
+        node, eng::rg::NodeKind::Graphics, k_count,
+        [&](eng::rg::NodeBuilder& b, GraphicsPropagation& d) {
+            declare_passes(graph, b, d, injected, bb.image(f->names.gv), *f, "scatter.gs");
         },
-        [this, n, count](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
+        [this, f, n, count](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/propagate_scatter.vert";
             desc.geometry = "lpv/propagate_scatter.geom";
@@ -134,10 +139,10 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph) {
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             // Several sources write one destination: blending sums them (in primitive order).
             desc.blend.assign(2 * kVolumeImages, eng::vk::blend_additive());
-            record_passes(ctx, d, desc, point_.handle(), uniforms_, n * n * n * count,
+            record_passes(ctx, d, desc, point_.handle(), f->uniforms, n * n * n * count,
                           1);  // a point per source cell
         });
-    publish_accum(bb, data.acc);
+    publish_accum(bb, f->names, data.acc);
 }
 
 }  // namespace lpv

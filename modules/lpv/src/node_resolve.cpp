@@ -1,34 +1,55 @@
 // lpv.resolve: indirect diffuse light from the accumulated volumes at every pixel of the
-// G-buffer (see shaders/lpv/resolve.comp). Writes lighting.indirect, which direct.compose adds.
+// G-buffer (see shaders/lpv/resolve.comp). Reads the G-buffer under the instance's bindings
+// (checked against the frame contract, engine/frame/gbuffer.hpp); writes the indirect layer
+// (lighting.indirect by default), which direct.compose adds.
 #include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
-#include "lpv/lpv_module.hpp"
+#include "engine/util/error.hpp"
+#include "frame.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
 
 using eng::rg::ImageHandle;
-namespace dn = eng::frame;
 
-void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
+void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
-    const VkExtent2D r = frame_.resolution;
+    const VkExtent2D r = f->resolution;
+    const std::string node = f->names("resolve");
+    const Bindings& io = f->bindings;
+    if (r.width == 0 || r.height == 0) {
+        eng::fail(
+            "{}: the frame's resolution is {}x{}; give FrameInputs::resolution (the "
+            "G-buffer's size)",
+            node, r.width, r.height);
+    }
+    eng::frame::check_gbuffer_image(graph, io.albedo, eng::frame::kAlbedoFormat, r, node);
+    eng::frame::check_gbuffer_image(graph, io.normal, eng::frame::kNormalFormat, r, node);
+    eng::frame::check_gbuffer_image(graph, io.depth, eng::frame::kDepthFormat, r, node);
+    if (bb.has(io.indirect)) {
+        eng::fail(
+            "{}: '{}' is already on the blackboard (another GI instance's output?); give "
+            "each instance its own Bindings::indirect",
+            node, io.indirect);
+    }
     struct Data {
         ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
     };
     const Data& data = graph.add_compute_node<Data>(
-        "lpv.resolve",
+        node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
-            d.albedo = b.read(bb.image(dn::kAlbedo));
-            d.normal = b.read(bb.image(dn::kNormal));
-            d.depth = b.read(bb.image(dn::kDepth));
-            for (int i = 0; i < kVolumeImages; ++i) d.acc[i] = b.read(bb.image(names::kAccum[i]));
+            d.albedo = b.read(bb.image(io.albedo));
+            d.normal = b.read(bb.image(io.normal));
+            d.depth = b.read(bb.image(io.depth));
+            for (int i = 0; i < kVolumeImages; ++i) {
+                d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
+            }
             d.out = b.write(b.create_image(
-                dn::kIndirect,
+                io.indirect,
                 eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, r.width, r.height)));
         },
-        [this, r](const Data& d, eng::rg::NodeContext& ctx) {
-            ctx.bind(ctx.compute_pipeline("lpv/resolve.comp"), {{0, ctx.uniform(uniforms_)},
+        [this, f, r](const Data& d, eng::rg::NodeContext& ctx) {
+            ctx.bind(ctx.compute_pipeline("lpv/resolve.comp"), {{0, ctx.uniform(f->uniforms)},
                                                                 {1, d.albedo, point_.handle()},
                                                                 {2, d.normal, point_.handle()},
                                                                 {3, d.depth, point_.handle()},
@@ -39,7 +60,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph) {
                                                                 {8, d.out}});
             ctx.dispatch_threads(r.width, r.height);
         });
-    bb.put(dn::kIndirect, data.out);
+    bb.put(io.indirect, data.out);
 }
 
 }  // namespace lpv

@@ -1,60 +1,74 @@
-// lpv.rsm: the reflective shadow maps of every cascade in one instanced draw (tile c of one wide
-// texture holds cascade c's light view; the paper found this faster than layering with a
-// geometry shader). Reads nothing from the graph; writes rsm.flux, rsm.normal, rsm.depth.
+// lpv.rsm: the reflective shadow maps of every cascade in one instanced draw per mesh (tile c of
+// one wide texture holds cascade c's light view; the paper found this faster than layering with a
+// geometry shader). Reads nothing from the graph but a 1x1 white texture of its own (for meshes
+// without one); draws the frame's geometry (engine/frame/geometry.hpp); writes rsm.flux,
+// rsm.normal, rsm.depth.
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
-#include "lpv/lpv_module.hpp"
+#include "frame.hpp"
+#include "geometry_pass.hpp"
 
 namespace lpv {
 
 using eng::rg::Attachment;
 using eng::rg::ImageHandle;
 using eng::rg::ImageInfo;
+using eng::rg::Usage;
 
-void LpvModule::add_rsm(eng::rg::RenderGraph& graph) {
-    if (!frame_.scene) eng::fail("lpv.rsm needs a scene (set_frame)");
-    const uint32_t size = settings.rsm_size, count = settings.cascades;
+void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
+    const std::string node = f->names("rsm");
+    if (!f->geometry) eng::fail("{} needs geometry (FrameInputs::scene or ::geometry)", node);
+    const uint32_t size = f->settings.rsm_size, count = f->settings.cascades;
+
+    struct White {
+        ImageHandle image;
+    };
+    const White& white = graph.add_transfer_node<White>(
+        node + ".white",
+        [&](eng::rg::NodeBuilder& b, White& d) {
+            d.image = b.write(b.create_image(node + ".white",
+                                             ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_UNORM, 1, 1)),
+                              Usage::TransferDst);
+        },
+        [](const White& d, eng::rg::NodeContext& ctx) {
+            const VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}};
+            const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+            vkCmdClearColorImage(ctx.cmd(), ctx.image(d.image),
+                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &one, 1, &all);
+        });
+
     struct Data {
-        ImageHandle flux, normal, depth;
+        ImageHandle white, flux, normal, depth;
     };
     const Data& data = graph.add_graphics_node<Data>(
-        "lpv.rsm",
+        node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
-            const auto info = [&](VkFormat f) {
-                return ImageInfo::image_2d(f, size * count, size);
+            const auto info = [&](VkFormat format) {
+                return ImageInfo::image_2d(format, size * count, size);
             };
-            d.flux = b.color(b.create_image(names::kRsmFlux, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
+            d.white = b.read(white.image);
+            d.flux = b.color(b.create_image(f->names.rsm_flux, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
                              Attachment::cleared());
             d.normal =
-                b.color(b.create_image(names::kRsmNormal, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
+                b.color(b.create_image(f->names.rsm_normal, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
                         Attachment::cleared());
-            d.depth = b.depth(b.create_image(names::kRsmDepth, info(VK_FORMAT_D32_SFLOAT)),
+            d.depth = b.depth(b.create_image(f->names.rsm_depth, info(VK_FORMAT_D32_SFLOAT)),
                               Attachment::cleared_depth(1.0f));
         },
-        [this, count](const Data&, eng::rg::NodeContext& ctx) {
+        [this, f, count, node](const Data& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/rsm.vert";
             desc.fragment = "lpv/rsm.frag";
-            desc.vertex_input = eng::scene::GpuScene::vertex_input();
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
-            const eng::scene::GpuScene& s = *frame_.scene;
-            ctx.bind(ctx.graphics_pipeline(desc),
-                     {{0, ctx.uniform(uniforms_)},
-                      eng::rg::Binding::texture(1, s.texture(-1), s.sampler())});
-            s.draw(
-                ctx,
-                [&](const eng::scene::Draw&, const eng::scene::Material& m) {
-                    ctx.push_bindings({eng::rg::Binding::texture(1, s.texture(m.base_color_texture),
-                                                                 s.sampler())});
-                    ctx.push(m.base_color);
-                },
-                count);
+            ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, count, true);
+            pass.set_white(d.white, point_.handle());
+            f->geometry->draw(pass);
         });
     auto& bb = graph.blackboard();
-    bb.put(names::kRsmFlux, data.flux);
-    bb.put(names::kRsmNormal, data.normal);
-    bb.put(names::kRsmDepth, data.depth);
+    bb.put(f->names.rsm_flux, data.flux);
+    bb.put(f->names.rsm_normal, data.normal);
+    bb.put(f->names.rsm_depth, data.depth);
 }
 
 }  // namespace lpv

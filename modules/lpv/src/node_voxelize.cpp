@@ -11,7 +11,8 @@
 // left the divided room of the truth kit through its unseen walls and came back in elsewhere.
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
-#include "lpv/lpv_module.hpp"
+#include "frame.hpp"
+#include "geometry_pass.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
@@ -28,21 +29,22 @@ constexpr uint32_t kVoxelSamples = 2;
 
 }  // namespace
 
-void LpvModule::add_voxelize(eng::rg::RenderGraph& graph) {
-    if (!frame_.scene) eng::fail("lpv.voxelize needs a scene (set_frame)");
-    const uint32_t n = settings.grid, count = settings.cascades, tile = n * kVoxelSamples;
+void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
+    const std::string node = f->names("voxelize");
+    if (!f->geometry) eng::fail("{} needs geometry (FrameInputs::scene or ::geometry)", node);
+    const uint32_t n = f->settings.grid, count = f->settings.cascades, tile = n * kVoxelSamples;
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count;
-    const std::string kind = float_atomics() ? "float" : "int";
+    const std::string kind = f->float_atomics ? "float" : "int";
 
     struct Clear {
         BufferHandle coverage;
     };
     const Clear& clear = graph.add_transfer_node<Clear>(
-        "lpv.voxelize.clear",
+        node + ".clear",
         [&](eng::rg::NodeBuilder& b, Clear& d) {
-            d.coverage = b.write(
-                b.create_buffer("lpv.voxelize.coverage", {cells * kGvFloats * sizeof(float)}),
-                Usage::TransferDst);
+            d.coverage =
+                b.write(b.create_buffer(node + ".coverage", {cells * kGvFloats * sizeof(float)}),
+                        Usage::TransferDst);
         },
         [](const Clear& d, eng::rg::NodeContext& ctx) {
             vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.coverage), 0, VK_WHOLE_SIZE, 0);
@@ -53,26 +55,27 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph) {
         ImageHandle target;
     };
     const Raster& raster = graph.add_graphics_node<Raster>(
-        "lpv.voxelize",
+        node,
         [&](eng::rg::NodeBuilder& b, Raster& d) {
             d.coverage = b.modify(clear.coverage, Usage::Atomic);
             // Nothing is drawn into it; it gives the pass its render area.
-            d.target = b.color(b.create_image("lpv.voxelize.target",
-                                              eng::rg::ImageInfo::image_2d(VK_FORMAT_R8_UNORM,
-                                                                           3 * count * tile, tile)),
-                               Attachment::cleared());
+            d.target = b.color(
+                b.create_image(node + ".target", eng::rg::ImageInfo::image_2d(
+                                                     VK_FORMAT_R8_UNORM, 3 * count * tile, tile)),
+                Attachment::cleared());
         },
-        [this, n, tile, kind](const Raster& d, eng::rg::NodeContext& ctx) {
+        [f, n, tile, kind, count, node](const Raster& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/voxelize.vert";
             desc.fragment = "lpv/voxelize." + kind + ".frag";
-            desc.vertex_input = eng::scene::GpuScene::position_input();
-            ctx.bind(ctx.graphics_pipeline(desc), {{0, ctx.uniform(uniforms_)}, {1, d.coverage}});
+            // The coverage buffer is binding 1 of every pipeline the pass binds: give it with
+            // the uniforms (ModuleGeometryPass binds both when the layout changes).
+            ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, 3 * count,
+                                    false);
+            pass.set_storage(d.coverage);
             const float cells_per_pixel = float(n) / float(tile);
-            ctx.push(cells_per_pixel * cells_per_pixel);
-            frame_.scene->draw(
-                ctx, [](const eng::scene::Draw&, const eng::scene::Material&) {},
-                3 * settings.cascades);
+            pass.set_position_constant(cells_per_pixel * cells_per_pixel);
+            f->geometry->draw(pass);
         });
 
     struct Pack {
@@ -80,18 +83,18 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph) {
         ImageHandle gv;
     };
     const Pack& pack = graph.add_compute_node<Pack>(
-        "lpv.voxelize.pack",
+        node + ".pack",
         [&](eng::rg::NodeBuilder& b, Pack& d) {
             d.coverage = b.read(raster.coverage, Usage::StorageRead);
-            d.gv = b.write(b.create_image(names::kGv, volume_info()));
+            d.gv = b.write(b.create_image(f->names.gv, f->volume_info()));
         },
-        [this, n, count, kind](const Pack& d, eng::rg::NodeContext& ctx) {
-            ctx.bind(
-                ctx.compute_pipeline("lpv/voxelize_pack." + kind + "." + format_suffix() + ".comp"),
-                {{0, ctx.uniform(uniforms_)}, {1, d.coverage}, {2, d.gv}});
+        [f, n, count, kind](const Pack& d, eng::rg::NodeContext& ctx) {
+            ctx.bind(ctx.compute_pipeline("lpv/voxelize_pack." + kind + "." + f->format_suffix() +
+                                          ".comp"),
+                     {{0, ctx.uniform(f->uniforms)}, {1, d.coverage}, {2, d.gv}});
             ctx.dispatch_threads(n * count, n, n);
         });
-    graph.blackboard().put(names::kGv, pack.gv);
+    graph.blackboard().put(f->names.gv, pack.gv);
 }
 
 }  // namespace lpv

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to the LPV module: the four volumes of one light volume on the blackboard.
-#include "lpv/lpv_module.hpp"
+#include "frame.hpp"
 
 namespace lpv {
 
@@ -18,21 +18,22 @@ struct Volume {
 };
 
 inline Volume blackboard_volume(const eng::rg::Blackboard& bb,
-                                const char* const names[kVolumeImages]) {
+                                const std::array<std::string, kVolumeImages>& names) {
     Volume v;
-    for (int i = 0; i < kVolumeImages; ++i) v.c[i] = bb.image(names[i]);
+    for (int i = 0; i < kVolumeImages; ++i) v.c[i] = bb.image(names[size_t(i)]);
     return v;
 }
 
-inline void publish_accum(eng::rg::Blackboard& bb, const Volume& v) {
-    for (int i = 0; i < kVolumeImages; ++i) bb.put(names::kAccum[i], v.c[i]);
+inline void publish_accum(eng::rg::Blackboard& bb, const Names& names, const Volume& v) {
+    for (int i = 0; i < kVolumeImages; ++i) bb.put(names.accum[size_t(i)], v.c[i]);
 }
 
 // With no propagation the accumulation is the injected light: publishes it and returns true, so
 // that a propagation node adds nothing.
-inline bool nothing_to_propagate(eng::rg::Blackboard& bb, uint32_t propagations) {
+inline bool nothing_to_propagate(eng::rg::Blackboard& bb, const Names& names,
+                                 uint32_t propagations) {
     if (propagations > 0) return false;
-    publish_accum(bb, blackboard_volume(bb, names::kInjected));
+    publish_accum(bb, names, blackboard_volume(bb, names.injected));
     return true;
 }
 

@@ -9,9 +9,16 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
     cli.option("--gi", "on|off", "indirect light from the LPV [on]",
                [&](const std::string& v) { r.gi = Cli::to_bool("--gi", v); });
     cli.option("--variant", "NAME",
-               "propagation: compute-gather, compute-scatter, graphics-gather, graphics-scatter "
-               "[compute-gather]",
-               [&](const std::string& v) { r.lpv.variant = v; });
+               "the paper's pairings of injection and propagator: compute-gather, "
+               "compute-scatter, graphics-gather, graphics-scatter [compute-gather]",
+               [&](const std::string& v) { lpv::apply_variant(r.lpv, v); });
+    cli.option("--injection", "compute|graphics",
+               "VPL injection on its own (graphics needs geometry shaders) [compute]",
+               [&](const std::string& v) { r.lpv.injection = lpv::parse_injection(v); });
+    cli.option("--propagator", "NAME",
+               "propagation on its own: compute-gather, compute-scatter, compute-scatter-slots "
+               "(no atomics), graphics-gather, graphics-scatter [compute-gather]",
+               [&](const std::string& v) { r.lpv.propagator = lpv::parse_propagator(v); });
     cli.option("--cascades", "N", "LPV cascades, each twice the cell size of the last [4]",
                [&](const std::string& v) { r.lpv.cascades = Cli::to_uint("--cascades", v, 1, 8); });
     cli.option("--grid", "N", "cells per axis of every cascade [32]",
@@ -55,15 +62,10 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
         else
             eng::fail("--volume-format: '{}' is not f16 or f32", v);
     });
-    cli.option(
-        "--scatter-slots", "on|off",
-        "compute-scatter without atomics: per-source slots summed per cell [off]",
-        [&](const std::string& v) { r.lpv.scatter_slots = Cli::to_bool("--scatter-slots", v); });
-    cli.option("--integer-atomics", "on|off",
-               "compute paths: fixed point instead of float atomics [off]",
-               [&](const std::string& v) {
-                   r.lpv.integer_atomics = Cli::to_bool("--integer-atomics", v);
-               });
+    cli.option("--atomics", "auto|float|fixed-point",
+               "adds of compute injection, voxelization and scatter: float atomics where the "
+               "device has them, or fixed point [auto]",
+               [&](const std::string& v) { r.lpv.atomics = lpv::parse_atomics(v); });
 }
 
 }  // namespace samples

@@ -43,7 +43,7 @@ const char* layer_resource(const std::string& layer) {
     if (layer == "albedo") return names::kAlbedo;
     if (layer == "normal") return names::kNormal;
     if (layer == "depth") return names::kDepth;
-    // Any other image on the frame's blackboard, by its name ("rsm.flux", "lpv.injected.r").
+    // Any other image on the frame's blackboard, by its name ("lpv.rsm.flux", "lpv.injected.r").
     if (layer.find('.') != std::string::npos) return layer.c_str();
     std::string known;
     for (const auto& l : layer_names()) known += (known.empty() ? "" : ", ") + l;
@@ -85,9 +85,22 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
     auto graph = std::make_unique<eng::rg::RenderGraph>();
     registry_.build(*graph, "direct", "default");
     if (settings.gi) {
+        // The GI through the registry, as a host composes stages by name: the RSM and the
+        // voxelization, the injection and the propagator chosen on their own, the resolve.
         lpv_->settings = settings.lpv;
-        lpv_->set_frame({gpu_scene_.get(), matrices, sun, size, {}});
-        registry_.build(*graph, "gi", settings.lpv.variant);
+        lpv::FrameInputs in;
+        in.scene = gpu_scene_.get();
+        in.camera = matrices;
+        in.sun = sun;
+        in.resolution = size;
+        lpv_->set_frame(in);
+        const lpv::Names& n = lpv_->names();
+        const std::string& stage = lpv_->instance().stage;
+        registry_.build_node(*graph, n("rsm"));
+        registry_.build_node(*graph, n("voxelize"));
+        registry_.build(*graph, stage + ".injection", lpv::to_string(settings.lpv.injection));
+        registry_.build(*graph, stage + ".propagation", lpv::to_string(settings.lpv.propagator));
+        registry_.build_node(*graph, n("resolve"));
     }
     for (const std::string& node : settings.extra_nodes) {
         registry_.build_node(*graph, node);

@@ -12,6 +12,7 @@
 #define LPV_FLAG_DAMPING 2u
 #define LPV_FLAG_DIRECTION_PRESERVING 4u  // lpv_math.h: LPV_PROPAGATION_*
 #define LPV_FLAG_EMITTER_MASK 8u          // lpv_math.h: masked_irradiance
+#define LPV_FLAG_REVERSED_DEPTH 16u       // the G-buffer depth is reversed-Z (resolve)
 
 struct LpvCascade {
     vec4 origin_cell;        // xyz: world min corner, w: cell size

@@ -11,10 +11,14 @@
 //   normal  kNormalFormat: xyz = unit world-space shading normal (facing the camera on two-sided
 //           surfaces), w = roughness.
 //   depth   kDepthFormat: the camera's depth, 0 at the near plane and 1 at the far plane
-//           (Vulkan's 0..1 clip depth, not reversed); 1 where no surface was drawn. Together
-//           with the camera's inverse view-projection it gives the world position.
+//           (Vulkan's 0..1 clip depth), 1 where no surface was drawn; or reversed-Z (1 near,
+//           0 far and where nothing was drawn) where the consumer is told so (the GI's
+//           lpv::DepthConvention). Together with the camera's inverse view-projection that wrote
+//           it, it gives the world position.
 //   indirect, direct: kHdrFormat, linear radiance (W / (m^2 sr)), rgb; a unused.
 #include <vulkan/vulkan.h>
+
+#include <string_view>
 
 namespace eng::frame {
 
@@ -28,5 +32,20 @@ inline constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
 inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 inline constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+}  // namespace eng::frame
+
+namespace eng::rg {
+class RenderGraph;
+}
+
+namespace eng::frame {
+
+// A consumer's check of a G-buffer image on the graph's blackboard: present, in `format`, and of
+// `extent` (2D). Throws eng::Error naming the consumer, the blackboard name, what it found and
+// what the contract needs, so that a host's import with the wrong format fails when the graph is
+// set up, not as a validation error or a wrong image.
+void check_gbuffer_image(const rg::RenderGraph& graph, std::string_view name, VkFormat format,
+                         VkExtent2D extent, std::string_view consumer);
 
 }  // namespace eng::frame

@@ -102,6 +102,9 @@ void barriers(const RenderGraph& graph, CompiledGraph& compiled);
 
 }  // namespace stages
 
+// A short name for a format, for dumps and errors ("RGBA16F", "D32F"); the enum's value for others.
+const char* format_name(VkFormat format);
+
 // Text and Graphviz dumps of a compiled graph; `gpu_ms` (per node index, optional) adds times.
 std::string dump_text(const CompiledGraph& compiled, const std::vector<double>* gpu_ms = nullptr);
 std::string dump_graphviz(const CompiledGraph& compiled);

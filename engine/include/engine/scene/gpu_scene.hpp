@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/frame/geometry.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/vk/pipeline.hpp"
 #include "engine/vk/resources.hpp"
@@ -37,6 +38,10 @@ public:
     void draw(rg::NodeContext& ctx,
               const std::function<void(const Draw&, const Material&)>& per_draw,
               uint32_t instances = 1) const;
+
+    // The scene as frame geometry (engine/frame/geometry.hpp): one mesh draw per scene draw, in
+    // world space, with its material's colour and texture. The bounds are the scene's.
+    frame::Geometry geometry() const;
 
 private:
     const Scene& scene_;

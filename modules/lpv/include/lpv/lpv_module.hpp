@@ -1,25 +1,41 @@
 #pragma once
-// The Light Propagation Volumes module. Its nodes and their contract (blackboard names):
+// The Light Propagation Volumes module. Its nodes and their contract (blackboard names, for the
+// default instance "lpv"; another instance's names start with its own name, see Names):
 //
-//   lpv.rsm              (graphics, instanced per cascade)     -> rsm.flux, rsm.normal, rsm.depth
+//   lpv.rsm              (graphics, instanced per cascade)     -> lpv.rsm.flux/normal/depth
+//                        the frame's geometry
 //   lpv.voxelize         (transfer, graphics instanced per cascade and axis, compute)
-//                        the scene's geometry                 -> lpv.gv
+//                        the frame's geometry                  -> lpv.gv
 //   lpv.inject.compute   (compute, 3 passes: clear, RSM, pack)
-//   lpv.inject.graphics  (graphics, points with additive blending)
-//                        rsm.*                                -> lpv.injected.r/g/b/m
-//   lpv.propagate.compute-gather | compute-scatter | graphics-gather | graphics-scatter
-//                        lpv.injected.*, lpv.gv               -> lpv.accum.r/g/b/m
-//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*     -> lighting.indirect
+//   lpv.inject.graphics  (graphics, points with additive blending; geometry shader)
+//                        lpv.rsm.*                             -> lpv.injected.r/g/b/m
+//   lpv.propagate.compute-gather | compute-scatter | compute-scatter-slots | graphics-gather |
+//   graphics-scatter     lpv.injected.*, lpv.gv                -> lpv.accum.r/g/b/m
+//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*      -> lighting.indirect
 //
 // Volumes: the cascades side by side along X (N * cascades x N x N); one RGBA image per colour
 // channel holds the 4 SH coefficients, a fourth the emitter mask (see
 // shaders/include/lpv/frame.glsl and lpv_math.h).
-// Stage "gi" has one variant per propagation form; the compute variants inject with compute,
-// the graphics ones with the graphics pipeline, as in the paper.
+//
+// Registry stages (for the default instance; another's start with its Instance::stage):
+//   gi               the paper's four pairings (compute-gather, ...), rsm to resolve;
+//   gi.injection     compute | graphics;
+//   gi.propagation   compute-gather | compute-scatter | compute-scatter-slots | graphics-gather |
+//                    graphics-scatter.
+// A host that does not use the registry calls LpvModule::add(graph, inputs) instead.
+//
+// Stateless frames: add() (and set_frame() before a registry build) captures the settings and the
+// frame's inputs by value into the nodes it sets up, so that graphs built for two views and
+// recorded later each render their own view.
+#include <array>
+#include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
+#include "engine/frame/gbuffer.hpp"
+#include "engine/frame/geometry.hpp"
 #include "engine/module/registry.hpp"
 #include "engine/scene/camera.hpp"
 #include "engine/scene/gpu_scene.hpp"
@@ -31,81 +47,138 @@
 
 namespace lpv {
 
-namespace names {
-inline constexpr const char* kRsmFlux = "rsm.flux";
-inline constexpr const char* kRsmNormal = "rsm.normal";
-inline constexpr const char* kRsmDepth = "rsm.depth";
-// The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
-inline constexpr const char* kInjected[4] = {"lpv.injected.r", "lpv.injected.g", "lpv.injected.b",
-                                             "lpv.injected.m"};
-inline constexpr const char* kGv = "lpv.gv";
-inline constexpr const char* kAccum[4] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b",
-                                          "lpv.accum.m"};
-}  // namespace names
+inline constexpr const char* kDefaultInstance = "lpv";
+
+// The node and blackboard names of one GI instance: "<instance>.rsm", "<instance>.rsm.flux", ...
+struct Names {
+    explicit Names(std::string_view instance = kDefaultInstance);
+    std::string instance;
+    std::string rsm_flux, rsm_normal, rsm_depth;
+    // The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
+    std::array<std::string, 4> injected;
+    std::string gv;
+    std::array<std::string, 4> accum;
+    // "<instance>.<what>": node names ("rsm", "inject.compute") and internal resources.
+    std::string operator()(std::string_view what) const;
+};
+
+// The blackboard names an instance reads its G-buffer from and writes its indirect light to.
+// Defaults: the frame contract (engine/frame/gbuffer.hpp), whose formats the G-buffer must have
+// (a mismatch is an error naming the image, its format and the contract's).
+struct Bindings {
+    std::string albedo = eng::frame::kAlbedo;
+    std::string normal = eng::frame::kNormal;
+    std::string depth = eng::frame::kDepth;
+    std::string indirect = eng::frame::kIndirect;
+};
+
+// One GI instance: a name that prefixes its nodes and resources, the prefix of its registry
+// stages, and its G-buffer bindings. Two instances (two views) share one graph and one registry
+// when their names, stages and indirect outputs differ.
+struct Instance {
+    std::string name = kDefaultInstance;
+    std::string stage = "gi";
+    Bindings bindings;
+};
+
+// How the G-buffer's depth maps distance: Standard is 0 at the near plane and 1 at the far plane
+// with 1 where nothing was drawn (the frame contract); Reversed is 1 at the near plane and 0 at
+// the far plane with 0 where nothing was drawn (reversed-Z). The camera's inverse view-projection
+// must be the one that wrote the depth either way.
+enum class DepthConvention { Standard, Reversed };
 
 struct FrameInputs {
+    // The geometry the RSM and the geometry volume draw: the engine's scene, or the host's own
+    // meshes (engine/frame/geometry.hpp). One of the two (or explicit cascades with no geometry:
+    // then the RSM and the voxelization cannot be built; tests inject their own volumes).
     const eng::scene::GpuScene* scene = nullptr;
+    std::optional<eng::frame::Geometry> geometry;
     eng::scene::CameraMatrices camera;
     eng::scene::DirectionalLight sun;
-    VkExtent2D resolution{0, 0};
+    VkExtent2D resolution{0, 0};  // of the G-buffer
     // Cascade placement; empty: centred on the camera (tests place them explicitly).
     std::vector<CascadeGrid> cascades;
+    DepthConvention depth = DepthConvention::Standard;
 };
 
 // The module's SPIR-V (shaders/lpv/), embedded in it; the module's constructor registers it.
 std::span<const eng::vk::EmbeddedShader> embedded_shaders();
 
-// What the module's nodes need from the device (also LpvModule::requirements()).
+// What the module's nodes need from the device, readable before any device exists: for one
+// injection and propagator (the compute ones need no geometry shader), or for all of them (a host
+// that switches at run time).
+eng::vk::DeviceRequirements device_requirements(Injection injection, Propagator propagator);
 eng::vk::DeviceRequirements device_requirements();
+
+struct Frame;  // the captured state of one frame (src/frame.hpp)
 
 class LpvModule final : public eng::mod::Module {
 public:
-    explicit LpvModule(eng::vk::Context& context);
+    explicit LpvModule(eng::vk::Context& context, Instance instance = {});
+    ~LpvModule() override;
 
-    std::string_view name() const override { return "lpv"; }
+    std::string_view name() const override { return instance_.name; }
+    // What every configuration needs (the compute paths); a graphics injection or propagator
+    // checks its extra needs when it is set up, by name.
     eng::vk::DeviceRequirements requirements() const override;
     void register_nodes(eng::mod::Registry& registry) override;
 
-    // Before building each frame's graph; validates the settings.
+    // The whole GI for one frame, without a registry: captures `settings` and `inputs`, adds the
+    // RSM, voxelization, settings.injection, settings.propagator and the resolve, and returns the
+    // indirect light (also on the blackboard under bindings.indirect). The G-buffer images must be
+    // on the graph's blackboard under the instance's bindings.
+    eng::rg::ImageHandle add(eng::rg::RenderGraph& graph, const FrameInputs& inputs);
+
+    // For registry builds: captures `settings` and `inputs` for the nodes set up after it (until
+    // the next call). Validates both.
     void set_frame(const FrameInputs& inputs);
 
     Settings settings;
 
-    const std::vector<CascadeGrid>& cascades() const { return cascades_; }
-    const Uniforms& uniforms() const { return uniforms_; }
+    const Instance& instance() const { return instance_; }
+    const Names& names() const { return names_; }
+    // Of the last set_frame()/add():
+    const std::vector<CascadeGrid>& cascades() const;
+    const Uniforms& uniforms() const;
     VkFormat volume_format() const;
-    // Float atomics are used by compute injection and scatter unless absent or switched off.
+    // Float atomics are used by compute injection, voxelization and scatter (Settings::atomics).
     bool float_atomics() const;
     // The fixed-point scale of the integer-atomics path for this frame.
-    float fixed_point_scale() const { return uniforms_.params.w; }
+    float fixed_point_scale() const;
     // The RSM flux and the volumes are stored relative to the sun's largest colour channel of
     // colour x irradiance (W/m^2), so that their 16-bit floats hold the same numbers for 1 W/m^2
     // and 1e5 W/m^2; the resolve multiplies it back. Multiply a read-back volume or RSM flux by
     // this for watts. 1 when the sun is black.
-    float volume_scale() const { return volume_scale_; }
+    float volume_scale() const;
 
 private:
-    void add_rsm(eng::rg::RenderGraph& graph);
-    void add_voxelize(eng::rg::RenderGraph& graph);
-    void add_inject_compute(eng::rg::RenderGraph& graph);
-    void add_inject_graphics(eng::rg::RenderGraph& graph);
-    void add_propagate_compute_gather(eng::rg::RenderGraph& graph);
-    void add_propagate_compute_scatter(eng::rg::RenderGraph& graph);
-    void add_propagate_graphics_gather(eng::rg::RenderGraph& graph);
-    void add_propagate_graphics_scatter(eng::rg::RenderGraph& graph);
-    void add_resolve(eng::rg::RenderGraph& graph);
+    using FramePtr = std::shared_ptr<const Frame>;
+    const Frame& last_frame() const;
+    FramePtr frame_for_setup(std::string_view node) const;
 
-    eng::rg::ImageInfo volume_info() const;
-    const char* format_suffix() const;
+    void add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_propagate_compute_gather(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const FramePtr& f, bool slots);
+    void add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
+    void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
+    void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
+    // A graphics node on a device without what it needs: a named error.
+    void check_graphics_path(const char* what) const;
 
     eng::vk::Context& context_;
-    FrameInputs frame_;
-    // auto_cell_size of the scene it was computed for (a pass over its vertices).
-    const eng::scene::GpuScene* auto_cell_scene_ = nullptr;
-    float auto_cell_size_ = 1.0f;
-    std::vector<CascadeGrid> cascades_;
-    Uniforms uniforms_;
-    float volume_scale_ = 1.0f;
+    Instance instance_;
+    Names names_;
+    FramePtr frame_;
+    // The robust bounds of the engine scene they were computed for (a pass over its vertices).
+    struct AutoCell {
+        const eng::scene::GpuScene* scene = nullptr;
+        eng::scene::Bounds robust;
+    } auto_cell_;
     eng::vk::Sampler point_;
     eng::vk::Sampler linear_;
 };

@@ -3,6 +3,7 @@
 // VPLs per RSM cascade, with 16 propagations.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace lpv {
@@ -14,6 +15,27 @@ enum class VolumeFormat { Float16, Float32 };
 // keeps the direction in which the light crossed, so that it travels on instead of diffusing
 // around its emitter (the default: measured against the truth kit, tests/truth/README.md).
 enum class Propagation { Standard, DirectionPreserving };
+
+// How the RSM's VPLs get into the volumes: compute atomics, or points rendered with additive
+// blending (the paper's graphics injection, which needs a geometry shader).
+enum class Injection { Compute, Graphics };
+
+// How the light propagates: every cell gathers from its 6 neighbours, or scatters into them;
+// with compute shaders or with the graphics pipeline (layered passes: geometry shaders).
+// ComputeScatterSlots scatters without atomics: each source writes its 6 contributions into
+// slots of its own, and a second pass sums each cell's 6 incoming slots.
+enum class Propagator {
+    ComputeGather,
+    ComputeScatter,
+    ComputeScatterSlots,
+    GraphicsGather,
+    GraphicsScatter
+};
+
+// The adds of compute injection, voxelization and compute scatter: float atomics
+// (shaderBufferFloat32AtomicAdd), or fixed point with integer atomics. Auto: float where the
+// device has them; Float: an error where it does not.
+enum class Atomics { Auto, Float, FixedPoint };
 
 struct Settings {
     uint32_t cascades = 4;
@@ -35,22 +57,40 @@ struct Settings {
     bool emitter_mask = true;
     bool occlusion = true;  // geometry volume blocks propagation
     VolumeFormat format = VolumeFormat::Float16;
-    bool integer_atomics = false;  // compute paths: force the fixed-point path
-    // compute-scatter without atomics: each source writes its 6 contributions into slots of its
-    // own, a second pass sums each cell's 6 incoming slots.
-    bool scatter_slots = false;
+    // Chosen independently: any injection feeds any propagation (both write the same volumes).
+    Injection injection = Injection::Compute;
+    Propagator propagator = Propagator::ComputeGather;
+    Atomics atomics = Atomics::Auto;
     // Fixed point: the most flux one cascade can hold, in the volumes' units (relative to the sun,
     // LpvModule::volume_scale); 0: what the sun can put into its RSM.
     float max_flux = 0.0f;
-    std::string variant = "compute-gather";
 };
 
 // The most a flux-compensated propagation step can multiply a volume's total flux by (the 30-face
 // quadrature's error; measured bound with margin, tests/lpv/propagation_test.cpp).
 inline constexpr float kStepGrowth = 1.03f;
 
-// The four propagation variants, as registered node sets of the stage "gi".
+// Names as the registry's stages and the sample app's options spell them: "compute",
+// "graphics"; "compute-gather", "compute-scatter", "compute-scatter-slots", "graphics-gather",
+// "graphics-scatter"; "auto", "float", "fixed-point".
+const char* to_string(Injection injection);
+const char* to_string(Propagator propagator);
+const char* to_string(Atomics atomics);
+// Throw eng::Error listing the valid names.
+Injection parse_injection(std::string_view name);
+Propagator parse_propagator(std::string_view name);
+Atomics parse_atomics(std::string_view name);
+const std::vector<Injection>& all_injections();
+const std::vector<Propagator>& all_propagators();
+
+// The paper's pairings of injection and propagation, the variants of the registry's stage "gi":
+// compute-gather, compute-scatter (compute injection), graphics-gather, graphics-scatter
+// (graphics injection).
 const std::vector<std::string>& variant_names();
+// Sets injection and propagator from a pairing's name (throws listing them).
+void apply_variant(Settings& settings, std::string_view variant);
+// The pairing's name, or "<injection> injection + <propagator>" for any other combination.
+std::string variant_name(const Settings& settings);
 
 // Throws eng::Error naming the setting and the valid range.
 void validate(const Settings& settings);

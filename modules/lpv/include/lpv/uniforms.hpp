@@ -10,6 +10,7 @@ inline constexpr uint32_t kFlagOcclusion = 1u;
 inline constexpr uint32_t kFlagDamping = 2u;
 inline constexpr uint32_t kFlagDirectionPreserving = 4u;
 inline constexpr uint32_t kFlagEmitterMask = 8u;
+inline constexpr uint32_t kFlagReversedDepth = 16u;  // the G-buffer depth is reversed-Z
 
 struct CascadeUniform {
     glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size

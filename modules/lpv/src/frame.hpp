@@ -1,0 +1,36 @@
+#pragma once
+// Internal to the LPV module: what one frame's nodes read at record time, captured by value when
+// they are set up (LpvModule::add / set_frame), so that a later frame's inputs never reach an
+// earlier frame's graph.
+#include "lpv/lpv_module.hpp"
+
+namespace lpv {
+
+struct Frame {
+    Settings settings;
+    Names names;
+    Bindings bindings;
+    std::optional<eng::frame::Geometry> geometry;  // what the RSM and the voxelization draw
+    VkExtent2D resolution{0, 0};
+    std::vector<CascadeGrid> cascades;
+    Uniforms uniforms;
+    float volume_scale = 1.0f;
+    bool float_atomics = false;
+
+    VkFormat volume_format() const {
+        return settings.format == VolumeFormat::Float32 ? VK_FORMAT_R32G32B32A32_SFLOAT
+                                                        : VK_FORMAT_R16G16B16A16_SFLOAT;
+    }
+    const char* format_suffix() const {
+        return settings.format == VolumeFormat::Float32 ? "f32" : "f16";
+    }
+    // "float." or "int.": the atomics of compute injection, voxelization and scatter.
+    const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
+    eng::rg::ImageInfo volume_info() const {
+        const uint32_t n = settings.grid;
+        // Layered: the graphics variants render into the slices.
+        return eng::rg::ImageInfo::image_3d(volume_format(), n * settings.cascades, n, n, true);
+    }
+};
+
+}  // namespace lpv

@@ -1,0 +1,67 @@
+#include "geometry_pass.hpp"
+
+#include "engine/util/error.hpp"
+
+namespace lpv {
+
+ModuleGeometryPass::ModuleGeometryPass(eng::rg::NodeContext& ctx, std::string name,
+                                       eng::vk::GraphicsPipelineDesc desc,
+                                       eng::rg::Binding uniforms, uint32_t instances, bool surface)
+    : ctx_(ctx)
+    , name_(std::move(name))
+    , desc_(std::move(desc))
+    , uniforms_(uniforms)
+    , instances_(instances)
+    , surface_(surface) {}
+
+void ModuleGeometryPass::set_white(eng::rg::ImageHandle white, VkSampler sampler) {
+    white_ = white;
+    white_sampler_ = sampler;
+}
+
+void ModuleGeometryPass::draw(const eng::frame::MeshDraw& d) {
+    eng::frame::check_mesh_draw(d, name_.c_str());
+    const eng::frame::MeshBuffers& m = d.mesh;
+    if (m.index_count == 0) return;
+    const bool textured = surface_ && d.base_color_texture != VK_NULL_HANDLE;
+
+    // One binding, the mesh's stride; a mesh without uvs reads its positions' xy as uvs (not
+    // sampled: the white texture is bound).
+    eng::vk::VertexInput in;
+    in.bindings.push_back({0, m.stride, VK_VERTEX_INPUT_RATE_VERTEX});
+    in.attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, m.position_offset});
+    if (surface_) {
+        in.attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, m.normal_offset});
+        in.attributes.push_back(
+            {2, 0, VK_FORMAT_R32G32_SFLOAT, m.uv_offset.value_or(m.position_offset)});
+    }
+    eng::vk::GraphicsPipelineDesc desc = desc_;
+    desc.vertex_input = std::move(in);
+    const eng::vk::Pipeline& pipeline = ctx_.graphics_pipeline(std::move(desc));
+    const eng::rg::Binding texture =
+        textured ? eng::rg::Binding::texture(1, d.base_color_texture, d.sampler)
+                 : eng::rg::Binding{1, white_, white_sampler_};
+    if (&pipeline != bound_) {
+        if (surface_) {
+            ctx_.bind(pipeline, {uniforms_, texture});
+        } else {
+            ctx_.bind(pipeline, {uniforms_, {1, storage_}});
+        }
+        bound_ = &pipeline;
+    } else if (surface_) {
+        ctx_.push_bindings({texture});
+    }
+    const VkBuffer vb = m.vertex_buffer;
+    const VkDeviceSize offset = m.vertex_offset;
+    vkCmdBindVertexBuffers(ctx_.cmd(), 0, 1, &vb, &offset);
+    vkCmdBindIndexBuffer(ctx_.cmd(), m.index_buffer, m.index_offset, m.index_type);
+    struct Push {
+        glm::mat4 model;
+        glm::vec4 value;  // the base colour, or x: the position-only pass's constant
+    } push{d.model, surface_ ? d.base_color : glm::vec4(position_constant_, 0.0f, 0.0f, 0.0f)};
+    ctx_.push(push);
+    ctx_.draw_indexed(m.index_count, instances_, m.first_index, m.vertex_base);
+    ++draws_;
+}
+
+}  // namespace lpv

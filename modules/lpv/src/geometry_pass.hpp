@@ -1,0 +1,47 @@
+#pragma once
+// Internal to the LPV module: the GeometryPass (engine/frame/geometry.hpp) that lpv.rsm and
+// lpv.voxelize hand to the frame's geometry. Each draw gets the pass's pipeline for its vertex
+// layout (cached by the pipeline cache), its buffers bound, its model matrix (and colour and
+// texture for the RSM) pushed, and is recorded with the pass's instance count.
+#include <string>
+
+#include "engine/frame/geometry.hpp"
+#include "engine/graph/node_context.hpp"
+
+namespace lpv {
+
+class ModuleGeometryPass final : public eng::frame::GeometryPass {
+public:
+    // `desc`: the pass's pipeline without its vertex input. `uniforms`: binding 0 of every
+    // pipeline. Surface passes (the RSM) bind the draw's texture at binding 1, `white` (a graph
+    // image) where it has none, and push {model, base colour}; position-only passes push
+    // {model, position_constant}.
+    ModuleGeometryPass(eng::rg::NodeContext& ctx, std::string name,
+                       eng::vk::GraphicsPipelineDesc desc, eng::rg::Binding uniforms,
+                       uint32_t instances, bool surface);
+    void set_white(eng::rg::ImageHandle white, VkSampler sampler);
+    void set_position_constant(float value) { position_constant_ = value; }
+    // Position-only passes: a storage buffer at binding 1.
+    void set_storage(eng::rg::BufferHandle buffer) { storage_ = buffer; }
+
+    void draw(const eng::frame::MeshDraw& draw) override;
+    bool reads_surface() const override { return surface_; }
+    const char* name() const override { return name_.c_str(); }
+    uint32_t draws() const { return draws_; }
+
+private:
+    eng::rg::NodeContext& ctx_;
+    std::string name_;
+    eng::vk::GraphicsPipelineDesc desc_;
+    eng::rg::Binding uniforms_;
+    uint32_t instances_;
+    bool surface_;
+    eng::rg::ImageHandle white_;
+    VkSampler white_sampler_ = VK_NULL_HANDLE;
+    float position_constant_ = 0.0f;
+    eng::rg::BufferHandle storage_;
+    const eng::vk::Pipeline* bound_ = nullptr;
+    uint32_t draws_ = 0;
+};
+
+}  // namespace lpv

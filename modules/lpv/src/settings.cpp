@@ -1,0 +1,163 @@
+#include "lpv/settings.hpp"
+
+#include <cmath>
+
+#include "engine/util/error.hpp"
+
+namespace lpv {
+
+namespace {
+
+template <typename E>
+struct Named {
+    E value;
+    const char* name;
+};
+
+constexpr Named<Injection> kInjections[] = {{Injection::Compute, "compute"},
+                                            {Injection::Graphics, "graphics"}};
+constexpr Named<Propagator> kPropagators[] = {
+    {Propagator::ComputeGather, "compute-gather"},
+    {Propagator::ComputeScatter, "compute-scatter"},
+    {Propagator::ComputeScatterSlots, "compute-scatter-slots"},
+    {Propagator::GraphicsGather, "graphics-gather"},
+    {Propagator::GraphicsScatter, "graphics-scatter"}};
+constexpr Named<Atomics> kAtomics[] = {
+    {Atomics::Auto, "auto"}, {Atomics::Float, "float"}, {Atomics::FixedPoint, "fixed-point"}};
+
+template <typename E, size_t N>
+const char* name_of(const Named<E> (&table)[N], E value) {
+    for (const auto& t : table) {
+        if (t.value == value) return t.name;
+    }
+    return "?";
+}
+
+template <typename E, size_t N>
+E parse(const Named<E> (&table)[N], std::string_view name, const char* what) {
+    std::string known;
+    for (const auto& t : table) {
+        if (name == t.name) return t.value;
+        known += (known.empty() ? "" : ", ") + std::string(t.name);
+    }
+    eng::fail("LPV {} '{}' does not exist; choose {}", what, name, known);
+}
+
+template <typename E, size_t N>
+std::vector<E> values(const Named<E> (&table)[N]) {
+    std::vector<E> out;
+    for (const auto& t : table) out.push_back(t.value);
+    return out;
+}
+
+struct Pairing {
+    const char* name;
+    Injection injection;
+    Propagator propagator;
+};
+
+constexpr Pairing kPairings[] = {
+    {"compute-gather", Injection::Compute, Propagator::ComputeGather},
+    {"compute-scatter", Injection::Compute, Propagator::ComputeScatter},
+    {"graphics-gather", Injection::Graphics, Propagator::GraphicsGather},
+    {"graphics-scatter", Injection::Graphics, Propagator::GraphicsScatter}};
+
+}  // namespace
+
+const char* to_string(Injection v) {
+    return name_of(kInjections, v);
+}
+const char* to_string(Propagator v) {
+    return name_of(kPropagators, v);
+}
+const char* to_string(Atomics v) {
+    return name_of(kAtomics, v);
+}
+Injection parse_injection(std::string_view name) {
+    return parse(kInjections, name, "injection");
+}
+Propagator parse_propagator(std::string_view name) {
+    return parse(kPropagators, name, "propagator");
+}
+Atomics parse_atomics(std::string_view name) {
+    return parse(kAtomics, name, "atomics");
+}
+
+const std::vector<Injection>& all_injections() {
+    static const std::vector<Injection> all = values(kInjections);
+    return all;
+}
+
+const std::vector<Propagator>& all_propagators() {
+    static const std::vector<Propagator> all = values(kPropagators);
+    return all;
+}
+
+const std::vector<std::string>& variant_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (const Pairing& p : kPairings) n.emplace_back(p.name);
+        return n;
+    }();
+    return names;
+}
+
+void apply_variant(Settings& settings, std::string_view variant) {
+    for (const Pairing& p : kPairings) {
+        if (variant == p.name) {
+            settings.injection = p.injection;
+            settings.propagator = p.propagator;
+            return;
+        }
+    }
+    eng::fail(
+        "LPV variant '{}' does not exist; choose compute-gather, compute-scatter, graphics-gather "
+        "or graphics-scatter (or pick the injection and the propagator on their own)",
+        variant);
+}
+
+std::string variant_name(const Settings& settings) {
+    for (const Pairing& p : kPairings) {
+        if (settings.injection == p.injection && settings.propagator == p.propagator) return p.name;
+    }
+    return std::string(to_string(settings.injection)) + " injection + " +
+           to_string(settings.propagator);
+}
+
+void validate(const Settings& s) {
+    if (s.cascades < 1 || s.cascades > 8) eng::fail("LPV cascades = {}: choose 1 to 8", s.cascades);
+    if (s.grid < 4 || s.grid > 128) {
+        eng::fail("LPV grid = {}^3: choose 4 to 128 cells per axis", s.grid);
+    }
+    if (s.grid * s.cascades > 1024) {
+        eng::fail(
+            "LPV {} cascades of {}^3 need a {}-texel-wide volume; keep cascades x grid <= 1024",
+            s.cascades, s.grid, s.grid * s.cascades);
+    }
+    if (s.propagations > 256) eng::fail("LPV propagations = {}: choose 0 to 256", s.propagations);
+    if (s.rsm_size < 4 || s.rsm_size > 2048 || s.rsm_size * s.cascades > 8192) {
+        eng::fail("LPV RSM size = {}^2 per cascade: choose 4 to 2048 (and cascades x size <= 8192)",
+                  s.rsm_size);
+    }
+    if (!(s.cell_size >= 0.0f) || !std::isfinite(s.cell_size)) {
+        eng::fail("LPV cell size = {}: give a positive size in metres, or 0 for automatic",
+                  s.cell_size);
+    }
+    if (!(s.intensity >= 0.0f) || !std::isfinite(s.intensity)) {
+        eng::fail("GI intensity = {}: must be a non-negative number", s.intensity);
+    }
+    // Enums cast from bad integers by a host.
+    if (to_string(s.injection) == std::string_view("?") ||
+        to_string(s.propagator) == std::string_view("?") ||
+        to_string(s.atomics) == std::string_view("?")) {
+        eng::fail(
+            "LPV settings: injection {}, propagator {} or atomics {} is not one of the enums' "
+            "values",
+            int(s.injection), int(s.propagator), int(s.atomics));
+    }
+    if (s.format != VolumeFormat::Float16 && s.format != VolumeFormat::Float32) {
+        eng::fail("LPV volume format {} is neither Float16 nor Float32", int(s.format));
+    }
+}
+
+}  // namespace lpv

@@ -1,0 +1,454 @@
+// The GI module's contract with a host (issue 9): frames captured by value, two instances in one
+// graph and registry, injection and propagator chosen on their own, the host's own geometry, the
+// G-buffer contract (named mismatches, reversed-Z) and requirements without geometry shaders.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+#include <map>
+
+#include "direct/direct_lighting.hpp"
+#include "engine/graph/executor.hpp"
+#include "engine/graph/node_context.hpp"
+#include "engine/graph/readback.hpp"
+#include "engine/scene/builtin.hpp"
+#include "engine/vk/transfer.hpp"
+#include "gpu_fixture.hpp"
+#include "lpv/lpv_module.hpp"
+
+namespace eng::test {
+namespace {
+
+constexpr VkExtent2D kSize{128, 96};
+
+// sum |a - b| / sum |b| over RGB; infinite on a NaN or a shape mismatch.
+double relative_difference(const img::Image& a, const img::Image& b) {
+    if (a.width != b.width || a.height != b.height) return INFINITY;
+    double diff = 0, total = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        if (!std::isfinite(a.pixels[i]) || !std::isfinite(b.pixels[i])) return INFINITY;
+        diff += std::abs(double(a.pixels[i]) - b.pixels[i]);
+        total += std::abs(double(b.pixels[i]));
+    }
+    return total > 0 ? diff / total : INFINITY;
+}
+
+double mean_rgb(const img::Image& a) {
+    double sum = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        if (i % 4 != 3) sum += a.pixels[i];
+    }
+    return sum / double(a.pixels.size());
+}
+
+scene::CameraMatrices view(const scene::Scene& s, glm::vec3 shift = glm::vec3(0.0f)) {
+    scene::Camera c = s.cameras.at(0);
+    c.position += shift;
+    return scene::camera_matrices(c, float(kSize.width) / float(kSize.height));
+}
+
+// The direct module's G-buffer and one or more GI instances, in graphs the test builds itself as a
+// host would: nothing is recorded until run().
+class HostContract : public GpuTest {
+protected:
+    void SetUp() override {
+        GpuTest::SetUp();
+        cornell_ = scene::cornell_box();
+        gpu_scene_ = std::make_unique<scene::GpuScene>(context(), cornell_);
+        direct_ = &registry_.add<direct::DirectLightingModule>(context());
+        gi_ = &registry_.add<lpv::LpvModule>(context());
+        gi_->settings.format = lpv::VolumeFormat::Float32;
+    }
+
+    lpv::FrameInputs inputs(const scene::CameraMatrices& camera) const {
+        lpv::FrameInputs in;
+        in.scene = gpu_scene_.get();
+        in.camera = camera;
+        in.sun = cornell_.lights.at(0);
+        in.resolution = kSize;
+        return in;
+    }
+
+    // The G-buffer for `camera` into a new graph.
+    std::unique_ptr<rg::RenderGraph> graph_with_gbuffer(const scene::CameraMatrices& camera) {
+        auto graph = std::make_unique<rg::RenderGraph>();
+        direct_->set_frame({gpu_scene_.get(), camera, cornell_.lights.at(0), kSize});
+        registry_.build_node(*graph, "direct.gbuffer");
+        return graph;
+    }
+
+    std::unique_ptr<rg::ImageReadback> read(rg::RenderGraph& graph, const std::string& name) {
+        const rg::ImageHandle h = graph.blackboard().image(name);
+        auto rb =
+            std::make_unique<rg::ImageReadback>(context(), graph.resource(h.index).image, name);
+        rb->add_to(graph, h);
+        return rb;
+    }
+
+    void run(rg::RenderGraph& graph) {
+        rg::GraphExecutor executor(context(), pipelines());
+        executor.run(graph.compile());
+        executor.wait_idle();
+    }
+
+    // One view, the default instance through add(): the indirect layer.
+    img::Image indirect(const scene::CameraMatrices& camera) {
+        auto graph = graph_with_gbuffer(camera);
+        gi_->add(*graph, inputs(camera));
+        auto rb = read(*graph, eng::frame::kIndirect);
+        run(*graph);
+        return rb->image();
+    }
+
+    scene::Scene cornell_;
+    std::unique_ptr<scene::GpuScene> gpu_scene_;
+    mod::Registry registry_{&context()};
+    direct::DirectLightingModule* direct_ = nullptr;
+    lpv::LpvModule* gi_ = nullptr;
+};
+
+TEST_F(HostContract, TwoViewsBuiltBeforeEitherIsRecordedEachRenderTheirOwn) {
+    const scene::CameraMatrices a = view(cornell_),
+                                b = view(cornell_, glm::vec3(0.35f, 0.2f, 0.4f));
+    const img::Image a_alone = indirect(a);
+    const img::Image b_alone = indirect(b);
+    ASSERT_GT(mean_rgb(a_alone), 0.0);
+    const double views_differ = relative_difference(b_alone, a_alone);
+    EXPECT_GT(views_differ, 0.05) << "the two views must differ for this test to mean anything";
+
+    // Both graphs set up (registry route: set_frame, then the stage) before either is recorded.
+    auto graph_a = graph_with_gbuffer(a);
+    gi_->set_frame(inputs(a));
+    registry_.build(*graph_a, "gi", "compute-gather");
+    auto graph_b = graph_with_gbuffer(b);
+    gi_->set_frame(inputs(b));
+    registry_.build(*graph_b, "gi", "compute-gather");
+    auto rb_a = read(*graph_a, eng::frame::kIndirect);
+    auto rb_b = read(*graph_b, eng::frame::kIndirect);
+    run(*graph_a);
+    run(*graph_b);
+    const double a_error = relative_difference(rb_a->image(), a_alone);
+    const double b_error = relative_difference(rb_b->image(), b_alone);
+    std::printf("views differ by %.3f; in flight together: A %.2g, B %.2g off\n", views_differ,
+                a_error, b_error);
+    EXPECT_LT(a_error, 1e-6);
+    EXPECT_LT(b_error, 1e-6);
+}
+
+TEST_F(HostContract, TwoInstancesShareOneGraphAndOneRegistry) {
+    lpv::Instance second;
+    second.name = "lpv.coarse";
+    second.stage = "gi.coarse";
+    second.bindings.indirect = "lighting.indirect.coarse";
+    auto& coarse = registry_.add<lpv::LpvModule>(context(), second);
+    coarse.settings.format = lpv::VolumeFormat::Float32;
+    coarse.settings.propagations = 4;
+    coarse.settings.rsm_size = 32;
+    const scene::CameraMatrices camera = view(cornell_);
+
+    // Each alone.
+    const img::Image fine_alone = indirect(camera);
+    img::Image coarse_alone;
+    {
+        auto graph = graph_with_gbuffer(camera);
+        coarse.add(*graph, inputs(camera));
+        auto rb = read(*graph, second.bindings.indirect);
+        run(*graph);
+        coarse_alone = rb->image();
+    }
+    // Both in one graph, through the one registry's stages.
+    auto graph = graph_with_gbuffer(camera);
+    gi_->set_frame(inputs(camera));
+    registry_.build(*graph, "gi", "compute-gather");
+    coarse.set_frame(inputs(camera));
+    registry_.build(*graph, "gi.coarse", "compute-scatter");
+    auto rb_fine = read(*graph, eng::frame::kIndirect);
+    auto rb_coarse = read(*graph, second.bindings.indirect);
+    run(*graph);
+    EXPECT_LT(relative_difference(rb_fine->image(), fine_alone), 1e-6);
+    // compute-scatter against compute-gather alone: the same light to float precision.
+    EXPECT_LT(relative_difference(rb_coarse->image(), coarse_alone), 1e-4);
+    EXPECT_GT(relative_difference(coarse_alone, fine_alone), 0.01) << "the settings must matter";
+    // Their nodes and resources are apart by name.
+    EXPECT_NO_THROW(registry_.node("lpv.coarse.propagate.compute-gather"));
+    EXPECT_TRUE(graph->blackboard().has("lpv.coarse.accum.r"));
+    EXPECT_TRUE(graph->blackboard().has("lpv.accum.r"));
+}
+
+TEST_F(HostContract, AnInjectionFeedsAnyPropagator) {
+    // Graphics injection into compute propagators and compute injection into graphics ones light
+    // the box like the paper's pairings (which the CPU reference checks elsewhere).
+    const scene::CameraMatrices camera = view(cornell_);
+    gi_->settings.cascades = 2;  // ten frames: keep each small
+    gi_->settings.grid = 16;
+    std::map<std::string, img::Image> images;
+    for (lpv::Injection i : lpv::all_injections()) {
+        for (lpv::Propagator p : lpv::all_propagators()) {
+            gi_->settings.injection = i;
+            gi_->settings.propagator = p;
+            images[lpv::variant_name(gi_->settings)] = indirect(camera);
+        }
+    }
+    const img::Image& reference = images.at("compute-gather");
+    ASSERT_GT(mean_rgb(reference), 0.0);
+    for (const auto& [name, image] : images) {
+        const double d = relative_difference(image, reference);
+        std::printf("%-45s %.2g off compute-gather\n", name.c_str(), d);
+        EXPECT_LT(d, 1e-4) << name;
+    }
+}
+
+// The Cornell box as a host would hold it: its own vertex layout (normal first, position at
+// byte 16 of a 32-byte vertex, no uvs), 16-bit indices, model-space positions and a model matrix
+// per draw.
+struct HostMesh {
+    vk::Buffer vertices, indices;
+    glm::mat4 model{1.0f};
+};
+
+HostMesh host_mesh(vk::Context& context, const scene::Scene& s) {
+    struct Vertex {
+        glm::vec3 normal;
+        float pad0;
+        glm::vec3 position;
+        float pad1;
+    };
+    static_assert(sizeof(Vertex) == 32);
+    HostMesh m;
+    m.model = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, -1.0f, 2.0f)) *
+              glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)) *
+              glm::scale(glm::mat4(1.0f), glm::vec3(2.0f));
+    const glm::mat4 to_model = glm::inverse(m.model);
+    const glm::mat3 normal_to_model = glm::transpose(glm::mat3(m.model));
+    std::vector<Vertex> v;
+    for (const scene::Vertex& w : s.vertices) {
+        v.push_back({glm::normalize(normal_to_model * w.normal), 0.0f,
+                     glm::vec3(to_model * glm::vec4(w.position, 1.0f)), 0.0f});
+    }
+    EXPECT_LT(s.vertices.size(), 65536u);
+    std::vector<uint16_t> idx(s.indices.begin(), s.indices.end());
+    m.vertices =
+        vk::Buffer(context, {v.size() * sizeof(Vertex),
+                             VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             vk::MemoryUsage::GpuOnly, "host vertices"});
+    vk::upload_buffer(context, m.vertices, vk::as_bytes(v));
+    m.indices =
+        vk::Buffer(context, {idx.size() * sizeof(uint16_t),
+                             VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             vk::MemoryUsage::GpuOnly, "host indices"});
+    vk::upload_buffer(context, m.indices, vk::as_bytes(idx));
+    return m;
+}
+
+TEST_F(HostContract, TheHostsOwnGeometryLightsLikeTheEnginesScene) {
+    const HostMesh mesh = host_mesh(context(), cornell_);
+    frame::Geometry geometry;
+    geometry.bounds = cornell_.bounds();
+    geometry.robust_bounds = lpv::robust_bounds(cornell_);
+    std::vector<std::string> passes;
+    geometry.draw = [&](frame::GeometryPass& pass) {
+        passes.push_back(pass.name());
+        for (const scene::Draw& d : cornell_.draws) {
+            frame::MeshDraw draw;
+            draw.mesh.vertex_buffer = mesh.vertices.handle();
+            draw.mesh.stride = 32;
+            draw.mesh.position_offset = 16;
+            draw.mesh.normal_offset = 0;
+            draw.mesh.index_buffer = mesh.indices.handle();
+            draw.mesh.index_type = VK_INDEX_TYPE_UINT16;
+            draw.mesh.first_index = d.first_index;
+            draw.mesh.index_count = d.index_count;
+            draw.model = mesh.model;
+            draw.base_color = cornell_.materials.at(d.material).base_color;
+            pass.draw(draw);
+        }
+    };
+    const scene::CameraMatrices camera = view(cornell_);
+    const img::Image engine_scene = indirect(camera);
+    auto graph = graph_with_gbuffer(camera);
+    lpv::FrameInputs in = inputs(camera);
+    in.scene = nullptr;
+    in.geometry = geometry;
+    gi_->add(*graph, in);
+    auto rb = read(*graph, eng::frame::kIndirect);
+    run(*graph);
+    const double d = relative_difference(rb->image(), engine_scene);
+    std::printf("host geometry vs the engine's scene: %.2g\n", d);
+    EXPECT_LT(d, 2e-3);
+    EXPECT_EQ(passes, (std::vector<std::string>{"lpv.rsm", "lpv.voxelize"}));
+}
+
+TEST_F(HostContract, ABrokenMeshDrawIsANamedError) {
+    frame::MeshDraw draw;
+    draw.mesh.vertex_buffer = VkBuffer(uintptr_t(1));
+    draw.mesh.index_buffer = VkBuffer(uintptr_t(1));
+    draw.mesh.stride = 8;
+    try {
+        frame::check_mesh_draw(draw, "lpv.rsm");
+        FAIL() << "accepted a stride of 8 bytes";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("stride is 8 bytes"), std::string::npos) << e.what();
+    }
+    draw.mesh.stride = 24;
+    draw.mesh.normal_offset = 20;
+    EXPECT_THROW(frame::check_mesh_draw(draw, "lpv.rsm"), Error);
+}
+
+TEST_F(HostContract, AGBufferImportInTheWrongFormatIsANamedError) {
+    rg::RenderGraph graph;
+    auto& bb = graph.blackboard();
+    const auto image = [&](const char* name, VkFormat f) {
+        bb.put(name,
+               graph.create_image(name, rg::ImageInfo::image_2d(f, kSize.width, kSize.height)));
+    };
+    image(eng::frame::kAlbedo, eng::frame::kAlbedoFormat);
+    image(eng::frame::kNormal, VK_FORMAT_R8G8B8A8_UNORM);  // a host's packed normals
+    image(eng::frame::kDepth, eng::frame::kDepthFormat);
+    try {
+        gi_->add(graph, inputs(view(cornell_)));
+        FAIL() << "accepted RGBA8 normals";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        for (const char* part : {"lpv.resolve", "gbuffer.normal", "RGBA8_UNORM", "RGBA16F"}) {
+            EXPECT_NE(m.find(part), std::string::npos) << m;
+        }
+    }
+}
+
+TEST_F(HostContract, AReversedDepthGBufferResolvesLikeTheStandardOne) {
+    // The standard G-buffer's depth turned into reversed-Z (1 - d, with the matching projection),
+    // given to a second instance that is told so.
+    const scene::CameraMatrices camera = view(cornell_);
+    scene::CameraMatrices reversed = camera;
+    glm::mat4 flip(1.0f);
+    flip[2][2] = -1.0f;
+    flip[3][2] = 1.0f;  // z' = w - z: NDC depth 1 - d
+    reversed.proj = flip * camera.proj;
+    reversed.view_proj = reversed.proj * camera.view;
+    reversed.inv_view_proj = glm::inverse(reversed.view_proj);
+
+    lpv::Instance rz;
+    rz.name = "lpv.rz";
+    rz.stage = "gi.rz";
+    rz.bindings.depth = "gbuffer.depth.reversed";
+    rz.bindings.indirect = "lighting.indirect.rz";
+    auto& gi_rz = registry_.add<lpv::LpvModule>(context(), rz);
+    gi_rz.settings = gi_->settings;
+
+    vk::SamplerDesc point;
+    point.filter = VK_FILTER_NEAREST;
+    point.mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    point.address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    point.name = "test point";
+    const vk::Sampler sampler(context(), point);
+    auto graph = graph_with_gbuffer(camera);
+    struct Data {
+        rg::ImageHandle in, out;
+    };
+    const Data& flipped = graph->add_graphics_node<Data>(
+        "test.reverse-depth",
+        [&](rg::NodeBuilder& b, Data& d) {
+            d.in = b.read(graph->blackboard().image(eng::frame::kDepth));
+            d.out = b.depth(b.create_image(rz.bindings.depth,
+                                           rg::ImageInfo::image_2d(eng::frame::kDepthFormat,
+                                                                   kSize.width, kSize.height)),
+                            rg::Attachment::cleared_depth(0.0f));
+        },
+        [&sampler](const Data& d, rg::NodeContext& ctx) {
+            vk::GraphicsPipelineDesc desc;
+            desc.vertex = "direct/fullscreen.vert";
+            desc.fragment = "tests/reverse_depth.frag";
+            desc.depth_test = desc.depth_write = true;
+            desc.depth_compare = VK_COMPARE_OP_ALWAYS;
+            ctx.bind(ctx.graphics_pipeline(desc), {{0, d.in, sampler.handle()}});
+            ctx.draw(3);
+        });
+    graph->blackboard().put(rz.bindings.depth, flipped.out);
+    gi_->add(*graph, inputs(camera));
+    lpv::FrameInputs in = inputs(reversed);
+    in.depth = lpv::DepthConvention::Reversed;
+    gi_rz.add(*graph, in);
+    auto standard = read(*graph, eng::frame::kIndirect);
+    auto rb_rz = read(*graph, rz.bindings.indirect);
+    run(*graph);
+    ASSERT_GT(mean_rgb(standard->image()), 0.0);
+    const double d = relative_difference(rb_rz->image(), standard->image());
+    std::printf("reversed-Z vs standard depth: %.2g\n", d);
+    EXPECT_LT(d, 1e-3);
+}
+
+TEST(HostRequirements, TheComputePathsNeedNoGeometryShader) {
+    const auto needs = [](const vk::DeviceRequirements& r, vk::Feature f) {
+        return std::find(r.features.begin(), r.features.end(), f) != r.features.end();
+    };
+    for (lpv::Propagator p : lpv::all_propagators()) {
+        const bool graphics = std::string(lpv::to_string(p)).starts_with("graphics");
+        EXPECT_EQ(needs(lpv::device_requirements(lpv::Injection::Compute, p),
+                        vk::Feature::GeometryShader),
+                  graphics)
+            << lpv::to_string(p);
+        EXPECT_TRUE(needs(lpv::device_requirements(lpv::Injection::Graphics, p),
+                          vk::Feature::GeometryShader));
+    }
+    EXPECT_FALSE(needs(vk::engine_requirements(), vk::Feature::GeometryShader));
+}
+
+TEST(HostRequirements, ADeviceWithoutGeometryShadersRunsTheComputeGiAndRefusesTheGraphicsByName) {
+    // A device made with only what compute injection and gather need: lavapipe has geometry
+    // shaders, but they are not enabled, so the graphics nodes must refuse to set up.
+    vk::ContextDesc desc;
+    desc.app_name = "lpv compute only";
+    desc.validation = true;
+    desc.requirements =
+        lpv::device_requirements(lpv::Injection::Compute, lpv::Propagator::ComputeGather);
+    vk::Context context(desc);
+    ASSERT_FALSE(context.has(vk::Feature::GeometryShader));
+    register_test_shaders();
+    vk::ShaderLibrary shaders(context);
+    vk::PipelineCache pipelines(context, shaders);
+    const scene::Scene cornell = scene::cornell_box();
+    scene::GpuScene gpu_scene(context, cornell);
+    mod::Registry registry(&context);
+    auto& direct = registry.add<direct::DirectLightingModule>(context);
+    auto& gi = registry.add<lpv::LpvModule>(context);
+    const scene::CameraMatrices camera = view(cornell);
+    lpv::FrameInputs in;
+    in.scene = &gpu_scene;
+    in.camera = camera;
+    in.sun = cornell.lights.at(0);
+    in.resolution = kSize;
+
+    rg::RenderGraph graph;
+    direct.set_frame({&gpu_scene, camera, in.sun, kSize});
+    registry.build_node(graph, "direct.gbuffer");
+    gi.add(graph, in);
+    const rg::ImageHandle h = graph.blackboard().image(eng::frame::kIndirect);
+    rg::ImageReadback rb(context, graph.resource(h.index).image, "indirect");
+    rb.add_to(graph, h);
+    {
+        rg::GraphExecutor executor(context, pipelines);
+        executor.run(graph.compile());
+        executor.wait_idle();
+    }
+    EXPECT_GT(mean_rgb(rb.image()), 0.0);
+    EXPECT_EQ(context.validation().errors(), 0u);
+
+    rg::RenderGraph graphics;
+    direct.set_frame({&gpu_scene, camera, in.sun, kSize});
+    registry.build_node(graphics, "direct.gbuffer");
+    gi.settings.injection = lpv::Injection::Graphics;
+    try {
+        gi.add(graphics, in);
+        FAIL() << "graphics injection set up on a device without geometry shaders";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("lpv.inject.graphics"), std::string::npos) << m;
+        EXPECT_NE(m.find("geometryShader"), std::string::npos) << m;
+    }
+}
+
+}  // namespace
+}  // namespace eng::test
