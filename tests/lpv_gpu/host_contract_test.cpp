@@ -281,6 +281,26 @@ TEST_F(HostContract, TheHostsOwnGeometryLightsLikeTheEnginesScene) {
     EXPECT_EQ(passes, (std::vector<std::string>{"lpv.rsm", "lpv.voxelize"}));
 }
 
+TEST_F(HostContract, AnEngineSceneUploadedThroughTheHostsBatchSubmitsNothingItself) {
+    const uint64_t before = context().immediate_submissions();
+    vk::UploadBatch uploads(context());
+    scene::GpuScene batched(context(), cornell_, &uploads);
+    EXPECT_EQ(context().immediate_submissions(), before);
+    EXPECT_GT(uploads.pending(), 2u);  // vertices, indices, the white texture
+    // The host records them into its command buffer; here one of the context's, then the frame.
+    context().immediate([&](VkCommandBuffer cmd) { uploads.record(cmd); });
+    uploads.release();
+    const scene::CameraMatrices camera = view(cornell_);
+    const img::Image reference = indirect(camera);
+    auto graph = graph_with_gbuffer(camera);
+    lpv::FrameInputs in = inputs(camera);
+    in.scene = &batched;
+    gi_->add(*graph, in);
+    auto rb = read(*graph, eng::frame::kIndirect);
+    run(*graph);
+    EXPECT_LT(relative_difference(rb->image(), reference), 1e-6);
+}
+
 TEST_F(HostContract, ABrokenMeshDrawIsANamedError) {
     frame::MeshDraw draw;
     draw.mesh.vertex_buffer = VkBuffer(uintptr_t(1));

@@ -206,6 +206,55 @@ TEST_F(Compute, AGraphRecordedIntoAHostCommandBufferRunsWhenTheHostSubmitsIt) {
     EXPECT_EQ(executor.frames_submitted(), 3u);
 }
 
+TEST_F(Compute, UploadsRecordedIntoTheHostsCommandBufferMakeNoSubmissionOfTheirOwn) {
+    // An upload batch and a graph that reads what it uploads, both in one host command buffer.
+    const uint32_t w = 8, h = 8, n = w * h;
+    std::vector<float> add(n);
+    for (uint32_t i = 0; i < n; ++i) add[i] = float(3 * i);
+    vk::Buffer add_buffer(
+        context(), {n * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                    vk::MemoryUsage::GpuOnly, "add"});
+    vk::Buffer out(context(),
+                   {n * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback, "out"});
+    HostCommands host(context());
+    rg::GraphExecutor executor(context(), pipelines());
+    const uint64_t before = context().immediate_submissions();
+    vk::UploadBatch uploads(context());
+    uploads.buffer(add_buffer, vk::as_bytes(add));
+    EXPECT_EQ(uploads.pending(), 1u);
+    EXPECT_EQ(uploads.staging_bytes(), n * 4u);
+    EXPECT_THROW(uploads.release(), Error);  // not recorded yet: the data would be lost
+
+    RenderGraph g;
+    rg::ImportedBuffer ib;
+    ib.buffer = add_buffer.handle();
+    ib.info.size = n * 4;
+    const auto src = g.import_buffer("add", ib);
+    rg::ImportedBuffer ob;
+    ob.buffer = out.handle();
+    ob.info.size = n * 4;
+    ob.final = rg::ResourceState{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                 VK_ACCESS_2_HOST_READ_BIT};
+    auto dst = g.import_buffer("out", ob);
+    rg::NodeBuilder copy = g.add_node("copy", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+        VkBufferCopy region{0, 0, n * 4};
+        vkCmdCopyBuffer(c.cmd(), c.buffer(src), c.buffer(dst), 1, &region);
+    });
+    copy.read(src, rg::Usage::TransferSrc);
+    dst = copy.write(dst, rg::Usage::TransferDst);
+
+    host.begin();
+    uploads.record(host.cmd);
+    const uint64_t number = executor.record(g.compile(), host.cmd);
+    host.submit_and_wait();
+    executor.completed(number);
+    uploads.release();
+    EXPECT_EQ(uploads.staging_bytes(), 0u);
+    EXPECT_EQ(context().immediate_submissions(), before);
+    const float* v = static_cast<const float*>(out.mapped());
+    for (uint32_t i = 0; i < n; ++i) ASSERT_FLOAT_EQ(v[i], float(3 * i));
+}
+
 TEST_F(Compute, AHostFrameNotReportedCompletedIsAnErrorWhenItsSlotComesRound) {
     const uint32_t w = 8, h = 8;
     HostCommands host(context());

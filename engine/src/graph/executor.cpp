@@ -541,6 +541,7 @@ void GraphExecutor::submit(const CompiledGraph& graph, const SubmitSync& sync) {
     submit.pSignalSemaphoreInfos = sync.signal.data();
     VkResult submitted = context_.faults().take(vk::Fault::DeviceLost);
     if (submitted == VK_SUCCESS) {
+        const auto queue_lock = context_.lock_queue();
         submitted = vkQueueSubmit2(context_.queue(), 1, &submit, frame.fence);
     }
     if (submitted == VK_ERROR_DEVICE_LOST) {

@@ -153,7 +153,11 @@ bool Swapchain::present(const SwapchainImage& image, VkExtent2D window_extent) {
     info.swapchainCount = 1;
     info.pSwapchains = &swapchain_;
     info.pImageIndices = &image.index;
-    const VkResult r = vkQueuePresentKHR(context_.queue(), &info);
+    VkResult r = VK_SUCCESS;
+    {
+        const auto queue_lock = context_.lock_queue();
+        r = vkQueuePresentKHR(context_.queue(), &info);
+    }
     const bool resized =
         window_extent.width != extent_.width || window_extent.height != extent_.height;
     if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR || resized) {

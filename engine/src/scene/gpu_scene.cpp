@@ -9,51 +9,56 @@
 namespace eng::scene {
 namespace {
 
-vk::Image make_texture(vk::Context& context, uint32_t w, uint32_t h, bool srgb,
-                       std::span<const std::byte> rgba, const std::string& name) {
+vk::Image make_texture(vk::Context& context, vk::UploadBatch& uploads, uint32_t w, uint32_t h,
+                       bool srgb, std::span<const std::byte> rgba, const std::string& name) {
     vk::ImageDesc desc;
     desc.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
     desc.extent = {w, h, 1};
     desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     desc.name = name;
     vk::Image image(context, desc);
-    vk::upload_image(context, image, rgba, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    uploads.image(image, rgba, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     return image;
 }
 
 }  // namespace
 
-GpuScene::GpuScene(vk::Context& context, const Scene& scene) : scene_(scene) {
+GpuScene::GpuScene(vk::Context& context, const Scene& scene, vk::UploadBatch* host_uploads)
+    : scene_(scene) {
     if (scene.vertices.empty() || scene.indices.empty()) {
         fail("scene '{}' has no triangles to render", scene.name);
     }
+    vk::UploadBatch own(context);
+    vk::UploadBatch& uploads = host_uploads ? *host_uploads : own;
     vertices_ = vk::Buffer(context,
                            {scene.vertices.size() * sizeof(Vertex),
                             VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                             vk::MemoryUsage::GpuOnly, scene.name + " vertices"});
-    vk::upload_buffer(context, vertices_, vk::as_bytes(scene.vertices));
+    uploads.buffer(vertices_, vk::as_bytes(scene.vertices));
     indices_ =
         vk::Buffer(context, {scene.indices.size() * sizeof(uint32_t),
                              VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
                                  VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                              vk::MemoryUsage::GpuOnly, scene.name + " indices"});
-    vk::upload_buffer(context, indices_, vk::as_bytes(scene.indices));
+    uploads.buffer(indices_, vk::as_bytes(scene.indices));
     for (const Texture& t : scene.textures) {
         if (t.rgba8.size() != size_t(t.width) * t.height * 4 || t.width == 0) {
             fail("scene '{}': texture '{}' has {} bytes for {}x{} texels", scene.name, t.name,
                  t.rgba8.size(), t.width, t.height);
         }
-        textures_.push_back(make_texture(context, t.width, t.height, t.srgb,
+        textures_.push_back(make_texture(context, uploads, t.width, t.height, t.srgb,
                                          std::as_bytes(std::span(t.rgba8)), "texture " + t.name));
     }
     const uint8_t white[4] = {255, 255, 255, 255};
-    white_ = make_texture(context, 1, 1, true, std::as_bytes(std::span(white)), "texture white");
+    white_ = make_texture(context, uploads, 1, 1, true, std::as_bytes(std::span(white)),
+                          "texture white");
     vk::SamplerDesc s;
     s.address = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     s.max_anisotropy = 8.0f;
     s.name = "scene sampler";
     sampler_ = vk::Sampler(context, s);
+    if (!host_uploads) own.submit_and_wait();
 }
 
 vk::VertexInput GpuScene::vertex_input() {

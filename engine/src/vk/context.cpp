@@ -282,6 +282,7 @@ Context::Context(const ExternalDevice& external, const DeviceRequirements& modul
     queue_ = external.queue;
     queue_family_ = external.queue_family;
     debug_utils_ = external.debug_utils;
+    if (external.queue_mutex) queue_mutex_ = external.queue_mutex;
     enabled_features_ = external.enabled_features;
     enabled_extensions_ = external.enabled_extensions;
     info_ = read_info(physical_);
@@ -616,7 +617,12 @@ void Context::immediate(const std::function<void(VkCommandBuffer)>& record) {
     VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
     submit.commandBufferInfoCount = 1;
     submit.pCommandBufferInfos = &cmd_info;
-    VkResult result = vkQueueSubmit2(queue_, 1, &submit, fence);
+    VkResult result = VK_SUCCESS;
+    {
+        const auto queue_lock = lock_queue();
+        result = vkQueueSubmit2(queue_, 1, &submit, fence);
+        ++immediate_submissions_;
+    }
     if (result == VK_SUCCESS) result = vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX);
     vkDestroyFence(device_, fence, nullptr);
     vkFreeCommandBuffers(device_, immediate_pool_, 1, &cmd);
@@ -625,6 +631,10 @@ void Context::immediate(const std::function<void(VkCommandBuffer)>& record) {
         throw_device_lost("an upload or readback");
     }
     ENG_VK_CHECK(result);
+}
+
+std::unique_lock<std::mutex> Context::lock_queue() const {
+    return std::unique_lock<std::mutex>(*queue_mutex_);
 }
 
 void Context::wait_idle() const {

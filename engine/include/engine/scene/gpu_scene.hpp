@@ -12,6 +12,10 @@
 #include "engine/vk/pipeline.hpp"
 #include "engine/vk/resources.hpp"
 
+namespace eng::vk {
+class UploadBatch;
+}
+
 namespace eng::rg {
 class NodeContext;
 }
@@ -20,7 +24,10 @@ namespace eng::scene {
 
 class GpuScene {
 public:
-    GpuScene(vk::Context& context, const Scene& scene);
+    // Uploads at once (Context::immediate) without a batch; with one, the uploads wait in it
+    // for the host to record them into its own command buffer (vk::UploadBatch): draw nothing
+    // of the scene before that command buffer.
+    GpuScene(vk::Context& context, const Scene& scene, vk::UploadBatch* uploads = nullptr);
 
     const Scene& scene() const { return scene_; }
     VkBuffer vertex_buffer() const { return vertices_.handle(); }

@@ -55,6 +55,11 @@ struct ExternalDevice {
     // there, so that validation messages (when the host enabled the layer) are counted in
     // Context::validation() as well. Without it the engine cannot see them (see ValidationLog).
     bool debug_utils = false;
+    // The host's lock of `queue` (Vulkan requires external synchronization of a queue): the
+    // engine holds it around every vkQueueSubmit of its own (Context::immediate, the executor's
+    // own frames), so that a host that submits from another thread can share the queue. Null:
+    // the host promises not to submit while the engine does (one thread for both).
+    std::mutex* queue_mutex = nullptr;
 };
 
 struct DeviceInfo {
@@ -131,8 +136,16 @@ public:
     void begin_label(VkCommandBuffer cmd, std::string_view label) const;
     void end_label(VkCommandBuffer cmd) const;
 
-    // Records `record` into a one-time command buffer, submits it and waits.
+    // Records `record` into a one-time command buffer, submits it and waits. On a lent device
+    // this submits to the host's queue (under ExternalDevice::queue_mutex): a host that wants no
+    // submission of the engine's records uploads into its own command buffer (UploadBatch).
     void immediate(const std::function<void(VkCommandBuffer)>& record);
+    // Held around every submission to queue(): the host's ExternalDevice::queue_mutex, or the
+    // context's own.
+    std::unique_lock<std::mutex> lock_queue() const;
+    // How many immediate() submissions this context has made (a host checks that its frames
+    // made none).
+    uint64_t immediate_submissions() const { return immediate_submissions_.load(); }
     // Waits for the device to be idle; returns at once when the device is lost.
     void wait_idle() const;
 
@@ -167,6 +180,9 @@ private:
     DeviceFaults faults_;
     std::unique_ptr<Allocator> allocator_;
     std::mutex immediate_mutex_;
+    mutable std::mutex own_queue_mutex_;
+    std::atomic<uint64_t> immediate_submissions_{0};
+    std::mutex* queue_mutex_ = &own_queue_mutex_;
 
     PFN_vkSetDebugUtilsObjectNameEXT set_object_name_ = nullptr;
     PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label_ = nullptr;

@@ -1,9 +1,12 @@
 #pragma once
 // Staging uploads and readbacks, outside the render graph (scene loading, tests, image output).
-// Each call submits and waits; `layout` is the layout the image is in before and after.
+// The free functions submit and wait (Context::immediate); `layout` is the layout the image is in
+// before and after. UploadBatch records uploads into a command buffer the caller submits.
 #include <vulkan/vulkan.h>
 
 #include <cstddef>
+#include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -12,6 +15,39 @@ namespace eng::vk {
 class Context;
 class Buffer;
 class Image;
+
+// Uploads that a host records into its own command buffer: add() writes the data into staging
+// buffers at once; record(cmd) records the copies added since the last record(), each followed
+// by a barrier that makes it visible to every later command (and leaves images in their final
+// layout); release() frees the staging once the host's submission of those commands has
+// finished (the destructor does too: destroy the batch only after that). submit_and_wait() is
+// record() into Context::immediate, for the engine's own device.
+class UploadBatch {
+public:
+    explicit UploadBatch(Context& context);
+    ~UploadBatch();
+    UploadBatch(const UploadBatch&) = delete;
+    UploadBatch& operator=(const UploadBatch&) = delete;
+
+    void buffer(const Buffer& buffer, std::span<const std::byte> data, VkDeviceSize offset = 0);
+    // Mip 0 of every layer (tightly packed, layer after layer); the image goes from UNDEFINED
+    // to `final_layout`.
+    void image(const Image& image, std::span<const std::byte> data, VkImageLayout final_layout);
+
+    void record(VkCommandBuffer cmd);
+    void submit_and_wait();
+    void release();
+    // Copies added and not yet recorded.
+    size_t pending() const { return copies_.size(); }
+    // Staging bytes held (recorded or not) until release().
+    VkDeviceSize staging_bytes() const { return staging_bytes_; }
+
+private:
+    Context& context_;
+    std::vector<std::unique_ptr<Buffer>> staging_;
+    std::vector<std::function<void(VkCommandBuffer)>> copies_;
+    VkDeviceSize staging_bytes_ = 0;
+};
 
 void upload_buffer(Context& context, const Buffer& buffer, std::span<const std::byte> data,
                    VkDeviceSize offset = 0);
