@@ -20,6 +20,19 @@ add_test(NAME Package.AHostFindsTheInstalledPackageBuildsAgainstItAndRunsTheGi
 set_tests_properties(Package.AHostFindsTheInstalledPackageBuildsAgainstItAndRunsTheGi PROPERTIES
                      LABELS gpu ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 300)
 
+# samples/host: its own instance, device, G-buffer pass and meshes; the GI from the package.
+add_test(NAME Package.TheHostSampleBuildsAgainstTheInstalledPackageAndLightsItsRoom
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD=${PROJECT_BINARY_DIR}
+                 -DHOST_SOURCE=${PROJECT_SOURCE_DIR}/samples/host
+                 -DWORK=${PROJECT_BINARY_DIR}/test-output/PackageHostSample
+                 -DCXX=${CMAKE_CXX_COMPILER}
+                 -DHOST_FLAGS=${host_flags}
+                 -DSAMPLE=ON
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_package_test.cmake)
+set_tests_properties(Package.TheHostSampleBuildsAgainstTheInstalledPackageAndLightsItsRoom
+                     PROPERTIES LABELS gpu ENVIRONMENT "XDG_RUNTIME_DIR=/tmp" TIMEOUT 300)
+
 add_test(NAME Package.AHostAddsTheSourceTreeAsASubdirectoryWithoutCollisions
          COMMAND ${CMAKE_COMMAND} -DHOST_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/subdir_host
                  -DLPV_SOURCE=${PROJECT_SOURCE_DIR}

@@ -1,6 +1,7 @@
 # cmake -P: install ${BUILD} into ${WORK}/staging, move it to ${WORK}/prefix, build
-# ${HOST_SOURCE} against ${WORK}/prefix in ${WORK}/host and run it. Fails on the first step that
-# fails, with that step's output.
+# ${HOST_SOURCE} against ${WORK}/prefix in ${WORK}/host and run it: tests/package/host's two
+# checks, or with -DSAMPLE=ON samples/host's lpv_host (which writes ${WORK}/indirect.pfm). Fails
+# on the first step that fails, with that step's output.
 function(step what)
     execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE out)
     if(NOT result EQUAL 0)
@@ -23,7 +24,15 @@ step("configure the host" ${CMAKE_COMMAND} -S ${HOST_SOURCE} -B ${WORK}/host -G 
      -DCMAKE_CXX_FLAGS=${HOST_FLAGS} -DCMAKE_EXE_LINKER_FLAGS=${HOST_FLAGS})
 step("build the host" ${CMAKE_COMMAND} --build ${WORK}/host)
 # Run from elsewhere than either tree: the SPIR-V travels inside the libraries.
-step("run the CPU maths alone" ${WORK}/host/lpv_core_check)
-message(STATUS "${step_output}")
-step("run the host" ${WORK}/host/lpv_host_check)
-message(STATUS "${step_output}")
+if(SAMPLE)
+    step("run the host sample" ${WORK}/host/lpv_host ${WORK}/indirect.pfm)
+    message(STATUS "${step_output}")
+    if(NOT EXISTS ${WORK}/indirect.pfm)
+        message(FATAL_ERROR "the host sample wrote no image")
+    endif()
+else()
+    step("run the CPU maths alone" ${WORK}/host/lpv_core_check)
+    message(STATUS "${step_output}")
+    step("run the host" ${WORK}/host/lpv_host_check)
+    message(STATUS "${step_output}")
+endif()

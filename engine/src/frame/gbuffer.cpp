@@ -27,8 +27,8 @@ void check_gbuffer_image(const rg::RenderGraph& graph, std::string_view name, Vk
     }
     const rg::ImageInfo& info = graph.resource(graph.blackboard().image(name).index).image;
     if (info.format != format) {
-        fail("{}: '{}' is {}, but the G-buffer contract (engine/frame/gbuffer.hpp) needs {}",
-             consumer, name, describe(info.format), describe(format));
+        fail("{}: '{}' is {}, but the frame contract (engine/frame/gbuffer.hpp) needs {}", consumer,
+             name, describe(info.format), describe(format));
     }
     if (info.type != VK_IMAGE_TYPE_2D || info.extent.width != extent.width ||
         info.extent.height != extent.height) {

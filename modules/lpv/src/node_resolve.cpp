@@ -2,6 +2,8 @@
 // G-buffer (see shaders/lpv/resolve.comp). Reads the G-buffer under the instance's bindings
 // (checked against the frame contract, engine/frame/gbuffer.hpp); writes the indirect layer
 // (lighting.indirect by default), which direct.compose adds.
+#include <optional>
+
 #include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
@@ -26,11 +28,19 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     eng::frame::check_gbuffer_image(graph, io.albedo, eng::frame::kAlbedoFormat, r, node);
     eng::frame::check_gbuffer_image(graph, io.normal, eng::frame::kNormalFormat, r, node);
     eng::frame::check_gbuffer_image(graph, io.depth, eng::frame::kDepthFormat, r, node);
+    // A host's own target, imported and put under the binding, is written in place; anything
+    // else already there is another instance's output.
+    std::optional<ImageHandle> target;
     if (bb.has(io.indirect)) {
-        eng::fail(
-            "{}: '{}' is already on the blackboard (another GI instance's output?); give "
-            "each instance its own Bindings::indirect",
-            node, io.indirect);
+        const ImageHandle h = bb.image(io.indirect);
+        if (graph.resource(h.index).lifetime != eng::rg::Lifetime::Imported) {
+            eng::fail(
+                "{}: '{}' is already on the blackboard (another GI instance's output?); "
+                "give each instance its own Bindings::indirect",
+                node, io.indirect);
+        }
+        eng::frame::check_gbuffer_image(graph, io.indirect, eng::frame::kHdrFormat, r, node);
+        target = h;
     }
     struct Data {
         ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
@@ -44,9 +54,10 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
             for (int i = 0; i < kVolumeImages; ++i) {
                 d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             }
-            d.out = b.write(b.create_image(
-                io.indirect,
-                eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, r.width, r.height)));
+            d.out = b.write(target ? *target
+                                   : b.create_image(io.indirect, eng::rg::ImageInfo::image_2d(
+                                                                     eng::frame::kHdrFormat,
+                                                                     r.width, r.height)));
         },
         [this, f, r](const Data& d, eng::rg::NodeContext& ctx) {
             ctx.bind(ctx.compute_pipeline("lpv/resolve.comp"), {{0, ctx.uniform(f->uniforms)},
