@@ -61,7 +61,11 @@ head_bin=$root/build/ci/samples/scenes/lpv_scenes
 
 log=$scratch/ab-$(date +%Y%m%d-%H%M%S).log
 run() {  # side binary
-    "$2" --headless --frames "$frames" --layers none "${args[@]}" 2>&1 |
+    # Both sides build the GI every frame (a binary that can reuse its volumes is told not to,
+    # unless the arguments after -- say otherwise): the A/B times the work, not its absence.
+    local extra=()
+    if "$2" --help 2>&1 | grep -q -- '--reuse'; then extra=(--reuse off); fi
+    "$2" --headless --frames "$frames" --layers none "${extra[@]}" "${args[@]}" 2>&1 |
         awk -v side="$1" -v warm=2 '
             /^frame [0-9]+\/[0-9]+:/ {
                 split($2, f, "/"); if (f[1] + 0 <= warm) next

@@ -101,6 +101,7 @@ struct Bench {
         : o(options), context(c), scene(s), renderer(c, s) {
         base.width = o.width;
         base.height = o.height;
+        base.lpv.reuse = false;  // the tables time the GI's nodes in every frame
         if (o.quick) {
             base.shadows.resolution = 256;
         }
@@ -392,6 +393,51 @@ int run(const Options& o) {
     }
     results["roofline"] = jr;
 
+    // --- GI updated only when needed: a camera-only frame against one that rebuilds --------
+    // Two renderers in interleaved frames: one rebuilds the volumes every frame, the other has
+    // Settings::reuse on and a camera that moves a millimetre a frame (within a cell).
+    bench::Table reuse_table{"GI updated only when needed: whole GPU frame (ms)",
+                             {"frame", "ms", "GI nodes run", "vs rebuilt"},
+                             {}};
+    {
+        samples::Renderer reusing(context, scene);
+        reusing.settings = bench.base;
+        reusing.settings.lpv.reuse = true;
+        bench.renderer.settings = bench.base;
+        eng::scene::Camera camera =
+            scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
+        const eng::scene::DirectionalLight sun =
+            scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
+        samples::TimingStats rebuilt, camera_only;
+        size_t rebuilt_nodes = 0, reused_nodes = 0;
+        const auto total = [](const samples::Renderer& r, size_t& gi_nodes) {
+            double ms = 0;
+            gi_nodes = 0;
+            for (const auto& t : r.timings()) {
+                ms += t.ms;
+                if (t.name.starts_with("lpv.")) ++gi_nodes;
+            }
+            return ms;
+        };
+        for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
+            bench.renderer.render(camera, sun);
+            camera.position.x += 1e-3f;
+            reusing.render(camera, sun);
+            if (f < o.warmup) continue;
+            rebuilt.add_frame(total(bench.renderer, rebuilt_nodes));
+            camera_only.add_frame(total(reusing, reused_nodes));
+            if (!reusing.lpv().last_frame_reused()) {
+                eng::fail("the camera-only frame {} rebuilt its volumes", f);
+            }
+        }
+        const double a = rebuilt.frame().median, b = camera_only.frame().median;
+        reuse_table.rows.push_back({"rebuilt every frame (reuse off)", fmt::format("{:.1f}", a),
+                                    std::to_string(rebuilt_nodes), "1"});
+        reuse_table.rows.push_back({"camera-only frame (reuse on)", fmt::format("{:.1f}", b),
+                                    std::to_string(reused_nodes), fmt::format("{:.2f}x", b / a)});
+        results["reuse"] = json{{"rebuilt_ms", a}, {"camera_only_ms", b}};
+    }
+
     // --- Figures 3 and 4 ----------------------------------------------------------------------
     auto frame = [&](samples::RenderSettings s) {
         bench.renderer.settings = s;
@@ -424,7 +470,7 @@ int run(const Options& o) {
 
     // --- Output -----------------------------------------------------------------------------
     markdown += t1.markdown() + "\n" + t2.markdown() + "\n" + t3.markdown() + "\n" +
-                derived.markdown() + "\n" + roof.markdown() + "\n";
+                derived.markdown() + "\n" + roof.markdown() + "\n" + reuse_table.markdown() + "\n";
     std::fputs(("\n" + markdown).c_str(), stdout);
     bench::write_text(o.out / "tables.md", markdown);
     bench::write_text(o.out / "table1.csv", t1.csv());

@@ -287,6 +287,7 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
     renderer.settings = o.render;
     const Frame frame = initial_frame(o, scene);
     samples::TimingStats stats;
+    uint32_t reused_frames = 0;
     for (uint32_t i = 0; i < o.frames; ++i) {
         const auto start = std::chrono::steady_clock::now();
         renderer.render(frame.camera, frame.sun,
@@ -301,9 +302,18 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
             total += t.ms;
         }
         stats.add_frame(total);
-        fmt::print("frame {}/{}: {} (wall {:.0f} ms)\n", i + 1, o.frames, timing_line(times), wall);
+        const bool reused = renderer.settings.gi && renderer.lpv().last_frame_reused();
+        fmt::print("frame {}/{}: {} (wall {:.0f} ms){}\n", i + 1, o.frames, timing_line(times),
+                   wall, reused ? ", GI volumes reused" : "");
+        reused_frames += reused ? 1 : 0;
     }
     fmt::print("\nsummary over {} frames:\n{}", o.frames, stats.table());
+    if (reused_frames > 0) {
+        fmt::print(
+            "GI volumes reused in {} of {} frames (the sun, the geometry, the settings and "
+            "the cascades did not change; --reuse off builds them every frame)\n",
+            reused_frames, o.frames);
+    }
     if (o.print_graph) fmt::print("\n{}", renderer.dump_text());
     if (!o.graph_dot.empty()) {
         std::FILE* f = std::fopen(o.graph_dot.c_str(), "w");

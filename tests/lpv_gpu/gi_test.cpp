@@ -124,6 +124,7 @@ TEST_F(Gi, CascadesStayPutForSubCellMovesAndShiftByWholeCells) {
     samples::Renderer r(context(), atrium);
     r.settings = cornell_settings();
     r.settings.lpv.cell_size = 0.25f;
+    r.settings.lpv.reuse = false;  // rebuilt: the placement, not the kept copy, is under test
     const uint32_t n = r.settings.lpv.grid, width = n * r.settings.lpv.cascades;
     scene::Camera camera = atrium.cameras[0];
     const float cell = r.settings.lpv.cell_size;

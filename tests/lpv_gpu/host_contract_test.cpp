@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <map>
 
@@ -299,6 +300,76 @@ TEST_F(HostContract, AnEngineSceneUploadedThroughTheHostsBatchSubmitsNothingItse
     auto rb = read(*graph, eng::frame::kIndirect);
     run(*graph);
     EXPECT_LT(relative_difference(rb->image(), reference), 1e-6);
+}
+
+bool bit_identical(const img::Image& a, const img::Image& b) {
+    return a.width == b.width && a.height == b.height &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
+}
+
+TEST_F(HostContract, ACameraOnlyFrameReusesTheVolumesAndIsBitIdenticalToARebuiltOne) {
+    // Fixed-point atomics: a rebuild adds in whatever order, and integer adds do not care.
+    gi_->settings.atomics = lpv::Atomics::FixedPoint;
+    const scene::CameraMatrices camera = view(cornell_);
+    const img::Image first = indirect(camera);
+    EXPECT_FALSE(gi_->last_frame_reused());
+    // The camera moves by a hundredth of the finest cell: the cascades stay where they were.
+    const float cell = gi_->cascades().at(0).cell_size;
+    const scene::CameraMatrices moved = view(cornell_, glm::vec3(0.01f * cell, 0.0f, 0.0f));
+    const img::Image reused = indirect(moved);
+    EXPECT_TRUE(gi_->last_frame_reused());
+    // The same frame rebuilt.
+    auto graph = graph_with_gbuffer(moved);
+    lpv::FrameInputs in = inputs(moved);
+    in.rebuild = true;
+    gi_->add(*graph, in);
+    EXPECT_FALSE(gi_->last_frame_reused());
+    auto rb = read(*graph, eng::frame::kIndirect);
+    run(*graph);
+    EXPECT_TRUE(bit_identical(reused, rb->image()));
+    EXPECT_GT(relative_difference(reused, first), 0.0) << "the camera moved: the pixels differ";
+    EXPECT_GT(mean_rgb(reused), 0.0);
+}
+
+TEST_F(HostContract, TheVolumesAreRebuiltWhenTheSunTheSettingsTheCascadesOrTheGeometryChange) {
+    const scene::CameraMatrices camera = view(cornell_);
+    const auto frame = [&](const lpv::FrameInputs& in) {
+        auto graph = graph_with_gbuffer(in.camera);
+        gi_->add(*graph, in);
+        run(*graph);
+        return gi_->last_frame_reused();
+    };
+    lpv::FrameInputs in = inputs(camera);
+    EXPECT_FALSE(frame(in));
+    EXPECT_TRUE(frame(in));
+    in.sun.direction = glm::normalize(in.sun.direction + glm::vec3(0.01f, 0.0f, 0.0f));
+    EXPECT_FALSE(frame(in)) << "sun";
+    EXPECT_TRUE(frame(in));
+    gi_->settings.propagations = 8;
+    EXPECT_FALSE(frame(in)) << "settings";
+    EXPECT_TRUE(frame(in));
+    // The finest cascade placed a cell further (as a camera moving out of its cell does, in a
+    // scene larger than the cascade; the Cornell box is not).
+    lpv::FrameInputs moved = in;
+    moved.cascades = gi_->cascades();
+    EXPECT_TRUE(frame(moved)) << "the same placement, given explicitly";
+    moved.cascades[0].origin.x += moved.cascades[0].cell_size;
+    EXPECT_FALSE(frame(moved)) << "cascades";
+    EXPECT_TRUE(frame(moved));
+    // Host geometry: version 0 never reuses; the same version does; a new one rebuilds.
+    lpv::FrameInputs host = in;
+    host.scene = nullptr;
+    host.geometry = gpu_scene_->geometry();
+    EXPECT_FALSE(frame(host));
+    EXPECT_FALSE(frame(host)) << "version 0: unknown";
+    host.geometry->version = 7;
+    EXPECT_FALSE(frame(host));
+    EXPECT_TRUE(frame(host));
+    host.geometry->version = 8;
+    EXPECT_FALSE(frame(host)) << "geometry changed";
+    gi_->settings.reuse = false;
+    EXPECT_FALSE(frame(host));
+    EXPECT_FALSE(frame(host)) << "reuse off";
 }
 
 TEST_F(HostContract, ABrokenMeshDrawIsANamedError) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/frame/gbuffer.hpp"
+#include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "engine/vk/context.hpp"
 #include "frame.hpp"
@@ -238,12 +239,129 @@ void LpvModule::add_propagation(RenderGraph& graph, const FramePtr& f, Propagato
 eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& inputs) {
     set_frame(inputs);
     const FramePtr f = frame_;
-    add_rsm(graph, f);
-    add_voxelize(graph, f);
-    add_injection(graph, f, f->settings.injection);
-    add_propagation(graph, f, f->settings.propagator);
+    last_reused_ = can_reuse(*f, inputs);
+    if (last_reused_) {
+        import_kept(graph, *f);
+    } else {
+        add_rsm(graph, f);
+        add_voxelize(graph, f);
+        add_injection(graph, f, f->settings.injection);
+        add_propagation(graph, f, f->settings.propagator);
+        if (f->settings.reuse) keep_volumes(graph, f, inputs);
+    }
     add_resolve(graph, f);
     return graph.blackboard().image(instance_.bindings.indirect);
+}
+
+namespace {
+
+bool same_cascades(const std::vector<CascadeGrid>& a, const std::vector<CascadeGrid>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i) {
+        if (a[i].origin != b[i].origin || a[i].cell_size != b[i].cell_size || a[i].n != b[i].n) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// Written by a copy, sampled by the resolve, read back by whoever captures the accumulation.
+constexpr VkImageUsageFlags kKeptUsage =
+    VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+
+// Where every frame leaves the kept volumes, and where the next finds them.
+const eng::rg::ResourceState kKeptState{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
+
+}  // namespace
+
+bool LpvModule::can_reuse(const Frame& f, const FrameInputs& inputs) const {
+    if (!f.settings.reuse || inputs.rebuild || !kept_.valid) return false;
+    const bool same_geometry =
+        inputs.scene ? inputs.scene == kept_.scene
+                     : inputs.geometry && inputs.geometry->version != 0 && !kept_.scene &&
+                           inputs.geometry->version == kept_.geometry_version;
+    const eng::scene::DirectionalLight& a = inputs.sun;
+    const eng::scene::DirectionalLight& b = kept_.sun;
+    return same_geometry && f.settings == kept_.settings && a.direction == b.direction &&
+           a.color == b.color && a.irradiance == b.irradiance &&
+           same_cascades(f.cascades, kept_.cascades) && f.volume_info() == kept_.info;
+}
+
+void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameInputs& inputs) {
+    const eng::rg::ImageInfo info = f->volume_info();
+    if (!kept_.accum[0] || !(kept_.info == info)) {
+        for (size_t i = 0; i < kept_.accum.size(); ++i) {
+            eng::vk::ImageDesc d;
+            d.type = VK_IMAGE_TYPE_3D;
+            d.format = info.format;
+            d.extent = info.extent;
+            d.usage = kKeptUsage;
+            d.name = f->names.accum[i] + ".kept";
+            kept_.accum[i] = std::make_unique<eng::vk::Image>(context_, d);
+        }
+        kept_.info = info;
+        kept_.fresh = true;
+    }
+    struct Data {
+        eng::rg::ImageHandle from[4], to[4];
+    };
+    auto& bb = graph.blackboard();
+    eng::rg::ImageHandle kept[4];
+    for (size_t i = 0; i < 4; ++i) {
+        eng::rg::ImportedImage im;
+        im.image = kept_.accum[i]->handle();
+        im.view = kept_.accum[i]->view();
+        im.info = eng::rg::ImageInfo::image_3d(info.format, info.extent.width, info.extent.height,
+                                               info.extent.depth);
+        im.usage = kKeptUsage;
+        im.initial = kept_.fresh ? eng::rg::ResourceState{} : kKeptState;
+        im.final = kKeptState;
+        kept[i] =
+            graph.import_image(f->names.accum[i] + ".kept", im, eng::rg::Lifetime::Persistent);
+    }
+    const VkExtent3D extent = info.extent;
+    graph.add_transfer_node<Data>(
+        f->names("keep"),
+        [&](eng::rg::NodeBuilder& b, Data& d) {
+            for (size_t i = 0; i < 4; ++i) {
+                d.from[i] = b.read(bb.image(f->names.accum[i]), eng::rg::Usage::TransferSrc);
+                d.to[i] = b.write(kept[i], eng::rg::Usage::TransferDst);
+            }
+        },
+        [extent](const Data& d, eng::rg::NodeContext& ctx) {
+            for (size_t i = 0; i < 4; ++i) {
+                VkImageCopy region{};
+                region.srcSubresource =
+                    region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+                region.extent = extent;
+                vkCmdCopyImage(ctx.cmd(), ctx.image(d.from[i]), ctx.layout(d.from[i]),
+                               ctx.image(d.to[i]), ctx.layout(d.to[i]), 1, &region);
+            }
+        });
+    kept_.valid = true;
+    kept_.fresh = false;
+    kept_.settings = f->settings;
+    kept_.sun = inputs.sun;
+    kept_.cascades = f->cascades;
+    kept_.scene = inputs.scene;
+    kept_.geometry_version = inputs.geometry ? inputs.geometry->version : 0;
+}
+
+void LpvModule::import_kept(RenderGraph& graph, const Frame& f) {
+    for (size_t i = 0; i < 4; ++i) {
+        eng::rg::ImportedImage im;
+        im.image = kept_.accum[i]->handle();
+        im.view = kept_.accum[i]->view();
+        im.info = eng::rg::ImageInfo::image_3d(kept_.info.format, kept_.info.extent.width,
+                                               kept_.info.extent.height, kept_.info.extent.depth);
+        im.usage = kKeptUsage;
+        im.initial = kKeptState;
+        im.final = kKeptState;
+        graph.blackboard().put(f.names.accum[i], graph.import_image(f.names.accum[i] + ".kept", im,
+                                                                    eng::rg::Lifetime::Persistent));
+    }
 }
 
 void LpvModule::set_frame(const FrameInputs& inputs) {

@@ -52,6 +52,10 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
         "--emitter-mask", "on|off",
         "leave out light from emitters facing the receiver's way (no self-lighting) [on]",
         [&](const std::string& v) { r.lpv.emitter_mask = Cli::to_bool("--emitter-mask", v); });
+    cli.option("--reuse", "on|off",
+               "GI updated only when needed: reuse the last volumes while the sun, the geometry, "
+               "the settings and the cascades' placement stay the same [on]",
+               [&](const std::string& v) { r.lpv.reuse = Cli::to_bool("--reuse", v); });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {

@@ -85,22 +85,24 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
     auto graph = std::make_unique<eng::rg::RenderGraph>();
     registry_.build(*graph, "direct", "default");
     if (settings.gi) {
-        // The GI through the registry, as a host composes stages by name: the RSM and the
-        // voxelization, the injection and the propagator chosen on their own, the resolve.
+        // The GI's typed route (LpvModule::add: the configured injection and propagator; the
+        // registry's stages do the same by name, tests/lpv_gpu/host_contract_test.cpp). A frame
+        // that reads the GI's intermediate volumes, or times extra GI nodes, builds them even
+        // where Settings::reuse would keep the last ones.
         lpv_->settings = settings.lpv;
         lpv::FrameInputs in;
         in.scene = gpu_scene_.get();
         in.camera = matrices;
         in.sun = sun;
         in.resolution = size;
-        lpv_->set_frame(in);
-        const lpv::Names& n = lpv_->names();
-        const std::string& stage = lpv_->instance().stage;
-        registry_.build_node(*graph, n("rsm"));
-        registry_.build_node(*graph, n("voxelize"));
-        registry_.build(*graph, stage + ".injection", lpv::to_string(settings.lpv.injection));
-        registry_.build(*graph, stage + ".propagation", lpv::to_string(settings.lpv.propagator));
-        registry_.build_node(*graph, n("resolve"));
+        const std::string internal = lpv_->instance().name + ".";
+        in.rebuild = !settings.extra_nodes.empty();
+        for (const std::string& layer : capture) {
+            if (layer.starts_with(internal) && !layer.starts_with(internal + "accum.")) {
+                in.rebuild = true;
+            }
+        }
+        lpv_->add(*graph, in);
     }
     for (const std::string& node : settings.extra_nodes) {
         registry_.build_node(*graph, node);

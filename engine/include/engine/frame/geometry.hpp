@@ -74,6 +74,10 @@ struct Geometry {
     // The bounds without the few tall or far things that stand out of the rest (for the automatic
     // cell size; scene::robust_bounds for a Scene). Empty: the bounds.
     std::optional<scene::Bounds> robust_bounds;
+    // Changes whenever what draw() draws changes (a mesh moved, appeared or went): a module that
+    // keeps results across frames (the GI's volumes) reuses them only while it stays the same.
+    // 0: unknown, nothing is reused.
+    uint64_t version = 0;
 };
 
 // Throws eng::Error naming the field and the fix when a draw breaks the mesh contract.

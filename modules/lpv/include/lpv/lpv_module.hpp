@@ -99,6 +99,9 @@ struct FrameInputs {
     // Cascade placement; empty: centred on the camera (tests place them explicitly).
     std::vector<CascadeGrid> cascades;
     DepthConvention depth = DepthConvention::Standard;
+    // Build the volumes this frame even where Settings::reuse could keep the last ones (a frame
+    // that reads the RSM or the injected volumes, which a reusing frame does not make).
+    bool rebuild = false;
 };
 
 // The module's SPIR-V (shaders/lpv/), embedded in it; the module's constructor registers it.
@@ -135,6 +138,10 @@ public:
 
     Settings settings;
 
+    // Whether the last add() resolved from the kept volumes (Settings::reuse) instead of
+    // building them.
+    bool last_frame_reused() const { return last_reused_; }
+
     const Instance& instance() const { return instance_; }
     const Names& names() const { return names_; }
     // Of the last set_frame()/add():
@@ -169,6 +176,11 @@ private:
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
     void check_graphics_path(const char* what) const;
+    // Settings::reuse: whether the frame can resolve from the kept volumes; the copy into them
+    // after a frame's propagation; their import as the accumulation of a frame that reuses them.
+    bool can_reuse(const Frame& f, const FrameInputs& inputs) const;
+    void keep_volumes(eng::rg::RenderGraph& graph, const FramePtr& f, const FrameInputs& inputs);
+    void import_kept(eng::rg::RenderGraph& graph, const Frame& f);
 
     eng::vk::Context& context_;
     Instance instance_;
@@ -179,6 +191,19 @@ private:
         const eng::scene::GpuScene* scene = nullptr;
         eng::scene::Bounds robust;
     } auto_cell_;
+    // The volumes of the last frame that built them, and what they were built from.
+    struct Kept {
+        bool valid = false;
+        bool fresh = true;  // never written: its first import starts from UNDEFINED
+        Settings settings;
+        eng::scene::DirectionalLight sun;
+        std::vector<CascadeGrid> cascades;
+        const eng::scene::GpuScene* scene = nullptr;
+        uint64_t geometry_version = 0;
+        eng::rg::ImageInfo info;
+        std::array<std::unique_ptr<eng::vk::Image>, 4> accum;
+    } kept_;
+    bool last_reused_ = false;
     eng::vk::Sampler point_;
     eng::vk::Sampler linear_;
 };

@@ -64,6 +64,13 @@ struct Settings {
     // Fixed point: the most flux one cascade can hold, in the volumes' units (relative to the sun,
     // LpvModule::volume_scale); 0: what the sun can put into its RSM.
     float max_flux = 0.0f;
+    // GI updated only when needed (LpvModule::add): a frame whose settings, sun, cascade
+    // placement and geometry are those of the last frame that built the volumes resolves from a
+    // copy of that frame's volumes instead of building them again (bit-identical). Camera-only
+    // frames within a cell of the finest cascade are such frames.
+    bool reuse = true;
+
+    bool operator==(const Settings&) const = default;
 };
 
 // The most a flux-compensated propagation step can multiply a volume's total flux by (the 30-face
