@@ -347,46 +347,25 @@ int run(const std::string& out_path) {
     vkEnumeratePhysicalDevices(host.instance, &count, &host.physical);
     if (count == 0) throw std::runtime_error("no Vulkan device");
 
-    // The host's device, enabling what `needs` lists (optional features where supported).
-    eng::vk::FeatureChain supported, enabled;
-    uint32_t ext_count = 0;
-    vkEnumerateDeviceExtensionProperties(host.physical, nullptr, &ext_count, nullptr);
-    std::vector<VkExtensionProperties> exts(ext_count);
-    vkEnumerateDeviceExtensionProperties(host.physical, nullptr, &ext_count, exts.data());
-    const auto has_ext = [&](const std::string& e) {
-        for (const auto& x : exts) {
-            if (e == x.extensionName) return true;
-        }
-        return false;
-    };
-    const bool atomic_float = has_ext(VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
-    vkGetPhysicalDeviceFeatures2(host.physical, supported.chain(atomic_float));
-    std::vector<std::string> extensions = needs.extensions;
-    std::vector<eng::vk::Feature> features = needs.features;
-    for (eng::vk::Feature f : needs.optional_features) {
-        const char* ext = eng::vk::feature_extension(f);
-        if (supported[f] && (!ext || atomic_float)) features.push_back(f);
+    // The host's device, enabling what `needs` lists (GI glue: the optional features where the
+    // device has them, and the extensions the features need).
+    eng::vk::DeviceEnables enables(host.physical, needs);
+    if (!enables.missing().empty()) {
+        std::string missing;
+        for (const auto& m : enables.missing()) missing += " " + m;
+        throw std::runtime_error("the device lacks what the GI needs:" + missing);
     }
-    for (eng::vk::Feature f : features) {
-        enabled[f] = VK_TRUE;
-        const char* ext = eng::vk::feature_extension(f);
-        if (ext && std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
-            extensions.emplace_back(ext);
-        }
-    }
-    std::vector<const char*> ext_names;
-    for (const auto& e : extensions) ext_names.push_back(e.c_str());
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     qi.queueFamilyIndex = host.family;  // lavapipe and most GPUs: family 0 does everything
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    di.pNext = enabled.chain(atomic_float);
+    di.pNext = enables.chain();
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
-    di.enabledExtensionCount = uint32_t(ext_names.size());
-    di.ppEnabledExtensionNames = ext_names.data();
+    di.enabledExtensionCount = uint32_t(enables.extension_names().size());
+    di.ppEnabledExtensionNames = enables.extension_names().data();
     check(vkCreateDevice(host.physical, &di, nullptr, &host.device), "vkCreateDevice");
     vkGetDeviceQueue(host.device, host.family, 0, &host.queue);
     VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -451,8 +430,8 @@ int run(const std::string& out_path) {
         lent.device = host.device;
         lent.queue = host.queue;
         lent.queue_family = host.family;
-        lent.enabled_features = features;
-        lent.enabled_extensions = extensions;
+        lent.enabled_features = enables.features();
+        lent.enabled_extensions = enables.extensions();
         lent.debug_utils = true;
         lent.queue_mutex = &host.queue_mutex;
         eng::vk::Context context(lent, needs);

@@ -1,6 +1,8 @@
 // Device choice, feature checks, host-owned devices and the validation counter.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 
 #include "engine/graph/executor.hpp"
@@ -160,6 +162,34 @@ struct HostDevice {
         return e;
     }
 };
+
+TEST(Context, DeviceEnablesListWhatAHostMustTurnOnAndNameWhatIsMissing) {
+    HostDevice host(false);
+    vk::DeviceRequirements needs = vk::engine_requirements();
+    needs.require(vk::Feature::FragmentStoresAndAtomics)
+        .want(vk::Feature::ShaderBufferFloat32AtomicAdd);
+    {
+        vk::DeviceEnables enables(host.physical, needs);
+        EXPECT_TRUE(enables.missing().empty());
+        const auto& f = enables.features();
+        for (vk::Feature want : {vk::Feature::DynamicRendering, vk::Feature::Synchronization2,
+                                 vk::Feature::FragmentStoresAndAtomics}) {
+            EXPECT_NE(std::find(f.begin(), f.end(), want), f.end()) << vk::feature_name(want);
+        }
+        const auto& e = enables.extensions();
+        EXPECT_NE(std::find(e.begin(), e.end(), VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME), e.end());
+        // An optional feature comes with its extension (lavapipe has float atomics).
+        if (std::find(f.begin(), f.end(), vk::Feature::ShaderBufferFloat32AtomicAdd) != f.end()) {
+            EXPECT_NE(std::find(e.begin(), e.end(), VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME),
+                      e.end());
+        }
+        EXPECT_EQ(enables.extension_names().size(), e.size());
+    }
+    needs.require_extension("VK_LPV_no_such_extension");
+    vk::DeviceEnables lacking(host.physical, needs);
+    ASSERT_EQ(lacking.missing().size(), 1u);
+    EXPECT_EQ(lacking.missing()[0], "extension VK_LPV_no_such_extension");
+}
 
 TEST(Context, RunsOnADeviceTheHostOwns) {
     HostDevice host(true);

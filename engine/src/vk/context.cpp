@@ -81,16 +81,6 @@ VkDebugUtilsMessengerCreateInfoEXT messenger_info(ValidationLog* log) {
     return info;
 }
 
-std::vector<std::string> device_extensions(VkPhysicalDevice device) {
-    uint32_t count = 0;
-    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
-    std::vector<VkExtensionProperties> props(count);
-    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, props.data());
-    std::vector<std::string> names;
-    for (const auto& p : props) names.emplace_back(p.extensionName);
-    return names;
-}
-
 bool contains(const std::vector<std::string>& list, std::string_view name) {
     return std::find(list.begin(), list.end(), name) != list.end();
 }
@@ -486,38 +476,11 @@ void Context::pick_device(const ContextDesc& desc, const DeviceRequirements& req
 }
 
 void Context::create_device(const DeviceRequirements& requirements) {
-    const auto available = device_extensions(physical_);
-    std::vector<std::string> extensions = requirements.extensions;
-    for (const auto& e : requirements.optional_extensions) {
-        if (contains(available, e) && !contains(extensions, e)) extensions.push_back(e);
-    }
-    if (surface_) extensions.emplace_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
-
-    const bool atomic_float = contains(available, VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
-    FeatureChain supported;
-    vkGetPhysicalDeviceFeatures2(physical_, supported.chain(atomic_float));
-    FeatureChain enable;
-    auto turn_on = [&](Feature f) {
-        enable[f] = VK_TRUE;
-        enabled_features_.push_back(f);
-        if (const char* ext = feature_extension(f); ext && !contains(extensions, ext)) {
-            extensions.emplace_back(ext);
-        }
-    };
-    for (Feature f : requirements.features) turn_on(f);
-    for (Feature f : requirements.optional_features) {
-        const char* ext = feature_extension(f);
-        if ((!ext || contains(available, ext)) && supported[f] &&
-            std::find(enabled_features_.begin(), enabled_features_.end(), f) ==
-                enabled_features_.end()) {
-            turn_on(f);
-        }
-    }
-    const bool chain_atomic_float = contains(extensions, VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
-
-    std::vector<const char*> names;
-    for (const auto& e : extensions) names.push_back(e.c_str());
-    enabled_extensions_ = extensions;
+    std::vector<std::string> extra;
+    if (surface_) extra.emplace_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    DeviceEnables enables(physical_, requirements, extra);
+    enabled_features_ = enables.features();
+    enabled_extensions_ = enables.extensions();
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
@@ -526,11 +489,11 @@ void Context::create_device(const DeviceRequirements& requirements) {
     queue.pQueuePriorities = &priority;
 
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    info.pNext = enable.chain(chain_atomic_float);
+    info.pNext = enables.chain();
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queue;
-    info.enabledExtensionCount = static_cast<uint32_t>(names.size());
-    info.ppEnabledExtensionNames = names.data();
+    info.enabledExtensionCount = static_cast<uint32_t>(enables.extension_names().size());
+    info.ppEnabledExtensionNames = enables.extension_names().data();
     ENG_VK_CHECK_NAMED(vkCreateDevice(physical_, &info, nullptr, &device_), info_.name);
     pin_vulkan_libraries_for_leak_checks();
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);

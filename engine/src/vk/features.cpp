@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <string_view>
 
 namespace eng::vk {
 namespace {
@@ -172,6 +173,56 @@ DeviceRequirements engine_requirements() {
         .require_extension(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
     r.want(Feature::SamplerAnisotropy);
     return r;
+}
+
+std::vector<std::string> device_extensions(VkPhysicalDevice device) {
+    uint32_t count = 0;
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
+    std::vector<VkExtensionProperties> props(count);
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &count, props.data());
+    std::vector<std::string> names;
+    for (const auto& p : props) names.emplace_back(p.extensionName);
+    return names;
+}
+
+DeviceEnables::DeviceEnables(VkPhysicalDevice physical, const DeviceRequirements& requirements,
+                             const std::vector<std::string>& extra_extensions) {
+    const auto has = [](const std::vector<std::string>& list, std::string_view name) {
+        return std::find(list.begin(), list.end(), name) != list.end();
+    };
+    const auto available = device_extensions(physical);
+    extensions_ = requirements.extensions;
+    for (const auto& e : requirements.optional_extensions) {
+        if (has(available, e) && !has(extensions_, e)) extensions_.push_back(e);
+    }
+    for (const auto& e : extra_extensions) {
+        if (!has(extensions_, e)) extensions_.push_back(e);
+    }
+    const bool atomic_float = has(available, VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
+    FeatureChain supported;
+    vkGetPhysicalDeviceFeatures2(physical, supported.chain(atomic_float));
+    const auto turn_on = [&](Feature f) {
+        if (std::find(features_.begin(), features_.end(), f) != features_.end()) return;
+        enable_[f] = VK_TRUE;
+        features_.push_back(f);
+        if (const char* ext = feature_extension(f); ext && !has(extensions_, ext)) {
+            extensions_.emplace_back(ext);
+        }
+    };
+    for (Feature f : requirements.features) {
+        const char* ext = feature_extension(f);
+        if (!supported[f] || (ext && !has(available, ext))) missing_.emplace_back(feature_name(f));
+        turn_on(f);
+    }
+    for (Feature f : requirements.optional_features) {
+        const char* ext = feature_extension(f);
+        if ((!ext || has(available, ext)) && supported[f]) turn_on(f);
+    }
+    for (const auto& e : extensions_) {
+        if (!has(available, e)) missing_.push_back("extension " + e);
+    }
+    chain_atomic_float_ = has(extensions_, VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME);
+    for (const auto& e : extensions_) names_.push_back(e.c_str());
 }
 
 }  // namespace eng::vk

@@ -82,7 +82,48 @@ struct DeviceRequirements {
 };
 
 // The engine core's own needs: dynamic rendering and synchronization2 (the render graph),
-// push descriptors (node bindings), geometry shaders and independent blend (layered rendering).
+// maintenance4 (SPIR-V 1.6), push descriptors (node bindings). What only some nodes use
+// (geometry shaders, independent blend) their modules require.
 DeviceRequirements engine_requirements();
+
+// The extensions a physical device offers.
+std::vector<std::string> device_extensions(VkPhysicalDevice device);
+
+// What to enable on `physical` for `requirements`: the required features and extensions, the
+// optional ones where the device has them, and the extension each enabled feature needs. The
+// engine creates its own devices with it; a host that creates the device it lends does too:
+//
+//   eng::vk::DeviceEnables enables(physical, needs);
+//   if (!enables.missing().empty()) ...            // names what the device lacks
+//   VkDeviceCreateInfo info{...};
+//   info.pNext = enables.chain();
+//   info.enabledExtensionCount = uint32_t(enables.extension_names().size());
+//   info.ppEnabledExtensionNames = enables.extension_names().data();
+//   ... vkCreateDevice, then ExternalDevice::enabled_features = enables.features(),
+//   enabled_extensions = enables.extensions().
+class DeviceEnables {
+public:
+    DeviceEnables(VkPhysicalDevice physical, const DeviceRequirements& requirements,
+                  const std::vector<std::string>& extra_extensions = {});
+    DeviceEnables(const DeviceEnables&) = delete;  // extension_names() points into it
+    DeviceEnables& operator=(const DeviceEnables&) = delete;
+
+    // The feature structs for VkDeviceCreateInfo::pNext.
+    VkPhysicalDeviceFeatures2* chain() { return enable_.chain(chain_atomic_float_); }
+    const std::vector<const char*>& extension_names() const { return names_; }
+    const std::vector<Feature>& features() const { return features_; }
+    const std::vector<std::string>& extensions() const { return extensions_; }
+    // Required features and extensions the device does not have, by name ("geometryShader",
+    // "extension VK_KHR_push_descriptor"); empty when it has them all.
+    const std::vector<std::string>& missing() const { return missing_; }
+
+private:
+    FeatureChain enable_;
+    bool chain_atomic_float_ = false;
+    std::vector<Feature> features_;
+    std::vector<std::string> extensions_;
+    std::vector<const char*> names_;
+    std::vector<std::string> missing_;
+};
 
 }  // namespace eng::vk
