@@ -88,6 +88,10 @@ eng::vk::DeviceRequirements device_requirements(Injection injection, Propagator 
     if (injection == Injection::Graphics || graphics(propagator)) {
         r.require(eng::vk::Feature::GeometryShader);  // points into cells, passes into layers
     }
+    if (injection == Injection::Graphics) {
+        // Points placed in their layers by the vertex shader, without the geometry shader.
+        r.want(eng::vk::Feature::ShaderOutputLayer);
+    }
     if (graphics(propagator)) {
         r.require(eng::vk::Feature::IndependentBlend);  // overwritten next volume, added accum
     }

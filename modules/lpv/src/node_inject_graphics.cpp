@@ -4,9 +4,11 @@
 //
 // Reads rsm.flux, rsm.normal, rsm.depth (texelFetch). Writes lpv.injected.r/g/b/m (colour targets
 // 0-3, additive blending, cleared to 0): one point per RSM texel, which the geometry shader places
-// in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp). The geometry volume comes
-// from lpv.voxelize.
+// in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp), or, where the device can
+// write gl_Layer from a vertex shader, the vertex shader itself (inject_points_layer.vert). The
+// geometry volume comes from lpv.voxelize.
 #include "engine/graph/node_context.hpp"
+#include "engine/vk/context.hpp"
 #include "frame.hpp"
 #include "volumes.hpp"
 
@@ -41,8 +43,14 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
         [this, f, count, rsm](const Data& d, eng::rg::NodeContext& ctx) {
             const VkSampler point = point_.handle();
             eng::vk::GraphicsPipelineDesc desc;
-            desc.vertex = "lpv/inject_points.vert";
-            desc.geometry = "lpv/inject_rsm.geom";
+            // A vertex shader that writes gl_Layer where the device allows it: llvmpipe runs a
+            // geometry shader per point several times slower than the vertex shader alone.
+            if (context_.has(eng::vk::Feature::ShaderOutputLayer)) {
+                desc.vertex = "lpv/inject_points_layer.vert";
+            } else {
+                desc.vertex = "lpv/inject_points.vert";
+                desc.geometry = "lpv/inject_rsm.geom";
+            }
             desc.fragment = "lpv/inject_points.frag";
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             desc.blend.assign(kVolumeImages, eng::vk::blend_additive());  // VPLs of a cell add up
