@@ -26,18 +26,24 @@ void ModuleGeometryPass::draw(const eng::frame::MeshDraw& d) {
     const bool textured = surface_ && d.base_color_texture != VK_NULL_HANDLE;
 
     // One binding, the mesh's stride; a mesh without uvs reads its positions' xy as uvs (not
-    // sampled: the white texture is bound).
-    eng::vk::VertexInput in;
-    in.bindings.push_back({0, m.stride, VK_VERTEX_INPUT_RATE_VERTEX});
-    in.attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, m.position_offset});
-    if (surface_) {
-        in.attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, m.normal_offset});
-        in.attributes.push_back(
-            {2, 0, VK_FORMAT_R32G32_SFLOAT, m.uv_offset.value_or(m.position_offset)});
+    // sampled: the white texture is bound). Consecutive draws of one layout (the usual case)
+    // keep the bound pipeline without a lookup in the pipeline cache.
+    const Layout layout{m.stride, m.position_offset, surface_ ? m.normal_offset : 0u,
+                        surface_ ? m.uv_offset.value_or(m.position_offset) : 0u};
+    if (!bound_ || !(layout == layout_)) {
+        eng::vk::VertexInput in;
+        in.bindings.push_back({0, m.stride, VK_VERTEX_INPUT_RATE_VERTEX});
+        in.attributes.push_back({0, 0, VK_FORMAT_R32G32B32_SFLOAT, m.position_offset});
+        if (surface_) {
+            in.attributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, layout.normal});
+            in.attributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, layout.uv});
+        }
+        eng::vk::GraphicsPipelineDesc desc = desc_;
+        desc.vertex_input = std::move(in);
+        pipeline_ = &ctx_.graphics_pipeline(std::move(desc));
+        layout_ = layout;
     }
-    eng::vk::GraphicsPipelineDesc desc = desc_;
-    desc.vertex_input = std::move(in);
-    const eng::vk::Pipeline& pipeline = ctx_.graphics_pipeline(std::move(desc));
+    const eng::vk::Pipeline& pipeline = *pipeline_;
     const eng::rg::Binding texture =
         textured ? eng::rg::Binding::texture(1, d.base_color_texture, d.sampler)
                  : eng::rg::Binding{1, white_, white_sampler_};

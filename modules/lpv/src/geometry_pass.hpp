@@ -40,6 +40,12 @@ private:
     VkSampler white_sampler_ = VK_NULL_HANDLE;
     float position_constant_ = 0.0f;
     eng::rg::BufferHandle storage_;
+    // The vertex layout of the last draw and its pipeline; the pipeline bound last.
+    struct Layout {
+        uint32_t stride = 0, position = 0, normal = 0, uv = 0;
+        bool operator==(const Layout&) const = default;
+    } layout_;
+    const eng::vk::Pipeline* pipeline_ = nullptr;
     const eng::vk::Pipeline* bound_ = nullptr;
     uint32_t draws_ = 0;
 };

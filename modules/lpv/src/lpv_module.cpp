@@ -106,19 +106,15 @@ eng::vk::DeviceRequirements LpvModule::requirements() const {
     return common_requirements();
 }
 
-void LpvModule::check_graphics_path(const char* what) const {
-    for (eng::vk::Feature f :
-         {eng::vk::Feature::GeometryShader, eng::vk::Feature::IndependentBlend}) {
-        if (std::string_view(what).find("inject") != std::string_view::npos &&
-            f == eng::vk::Feature::IndependentBlend) {
-            continue;
-        }
+void LpvModule::require_features(const std::string& node,
+                                 std::initializer_list<eng::vk::Feature> features) const {
+    for (eng::vk::Feature f : features) {
         if (!context_.has(f)) {
             eng::fail(
                 "{} needs the device feature {}, which this device was created without; use the "
                 "compute injection and propagators, or create the device with "
                 "lpv::device_requirements(Injection::Graphics, Propagator::GraphicsGather)",
-                what, eng::vk::feature_name(f));
+                node, eng::vk::feature_name(f));
         }
     }
 }
@@ -290,7 +286,7 @@ bool LpvModule::can_reuse(const Frame& f, const FrameInputs& inputs) const {
     const eng::scene::DirectionalLight& b = kept_.sun;
     return same_geometry && f.settings == kept_.settings && a.direction == b.direction &&
            a.color == b.color && a.irradiance == b.irradiance &&
-           same_cascades(f.cascades, kept_.cascades) && f.volume_info() == kept_.info;
+           same_cascades(f.cascades, kept_.cascades);
 }
 
 void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameInputs& inputs) {
@@ -313,18 +309,7 @@ void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameI
     };
     auto& bb = graph.blackboard();
     eng::rg::ImageHandle kept[4];
-    for (size_t i = 0; i < 4; ++i) {
-        eng::rg::ImportedImage im;
-        im.image = kept_.accum[i]->handle();
-        im.view = kept_.accum[i]->view();
-        im.info = eng::rg::ImageInfo::image_3d(info.format, info.extent.width, info.extent.height,
-                                               info.extent.depth);
-        im.usage = kKeptUsage;
-        im.initial = kept_.fresh ? eng::rg::ResourceState{} : kKeptState;
-        im.final = kKeptState;
-        kept[i] =
-            graph.import_image(f->names.accum[i] + ".kept", im, eng::rg::Lifetime::Persistent);
-    }
+    for (size_t i = 0; i < 4; ++i) kept[i] = import_kept_image(graph, *f, i);
     const VkExtent3D extent = info.extent;
     graph.add_transfer_node<Data>(
         f->names("keep"),
@@ -353,18 +338,23 @@ void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameI
     kept_.geometry_version = inputs.geometry ? inputs.geometry->version : 0;
 }
 
+eng::rg::ImageHandle LpvModule::import_kept_image(RenderGraph& graph, const Frame& f,
+                                                  size_t i) const {
+    const eng::rg::ImageInfo& info = kept_.info;
+    eng::rg::ImportedImage im;
+    im.image = kept_.accum[i]->handle();
+    im.view = kept_.accum[i]->view();
+    im.info = eng::rg::ImageInfo::image_3d(info.format, info.extent.width, info.extent.height,
+                                           info.extent.depth);
+    im.usage = kKeptUsage;
+    im.initial = kept_.fresh ? eng::rg::ResourceState{} : kKeptState;
+    im.final = kKeptState;
+    return graph.import_image(f.names.accum[i] + ".kept", im, eng::rg::Lifetime::Persistent);
+}
+
 void LpvModule::import_kept(RenderGraph& graph, const Frame& f) {
     for (size_t i = 0; i < 4; ++i) {
-        eng::rg::ImportedImage im;
-        im.image = kept_.accum[i]->handle();
-        im.view = kept_.accum[i]->view();
-        im.info = eng::rg::ImageInfo::image_3d(kept_.info.format, kept_.info.extent.width,
-                                               kept_.info.extent.height, kept_.info.extent.depth);
-        im.usage = kKeptUsage;
-        im.initial = kKeptState;
-        im.final = kKeptState;
-        graph.blackboard().put(f.names.accum[i], graph.import_image(f.names.accum[i] + ".kept", im,
-                                                                    eng::rg::Lifetime::Persistent));
+        graph.blackboard().put(f.names.accum[i], import_kept_image(graph, f, i));
     }
 }
 

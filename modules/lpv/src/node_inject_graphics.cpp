@@ -19,7 +19,10 @@ using eng::rg::ImageHandle;
 
 void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const std::string node = f->names("inject.graphics");
-    check_graphics_path(node.c_str());
+    // The vertex-shader form places the points itself; the other needs a geometry shader.
+    if (!context_.has(eng::vk::Feature::ShaderOutputLayer)) {
+        require_features(node, {eng::vk::Feature::GeometryShader});
+    }
     auto& bb = graph.blackboard();
     const uint32_t count = f->settings.cascades, rsm = f->settings.rsm_size;
     struct Data {

@@ -93,7 +93,7 @@ void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d,
 
 void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const std::string node = f->names("propagate.graphics-gather");
-    check_graphics_path(node.c_str());
+    require_features(node, {eng::vk::Feature::GeometryShader, eng::vk::Feature::IndependentBlend});
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, f->names.injected);
     const uint32_t k_count = f->settings.propagations;
@@ -120,7 +120,7 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const
 
 void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const std::string node = f->names("propagate.graphics-scatter");
-    check_graphics_path(node.c_str());
+    require_features(node, {eng::vk::Feature::GeometryShader, eng::vk::Feature::IndependentBlend});
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, f->names.injected);
     const uint32_t k_count = f->settings.propagations;

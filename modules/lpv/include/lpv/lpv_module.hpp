@@ -28,6 +28,7 @@
 // frame's inputs by value into the nodes it sets up, so that graphs built for two views and
 // recorded later each render their own view.
 #include <array>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
@@ -139,7 +140,8 @@ public:
     Settings settings;
 
     // Whether the last add() resolved from the kept volumes (Settings::reuse) instead of
-    // building them.
+    // building them. Reuse assumes the graphs are recorded in the order add() built them: the
+    // frame that keeps the volumes before those that read them.
     bool last_frame_reused() const { return last_reused_; }
 
     const Instance& instance() const { return instance_; }
@@ -175,12 +177,15 @@ private:
     void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
-    void check_graphics_path(const char* what) const;
+    void require_features(const std::string& node,
+                          std::initializer_list<eng::vk::Feature> features) const;
     // Settings::reuse: whether the frame can resolve from the kept volumes; the copy into them
     // after a frame's propagation; their import as the accumulation of a frame that reuses them.
     bool can_reuse(const Frame& f, const FrameInputs& inputs) const;
     void keep_volumes(eng::rg::RenderGraph& graph, const FramePtr& f, const FrameInputs& inputs);
     void import_kept(eng::rg::RenderGraph& graph, const Frame& f);
+    eng::rg::ImageHandle import_kept_image(eng::rg::RenderGraph& graph, const Frame& f,
+                                           size_t i) const;
 
     eng::vk::Context& context_;
     Instance instance_;
