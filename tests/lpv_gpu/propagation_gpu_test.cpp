@@ -61,6 +61,36 @@ TEST_P(Propagation, MatchesTheCpuReference) {
     EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(v.injected).r);
 }
 
+// A few VPLs in a large volume: most of it stays dark for many iterations, so the gather's active
+// tiles (propagate_gather.comp: tiles whose sources are all dark skip their work) are mostly
+// skipped. Skipping must not change a coefficient (a tile that looked only at itself, not at its
+// 6 neighbours, fails here by 9000x the tolerance).
+class SparseLight : public Propagation {};
+
+TEST_P(SparseLight, MatchesTheCpuReference) {
+    const auto& [variant, iterations] = GetParam();
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = uint32_t(iterations);
+    module.settings.propagator = lpv::parse_propagator(variant);
+    const RandomVolume v = random_volume(32, 11, 3, 400);
+    const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, variant, v);
+    const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
+    size_t dark = 0;
+    for (const glm::vec4& c : cpu.r) dark += c == glm::vec4(0.0f) ? 1 : 0;
+    const double per_coefficient =
+        coefficient_error(gpu, cpu, 1e-6 * largest_coefficient(cpu), 1e-4);
+    std::printf(
+        "%s, sparse, %d iterations: %.0f %% of the cells dark, per coefficient %.3g of "
+        "the tolerance\n",
+        variant.c_str(), iterations, 100.0 * double(dark) / double(cpu.r.size()), per_coefficient);
+    EXPECT_LE(per_coefficient, 1.0) << variant << " after " << iterations << " iterations";
+    if (iterations <= 8) {
+        EXPECT_GT(dark, cpu.r.size() / 2) << "the volume should be mostly dark";
+    }
+    EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(v.injected).r);
+}
+
 std::string name(const ::testing::TestParamInfo<std::tuple<std::string, int>>& info) {
     std::string variant = std::get<0>(info.param);
     std::replace(variant.begin(), variant.end(), '-', '_');
@@ -74,6 +104,13 @@ INSTANTIATE_TEST_SUITE_P(
                                          "graphics-scatter"),
                        ::testing::Values(1, 8, 32)),
     name);
+INSTANTIATE_TEST_SUITE_P(Variants, SparseLight,
+                         ::testing::Combine(::testing::Values("compute-gather", "compute-scatter",
+                                                              "compute-scatter-slots",
+                                                              "graphics-gather",
+                                                              "graphics-scatter"),
+                                            ::testing::Values(1, 8, 32)),
+                         name);
 
 }  // namespace
 }  // namespace eng::test

@@ -19,12 +19,18 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
     if (nothing_to_propagate(bb, f->names, k_count)) return;
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const eng::rg::ImageInfo info = f->volume_info();
+    // propagate_gather.comp's active tiles: one flag per 8x8x1 workgroup and iteration, plus
+    // the injected volume's layer (all lit).
+    const VkDeviceSize tiles = VkDeviceSize((n * count + 7) / 8) * ((n + 7) / 8) * n,
+                       layer_bytes = tiles * sizeof(uint32_t);
     struct Data {
-        std::vector<Volume> src, dst, acc;  // per pass
+        std::vector<Volume> src, dst, acc;  // per iteration
         ImageHandle gv;
+        std::vector<BufferHandle> lit;  // per pass
     };
+    // Pass 0 resets the tile flags, pass k + 1 is iteration k.
     const Data& data = graph.add_multipass_node<Data>(
-        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, k_count,
+        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, k_count + 1,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             Volume ping, pong, acc;
             for (int i = 0; i < kVolumeImages; ++i) {
@@ -35,9 +41,12 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                 acc.c[i] = graph.create_image(f->names.accum[size_t(i)], info);
             }
             d.gv = bb.image(f->names.gv);
+            d.lit.push_back(node.pass(0).write(
+                graph.create_buffer(f->names("gather.lit"), {layer_bytes * (k_count + 1)}),
+                Usage::TransferDst));
             Volume src = injected;
             for (uint32_t k = 0; k < k_count; ++k) {
-                eng::rg::NodeBuilder p = node.pass(k);
+                eng::rg::NodeBuilder p = node.pass(k + 1);
                 Volume& dst = (k % 2 == 0) ? ping : pong;
                 Volume s, t, a;
                 for (int i = 0; i < kVolumeImages; ++i) {
@@ -47,6 +56,7 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                                     : p.modify(acc.c[i], Usage::StorageReadWrite);
                 }
                 p.read(d.gv, Usage::StorageRead);
+                d.lit.push_back(p.modify(d.lit.back(), Usage::StorageReadWrite));
                 dst = t;
                 acc = a;
                 d.src.push_back(s);
@@ -55,12 +65,17 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                 src = t;
             }
         },
-        [f, n, count](const Data& d, eng::rg::NodeContext& ctx) {
+        [f, n, count, k_count, layer_bytes](const Data& d, eng::rg::NodeContext& ctx) {
+            ctx.begin_pass(0);
+            const VkBuffer lit = ctx.buffer(d.lit[0]);
+            vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes, 1u);
+            vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes, layer_bytes * k_count, 0u);
+            ctx.end_pass();
             const auto uniforms = ctx.uniform(f->uniforms);
             const auto& pipeline = ctx.compute_pipeline(std::string("lpv/propagate_gather.") +
                                                         f->format_suffix() + ".comp");
-            for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
-                ctx.begin_pass(k);
+            for (uint32_t k = 0; k < k_count; ++k) {
+                ctx.begin_pass(k + 1);
                 const Volume &s = d.src[k], &t = d.dst[k], &a = d.acc[k];
                 ctx.bind(pipeline, {{0, uniforms},
                                     {1, s.c[0]},
@@ -75,8 +90,12 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                                     {10, a.c[0]},
                                     {11, a.c[1]},
                                     {12, a.c[2]},
-                                    {13, a.c[3]}});
-                ctx.push(uint32_t(k == 0 ? 1 : 0));
+                                    {13, a.c[3]},
+                                    {14, d.lit[k + 1]}});
+                struct {
+                    uint32_t iteration, last;
+                } push{k, k + 1 == k_count ? 1u : 0u};
+                ctx.push(push);
                 ctx.dispatch_threads(n * count, n, n);
                 ctx.end_pass();
             }
