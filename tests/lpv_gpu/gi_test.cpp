@@ -232,6 +232,33 @@ TEST_F(Gi, CornellFloorIsRedderByTheRedWallAndGiBrightensTheShadows) {
     EXPECT_GT(shadow_final / shadow_n, shadow_direct / shadow_n + 1e-3);
 }
 
+TEST_F(Gi, DampingNeverBrightensTheIndirectLightAndDimsSomeOfIt) {
+    // Damping (a build of its own of the resolve) scales each pixel's light by the ratio of the
+    // light half a cell in front of it to the light at it, clamped to 1: it never brightens.
+    const scene::Scene cornell = scene::cornell_box();
+    samples::Renderer r(context(), cornell);
+    r.settings = cornell_settings(160, 120);
+    r.render(cornell.cameras[0], cornell.lights[0], {"indirect"});
+    const img::Image plain = r.layer("indirect");
+    r.settings.lpv.damping = true;
+    r.render(cornell.cameras[0], cornell.lights[0], {"indirect"});
+    const img::Image damped = r.layer("indirect");
+    ASSERT_EQ(plain.pixels.size(), damped.pixels.size());
+    double plain_sum = 0, damped_sum = 0, brighter = 0;
+    for (size_t i = 0; i < plain.pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        ASSERT_TRUE(std::isfinite(damped.pixels[i])) << "pixel value " << i;
+        plain_sum += plain.pixels[i];
+        damped_sum += damped.pixels[i];
+        brighter = std::max(brighter, double(damped.pixels[i] - plain.pixels[i]));
+    }
+    std::printf("damped / plain indirect: %.4f, largest brightening %.3g\n", damped_sum / plain_sum,
+                brighter);
+    EXPECT_LE(brighter, 1e-3 * plain_sum / double(plain.pixels.size()));
+    EXPECT_LT(damped_sum, 0.99 * plain_sum);
+    EXPECT_GT(damped_sum, 0.3 * plain_sum);
+}
+
 TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     // Same maths, different schedules: gather vs scatter sum the same terms in another order,
     // the graphics forms round every blend to the f16 targets (the default format) where compute

@@ -60,15 +60,18 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                                      r.width, r.height)));
         },
         [this, f, r](const Data& d, eng::rg::NodeContext& ctx) {
-            ctx.bind(ctx.compute_pipeline("lpv/resolve.comp"), {{0, ctx.uniform(f->uniforms)},
-                                                                {1, d.albedo, point_.handle()},
-                                                                {2, d.normal, point_.handle()},
-                                                                {3, d.depth, point_.handle()},
-                                                                {4, d.acc[0], linear_.handle()},
-                                                                {5, d.acc[1], linear_.handle()},
-                                                                {6, d.acc[2], linear_.handle()},
-                                                                {7, d.acc[3], linear_.handle()},
-                                                                {8, d.out}});
+            // Damping is a build of its own (resolve.comp says why).
+            const char* shader =
+                f->settings.damping ? "lpv/resolve.damping.comp" : "lpv/resolve.comp";
+            ctx.bind(ctx.compute_pipeline(shader), {{0, ctx.uniform(f->uniforms)},
+                                                    {1, d.albedo, point_.handle()},
+                                                    {2, d.normal, point_.handle()},
+                                                    {3, d.depth, point_.handle()},
+                                                    {4, d.acc[0], linear_.handle()},
+                                                    {5, d.acc[1], linear_.handle()},
+                                                    {6, d.acc[2], linear_.handle()},
+                                                    {7, d.acc[3], linear_.handle()},
+                                                    {8, d.out}});
             ctx.dispatch_threads(r.width, r.height);
         });
     bb.put(io.indirect, data.out);

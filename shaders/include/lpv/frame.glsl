@@ -9,7 +9,7 @@
 
 #define LPV_MAX_CASCADES 8
 #define LPV_FLAG_OCCLUSION 1u
-#define LPV_FLAG_DAMPING 2u
+// 2u: unused (damping is a build of the resolve shader, resolve.comp)
 #define LPV_FLAG_DIRECTION_PRESERVING 4u  // lpv_math.h: LPV_PROPAGATION_*
 #define LPV_FLAG_EMITTER_MASK 8u          // lpv_math.h: masked_irradiance
 #define LPV_FLAG_REVERSED_DEPTH 16u       // the G-buffer depth is reversed-Z (resolve)

@@ -7,7 +7,7 @@ namespace lpv {
 
 inline constexpr int kMaxCascades = 8;
 inline constexpr uint32_t kFlagOcclusion = 1u;
-inline constexpr uint32_t kFlagDamping = 2u;
+// 2u: unused (damping is a build of the resolve shader)
 inline constexpr uint32_t kFlagDirectionPreserving = 4u;
 inline constexpr uint32_t kFlagEmitterMask = 8u;
 inline constexpr uint32_t kFlagReversedDepth = 16u;  // the G-buffer depth is reversed-Z
