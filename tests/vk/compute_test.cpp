@@ -361,6 +361,68 @@ TEST_F(Compute, BindingAResourceWithTheWrongUsageIsAnError) {
     }
 }
 
+// Workgroup counts written by an earlier node on the device (here a transfer) drive a dispatch;
+// the arguments must be declared as indirect arguments where they are used.
+TEST_F(Compute, AnIndirectDispatchRunsTheWorkgroupsAnEarlierNodeCountedAndNamesAMisdeclaredBuffer) {
+    for (const bool declared_indirect : {true, false}) {
+        const uint32_t w = 32, h = 16;
+        vk::Buffer host = readback_buffer(context(), w, h);
+        RenderGraph g;
+        rg::BufferHandle args = g.create_buffer("args", {16});
+        // Half the rows' workgroups: the image's lower half stays as cleared.
+        args = g.add_node("count", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+                    const uint32_t groups[4] = {w / 8, h / 16, 1, 0};
+                    vkCmdUpdateBuffer(c.cmd(), c.buffer(args), 0, sizeof(groups), groups);
+                }).write(args, Usage::TransferDst);
+        ImageHandle values =
+            g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h));
+        values = g.add_node("clear", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+                      VkClearColorValue clear{{-1.0f, 0.0f, 0.0f, 0.0f}};
+                      VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+                      vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1,
+                                           &range);
+                  }).write(values, Usage::TransferDst);
+        rg::NodeBuilder fill = g.add_node("fill", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+            c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});
+            c.push(FillPush{0.0f, w, h});
+            c.dispatch_indirect(args);
+        });
+        fill.read(args, declared_indirect ? Usage::IndirectBuffer : Usage::StorageRead);
+        values = fill.modify(values, Usage::StorageReadWrite);
+        rg::BufferHandle dst = import_readback(g, host);
+        rg::NodeBuilder copy = g.add_node("copy", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {w, h, 1};
+            vkCmdCopyImageToBuffer(c.cmd(), c.image(values), c.layout(values), c.buffer(dst), 1,
+                                   &region);
+        });
+        copy.read(values, Usage::TransferSrc);
+        dst = copy.write(dst, Usage::TransferDst);
+        rg::GraphExecutor executor(context(), pipelines());
+        if (!declared_indirect) {
+            try {
+                executor.run(g.compile());
+                FAIL();
+            } catch (const Error& e) {
+                const std::string m = e.what();
+                EXPECT_NE(m.find("'fill'"), std::string::npos) << m;
+                EXPECT_NE(m.find("'args'"), std::string::npos) << m;
+                EXPECT_NE(m.find("IndirectBuffer"), std::string::npos) << m;
+            }
+            continue;
+        }
+        executor.run(g.compile());
+        const std::vector<float> out = read_values(host, w, h);
+        for (uint32_t y = 0; y < h; ++y) {
+            for (uint32_t x = 0; x < w; ++x) {
+                const float expected = y < 8 ? float(x + w * y) : -1.0f;
+                ASSERT_EQ(out[x + w * y], expected) << x << ", " << y;
+            }
+        }
+    }
+}
+
 TEST_F(Compute, AMissingShaderNamesTheFoldersSearched) {
     try {
         pipelines().compute("tests/does_not_exist.comp");

@@ -297,6 +297,27 @@ void NodeContext::dispatch(uint32_t x, uint32_t y, uint32_t z) {
     vkCmdDispatch(cmd(), x, y, z);
 }
 
+void NodeContext::dispatch_indirect(BufferHandle args, VkDeviceSize offset) {
+    gpu();
+    if (!bound_ || bound_->bind_point != VK_PIPELINE_BIND_POINT_COMPUTE) {
+        fail("node '{}' dispatches without a compute pipeline bound", name());
+    }
+    const Access* access = declared(args.index, "buffer");
+    if (access->usage != Usage::IndirectBuffer) {
+        fail(
+            "node '{}' dispatches from '{}', declared as {} in this pass; declare it with "
+            "Usage::IndirectBuffer",
+            name(), graph_.graph->resource(args.index).name, usage_name(access->usage));
+    }
+    if (offset % 4 != 0 || offset + sizeof(VkDispatchIndirectCommand) > info(args).size) {
+        fail(
+            "node '{}' dispatches from byte {} of '{}' ({} bytes): the offset must be a multiple "
+            "of 4 with 12 bytes after it",
+            name(), offset, graph_.graph->resource(args.index).name, info(args).size);
+    }
+    vkCmdDispatchIndirect(cmd(), buffer(args), offset);
+}
+
 void NodeContext::dispatch_threads(uint32_t x, uint32_t y, uint32_t z) {
     if (!bound_) fail("node '{}' dispatches without a compute pipeline bound", name());
     const auto& l = bound_->local_size;

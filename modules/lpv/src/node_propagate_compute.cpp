@@ -19,18 +19,24 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
     if (nothing_to_propagate(bb, f->names, k_count)) return;
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const eng::rg::ImageInfo info = f->volume_info();
-    // propagate_gather.comp's active tiles: one flag per 8x8x1 workgroup and iteration, plus
-    // the injected volume's layer (all lit).
-    const VkDeviceSize tiles = VkDeviceSize((n * count + 7) / 8) * ((n + 7) / 8) * n,
-                       layer_bytes = tiles * sizeof(uint32_t);
+    // Active tiles (shaders/include/lpv/tiles.glsl): 8x8x1 cells each, one flag per tile and
+    // iteration plus the injected volume's layer (all lit), a list of the tiles each iteration
+    // works on and its indirect dispatch.
+    const uint32_t tiles = ((n * count + 7) / 8) * ((n + 7) / 8) * n;
+    const VkDeviceSize layer_bytes = VkDeviceSize(tiles) * sizeof(uint32_t),
+                       args_bytes = VkDeviceSize(k_count) * 4 * sizeof(uint32_t);
     struct Data {
         std::vector<Volume> src, dst, acc;  // per iteration
+        Volume cleared;                     // iteration 1's next volume, cleared in pass 0
         ImageHandle gv;
-        std::vector<BufferHandle> lit;  // per pass
+        BufferHandle lit0, args0;                      // pass 0
+        std::vector<BufferHandle> lit, args, list;     // per iteration: tile pass
+        std::vector<BufferHandle> glit, gargs, glist;  // per iteration: gather pass
     };
-    // Pass 0 resets the tile flags, pass k + 1 is iteration k.
+    // Pass 0 resets the flags and dispatch arguments and clears iteration 1's next volume; then
+    // per iteration k a tile pass (1 + 2k) and a gather pass (2 + 2k).
     const Data& data = graph.add_multipass_node<Data>(
-        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, k_count + 1,
+        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, 1 + 2 * k_count,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             Volume ping, pong, acc;
             for (int i = 0; i < kVolumeImages; ++i) {
@@ -41,62 +47,104 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                 acc.c[i] = graph.create_image(f->names.accum[size_t(i)], info);
             }
             d.gv = bb.image(f->names.gv);
-            d.lit.push_back(node.pass(0).write(
+            eng::rg::NodeBuilder reset = node.pass(0);
+            BufferHandle lit = reset.write(
                 graph.create_buffer(f->names("gather.lit"), {layer_bytes * (k_count + 1)}),
-                Usage::TransferDst));
+                Usage::TransferDst);
+            BufferHandle args = reset.write(
+                graph.create_buffer(f->names("gather.dispatch"), {args_bytes}), Usage::TransferDst);
+            BufferHandle list = graph.create_buffer(f->names("gather.tiles"), {layer_bytes});
+            d.lit0 = lit;
+            d.args0 = args;
+            if (k_count > 1) {
+                for (int i = 0; i < kVolumeImages; ++i)
+                    pong.c[i] = d.cleared.c[i] = reset.write(pong.c[i], Usage::TransferDst);
+            }
             Volume src = injected;
             for (uint32_t k = 0; k < k_count; ++k) {
-                eng::rg::NodeBuilder p = node.pass(k + 1);
+                eng::rg::NodeBuilder t = node.pass(1 + 2 * k);
+                d.lit.push_back(t.read(lit, Usage::StorageRead));
+                d.args.push_back(args = t.modify(args, Usage::Atomic));
+                d.list.push_back(list = t.write(list, Usage::StorageWrite));
+
+                eng::rg::NodeBuilder p = node.pass(2 + 2 * k);
                 Volume& dst = (k % 2 == 0) ? ping : pong;
-                Volume s, t, a;
+                Volume s, w, a;
                 for (int i = 0; i < kVolumeImages; ++i) {
                     s.c[i] = p.read(src.c[i], Usage::StorageRead);
-                    t.c[i] = p.write(dst.c[i], Usage::StorageWrite);
+                    // Tiles left out of the dispatch keep what the next volume held.
+                    w.c[i] = k == 0 ? p.write(dst.c[i], Usage::StorageWrite)
+                                    : p.modify(dst.c[i], Usage::StorageReadWrite);
                     a.c[i] = k == 0 ? p.write(acc.c[i], Usage::StorageWrite)
                                     : p.modify(acc.c[i], Usage::StorageReadWrite);
                 }
                 p.read(d.gv, Usage::StorageRead);
-                d.lit.push_back(p.modify(d.lit.back(), Usage::StorageReadWrite));
-                dst = t;
+                d.glit.push_back(lit = p.modify(lit, Usage::StorageReadWrite));
+                d.gargs.push_back(p.read(args, Usage::IndirectBuffer));
+                d.glist.push_back(p.read(list, Usage::StorageRead));
+                dst = w;
                 acc = a;
                 d.src.push_back(s);
-                d.dst.push_back(t);
+                d.dst.push_back(w);
                 d.acc.push_back(a);
-                src = t;
+                src = w;
             }
         },
-        [f, n, count, k_count, layer_bytes](const Data& d, eng::rg::NodeContext& ctx) {
+        [f, k_count, tiles, layer_bytes, args_bytes](const Data& d, eng::rg::NodeContext& ctx) {
             ctx.begin_pass(0);
-            const VkBuffer lit = ctx.buffer(d.lit[0]);
+            const VkBuffer lit = ctx.buffer(d.lit0), args = ctx.buffer(d.args0);
             vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes, 1u);
             vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes, layer_bytes * k_count, 0u);
+            // VkDispatchIndirectCommand per iteration: (0, 1, 1), padded to 16 bytes.
+            std::vector<uint32_t> words(size_t(args_bytes / sizeof(uint32_t)), 1u);
+            for (size_t k = 0; k < words.size(); k += 4) words[k] = 0u;
+            vkCmdUpdateBuffer(ctx.cmd(), args, 0, args_bytes, words.data());
+            if (k_count > 1) {
+                const VkClearColorValue zero{};
+                const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+                for (int i = 0; i < kVolumeImages; ++i) {
+                    vkCmdClearColorImage(ctx.cmd(), ctx.image(d.cleared.c[i]),
+                                         ctx.layout(d.cleared.c[i]), &zero, 1, &all);
+                }
+            }
             ctx.end_pass();
             const auto uniforms = ctx.uniform(f->uniforms);
-            const auto& pipeline = ctx.compute_pipeline(std::string("lpv/propagate_gather.") +
-                                                        f->format_suffix() + ".comp");
+            const std::string format = f->format_suffix();
+            const auto& tile_pipeline = ctx.compute_pipeline("lpv/propagate_tiles.comp");
+            const auto& first =
+                ctx.compute_pipeline("lpv/propagate_gather.first." + format + ".comp");
+            const auto& later = ctx.compute_pipeline("lpv/propagate_gather." + format + ".comp");
             for (uint32_t k = 0; k < k_count; ++k) {
-                ctx.begin_pass(k + 1);
+                ctx.begin_pass(1 + 2 * k);
+                ctx.bind(tile_pipeline,
+                         {{0, uniforms}, {1, d.lit[k]}, {2, d.args[k]}, {3, d.list[k]}});
+                ctx.push(k);
+                ctx.dispatch_threads(tiles);
+                ctx.end_pass();
+
+                ctx.begin_pass(2 + 2 * k);
                 const Volume &s = d.src[k], &t = d.dst[k], &a = d.acc[k];
-                ctx.bind(pipeline, {{0, uniforms},
-                                    {1, s.c[0]},
-                                    {2, s.c[1]},
-                                    {3, s.c[2]},
-                                    {4, s.c[3]},
-                                    {5, d.gv},
-                                    {6, t.c[0]},
-                                    {7, t.c[1]},
-                                    {8, t.c[2]},
-                                    {9, t.c[3]},
-                                    {10, a.c[0]},
-                                    {11, a.c[1]},
-                                    {12, a.c[2]},
-                                    {13, a.c[3]},
-                                    {14, d.lit[k + 1]}});
+                ctx.bind(k == 0 ? first : later, {{0, uniforms},
+                                                  {1, s.c[0]},
+                                                  {2, s.c[1]},
+                                                  {3, s.c[2]},
+                                                  {4, s.c[3]},
+                                                  {5, d.gv},
+                                                  {6, t.c[0]},
+                                                  {7, t.c[1]},
+                                                  {8, t.c[2]},
+                                                  {9, t.c[3]},
+                                                  {10, a.c[0]},
+                                                  {11, a.c[1]},
+                                                  {12, a.c[2]},
+                                                  {13, a.c[3]},
+                                                  {14, d.glit[k]},
+                                                  {15, d.glist[k]}});
                 struct {
                     uint32_t iteration, last;
                 } push{k, k + 1 == k_count ? 1u : 0u};
                 ctx.push(push);
-                ctx.dispatch_threads(n * count, n, n);
+                ctx.dispatch_indirect(d.gargs[k], VkDeviceSize(k) * 4 * sizeof(uint32_t));
                 ctx.end_pass();
             }
         });

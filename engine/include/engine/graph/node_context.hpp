@@ -89,6 +89,9 @@ public:
     void dispatch(uint32_t x, uint32_t y = 1, uint32_t z = 1);
     // Enough workgroups of the bound pipeline's local size to cover x*y*z threads.
     void dispatch_threads(uint32_t x, uint32_t y = 1, uint32_t z = 1);
+    // The workgroup counts are a VkDispatchIndirectCommand at `offset` in `args`, which the pass
+    // declares as Usage::IndirectBuffer.
+    void dispatch_indirect(BufferHandle args, VkDeviceSize offset = 0);
     void draw(uint32_t vertices, uint32_t instances = 1, uint32_t first_vertex = 0,
               uint32_t first_instance = 0);
     void draw_indexed(uint32_t indices, uint32_t instances = 1, uint32_t first_index = 0,

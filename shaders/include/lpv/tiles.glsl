@@ -1,0 +1,56 @@
+// The compute gather's active tiles (propagate_tiles.comp, propagate_gather.comp). Include after
+// lpv/frame.glsl and lpv/lpv_math.h, with the flags bound as
+//     buffer ... { uint lit[]; };
+//
+// A tile is 8x8x1 cells of the whole volume (the gather's workgroup), indexed x-fastest over
+// lpv_tile_grid(). Flag layer L says whether some cell of the tile sent light out of iteration
+// L - 1 (layer 0, the injected volume: every tile). Iteration k reads layer k and writes layer
+// k + 1.
+//
+// Why a list, not a test in the gather: llvmpipe runs the body of every `if`, masked, even when
+// no lane takes it, so a tile that found its sources dark and returned still paid for the gather's
+// arithmetic. Tiles that need no work are left out of the iteration's dispatch instead.
+#ifndef LPV_TILES_GLSL
+#define LPV_TILES_GLSL
+
+#define LPV_TILE_X 8
+#define LPV_TILE_Y 8
+
+uvec3 lpv_tile_grid() {
+    uint n = uint(lpv_n());
+    return uvec3((n * uint(lpv_cascades()) + LPV_TILE_X - 1) / LPV_TILE_X,
+                 (n + LPV_TILE_Y - 1) / LPV_TILE_Y, n);
+}
+uint lpv_tile_count() {
+    uvec3 g = lpv_tile_grid();
+    return g.x * g.y * g.z;
+}
+uint lpv_tile_index(uvec3 tile) {
+    uvec3 g = lpv_tile_grid();
+    return (tile.z * g.y + tile.y) * g.x + tile.x;
+}
+uvec3 lpv_tile_of_index(uint i) {
+    uvec3 g = lpv_tile_grid();
+    return uvec3(i % g.x, (i / g.x) % g.y, i / (g.x * g.y));
+}
+
+// Where tile `tile`'s flag of layer `layer` is.
+uint lit_slot(uint layer, uvec3 tile) { return layer * lpv_tile_count() + lpv_tile_index(tile); }
+
+// Whether the tile (outside the volume: never) has light in layer `layer`.
+bool tile_lit(uint layer, ivec3 tile) {
+    if (any(lessThan(tile, ivec3(0))) || any(greaterThanEqual(tile, ivec3(lpv_tile_grid()))))
+        return false;
+    return lit[lit_slot(layer, uvec3(tile))] != 0u;
+}
+
+// Whether the sources of some cell of the tile hold light in layer `layer`: the cells' 6
+// neighbours lie in the tile itself and its 6 face neighbours.
+bool sources_lit(uint layer, ivec3 tile) {
+    bool any_lit = tile_lit(layer, tile);
+    for (int i = 0; i < LPV_NEIGHBOUR_COUNT; ++i)
+        any_lit = any_lit || tile_lit(layer, tile + neighbour_offset(i));
+    return any_lit;
+}
+
+#endif

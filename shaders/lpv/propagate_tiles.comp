@@ -1,0 +1,34 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/frame.glsl"
+#include "lpv/lpv_math.h"
+// The tiles iteration k of the compute gather works on (lpv/tiles.glsl): those whose sources
+// hold light, and those whose next volume still holds light of iteration k - 2 (the same image),
+// which must be cleared. The others would compute nothing: their accumulation stays, and their
+// next volume is dark already (cleared before iteration 1, or left dark two iterations ago).
+// Appends each tile's index to the list and counts it in the iteration's dispatch arguments.
+
+layout(local_size_x = 64) in;
+layout(binding = 1, std430) readonly buffer Lit {
+    uint lit[];
+};
+layout(binding = 2, std430) buffer Dispatch {
+    uvec4 dispatch[];  // per iteration: VkDispatchIndirectCommand (x counted here; y = z = 1)
+};
+layout(binding = 3, std430) writeonly buffer Tiles {
+    uint tiles[];
+};
+layout(push_constant) uniform Push {
+    uint iteration;
+} push;
+
+#include "lpv/tiles.glsl"
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= lpv_tile_count()) return;
+    uint k = push.iteration;
+    ivec3 tile = ivec3(lpv_tile_of_index(i));
+    bool stale = k >= 2u && tile_lit(k - 1u, tile);
+    if (sources_lit(k, tile) || stale) tiles[atomicAdd(dispatch[k].x, 1u)] = i;
+}
