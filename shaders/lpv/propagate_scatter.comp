@@ -7,6 +7,9 @@
 // adds what it sends through its 6 neighbours' faces into them with atomics (float atomics, or
 // fixed point with INTEGER_ATOMICS where the device has no float atomics), and adds itself to
 // the accumulation (its own cell: no atomics).
+// Each workgroup is one tile of the iteration's list of lit tiles (propagate_tiles.comp's scatter
+// build, lpv/tiles.glsl), dispatched indirectly: dark tiles send nothing and add nothing. A
+// source that sends light into a cell flags that cell's tile for the next iteration.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 layout(binding = 1, LPV_FORMAT) uniform readonly image3D gv;
@@ -18,6 +21,11 @@ layout(binding = 2, std430) readonly buffer Cur { float cur[]; };
 layout(binding = 3, std430) buffer Next { float next[]; };
 #endif
 layout(binding = 4, std430) buffer Acc { float acc[]; };
+layout(binding = 5, std430) buffer Lit { uint lit[]; };
+layout(binding = 6, std430) readonly buffer Tiles { uint tiles[]; };
+layout(push_constant) uniform Push {
+    uint iteration;
+} push;
 
 float load(int at) {
 #ifdef INTEGER_ATOMICS
@@ -37,9 +45,11 @@ void add(int at, float v) {
 
 vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
 #include "lpv/propagate.glsl"
+#include "lpv/tiles.glsl"
 
 void main() {
-    ivec3 t = ivec3(gl_GlobalInvocationID);
+    const uvec3 tile = lpv_tile_of_index(tiles[gl_WorkGroupID.x]);
+    const ivec3 t = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
@@ -59,6 +69,10 @@ void main() {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
         LpvCell o = scatter_to(k, nb, s);
+        if (!cell_is_dark(o)) {
+            uvec3 texel = uvec3(lpv_texel(c, dst));
+            lit[lit_slot(push.iteration + 1u, texel / uvec3(LPV_TILE_X, LPV_TILE_Y, 1))] = 1u;
+        }
         int d = lpv_index(c, dst) * LPV_CELL_FLOATS;
         for (int q = 0; q < 4; ++q) {
             add(d + q, o.r[q]);

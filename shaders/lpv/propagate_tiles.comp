@@ -6,6 +6,8 @@
 // hold light, and those whose next volume still holds light of iteration k - 2 (the same image),
 // which must be cleared. The others would compute nothing: their accumulation stays, and their
 // next volume is dark already (cleared before iteration 1, or left dark two iterations ago).
+// The compute scatter's build (LPV_SCATTER_TILES): the tiles whose own cells hold light (its
+// sources; it clears the next volume every iteration).
 // Appends each tile's index to the list and counts it in the iteration's dispatch arguments.
 
 layout(local_size_x = 64) in;
@@ -29,6 +31,10 @@ void main() {
     if (i >= lpv_tile_count()) return;
     uint k = push.iteration;
     ivec3 tile = ivec3(lpv_tile_of_index(i));
-    bool stale = k >= 2u && tile_lit(k - 1u, tile);
-    if (sources_lit(k, tile) || stale) tiles[atomicAdd(dispatch[k].x, 1u)] = i;
+#ifdef LPV_SCATTER_TILES
+    bool needed = tile_lit(k, tile);
+#else
+    bool needed = sources_lit(k, tile) || (k >= 2u && tile_lit(k - 1u, tile));
+#endif
+    if (needed) tiles[atomicAdd(dispatch[k].x, 1u)] = i;
 }

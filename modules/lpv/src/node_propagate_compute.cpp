@@ -1,6 +1,8 @@
 // lpv.propagate.compute-gather and lpv.propagate.compute-scatter: the iterations as passes of one
-// node, each pass one dispatch over every cell of every cascade (lavapipe splits a dispatch over
-// its threads: one big dispatch keeps every core busy).
+// node, each pass one dispatch over every cascade (lavapipe splits a dispatch over its threads:
+// one big dispatch keeps every core busy). The gather and the atomic scatter dispatch only the
+// tiles that have work (shaders/include/lpv/tiles.glsl): before each iteration a tile pass lists
+// them, and the iteration runs indirectly over the list.
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "lpv/lpv_module.hpp"
@@ -12,6 +14,70 @@ using eng::rg::BufferHandle;
 using eng::rg::ImageHandle;
 using eng::rg::Usage;
 
+namespace {
+
+// The active tiles of one compute propagation node: the flags (one per 8x8x1 tile and layer,
+// layer 0 the injected volume's, all lit), the per-iteration dispatch arguments and the list, as
+// each pass declared them.
+struct TileList {
+    uint32_t tiles = 0, iterations = 0;
+    BufferHandle reset_lit, reset_args;                     // pass 0
+    std::vector<BufferHandle> list_lit, list_args, list;    // per iteration: its tile pass
+    std::vector<BufferHandle> run_lit, run_args, run_list;  // per iteration: its propagation pass
+
+    TileList() = default;
+    TileList(uint32_t n, uint32_t cascades, uint32_t k_count)
+        : tiles(((n * cascades + 7) / 8) * ((n + 7) / 8) * n), iterations(k_count) {}
+    VkDeviceSize layer_bytes() const { return VkDeviceSize(tiles) * sizeof(uint32_t); }
+    VkDeviceSize args_bytes() const { return VkDeviceSize(iterations) * 4 * sizeof(uint32_t); }
+
+    void declare_reset(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& pass, const Frame& f,
+                       const std::string& prefix) {
+        lit_ = reset_lit = pass.write(
+            graph.create_buffer(f.names(prefix + ".lit"), {layer_bytes() * (iterations + 1)}),
+            Usage::TransferDst);
+        args_ = reset_args = pass.write(
+            graph.create_buffer(f.names(prefix + ".dispatch"), {args_bytes()}), Usage::TransferDst);
+        list_ = graph.create_buffer(f.names(prefix + ".tiles"), {layer_bytes()});
+    }
+    // Iteration k's tile pass, then its propagation pass (which sets the flags of layer k + 1).
+    void declare_list(eng::rg::NodeBuilder& pass) {
+        list_lit.push_back(pass.read(lit_, Usage::StorageRead));
+        list_args.push_back(args_ = pass.modify(args_, Usage::Atomic));
+        list.push_back(list_ = pass.write(list_, Usage::StorageWrite));
+    }
+    void declare_run(eng::rg::NodeBuilder& pass) {
+        run_lit.push_back(lit_ = pass.modify(lit_, Usage::StorageReadWrite));
+        run_args.push_back(pass.read(args_, Usage::IndirectBuffer));
+        run_list.push_back(pass.read(list_, Usage::StorageRead));
+    }
+
+    void record_reset(eng::rg::NodeContext& ctx) const {
+        const VkBuffer lit = ctx.buffer(reset_lit);
+        vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes(), 1u);
+        vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes(), layer_bytes() * iterations, 0u);
+        // VkDispatchIndirectCommand per iteration: (0, 1, 1), padded to 16 bytes.
+        std::vector<uint32_t> words(size_t(iterations) * 4, 1u);
+        for (size_t k = 0; k < words.size(); k += 4) words[k] = 0u;
+        vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(reset_args), 0, args_bytes(), words.data());
+    }
+    void record_list(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,
+                     const std::string& shader, uint32_t k) const {
+        ctx.bind(ctx.compute_pipeline(shader),
+                 {{0, uniforms}, {1, list_lit[k]}, {2, list_args[k]}, {3, list[k]}});
+        ctx.push(k);
+        ctx.dispatch_threads(tiles);
+    }
+    void dispatch_run(eng::rg::NodeContext& ctx, uint32_t k) const {
+        ctx.dispatch_indirect(run_args[k], VkDeviceSize(k) * 4 * sizeof(uint32_t));
+    }
+
+private:
+    BufferHandle lit_, args_, list_;
+};
+
+}  // namespace
+
 void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
     const Volume injected = blackboard_volume(bb, f->names.injected);
@@ -19,22 +85,14 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
     if (nothing_to_propagate(bb, f->names, k_count)) return;
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const eng::rg::ImageInfo info = f->volume_info();
-    // Active tiles (shaders/include/lpv/tiles.glsl): 8x8x1 cells each, one flag per tile and
-    // iteration plus the injected volume's layer (all lit), a list of the tiles each iteration
-    // works on and its indirect dispatch.
-    const uint32_t tiles = ((n * count + 7) / 8) * ((n + 7) / 8) * n;
-    const VkDeviceSize layer_bytes = VkDeviceSize(tiles) * sizeof(uint32_t),
-                       args_bytes = VkDeviceSize(k_count) * 4 * sizeof(uint32_t);
     struct Data {
         std::vector<Volume> src, dst, acc;  // per iteration
         Volume cleared;                     // iteration 1's next volume, cleared in pass 0
         ImageHandle gv;
-        BufferHandle lit0, args0;                      // pass 0
-        std::vector<BufferHandle> lit, args, list;     // per iteration: tile pass
-        std::vector<BufferHandle> glit, gargs, glist;  // per iteration: gather pass
+        TileList tiles;
     };
-    // Pass 0 resets the flags and dispatch arguments and clears iteration 1's next volume; then
-    // per iteration k a tile pass (1 + 2k) and a gather pass (2 + 2k).
+    // Pass 0 resets the tile flags and dispatch arguments and clears iteration 1's next volume;
+    // then per iteration k a tile pass (1 + 2k) and the gather (2 + 2k).
     const Data& data = graph.add_multipass_node<Data>(
         f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, 1 + 2 * k_count,
         [&](eng::rg::NodeBuilder& node, Data& d) {
@@ -47,26 +105,17 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                 acc.c[i] = graph.create_image(f->names.accum[size_t(i)], info);
             }
             d.gv = bb.image(f->names.gv);
+            d.tiles = TileList(n, count, k_count);
             eng::rg::NodeBuilder reset = node.pass(0);
-            BufferHandle lit = reset.write(
-                graph.create_buffer(f->names("gather.lit"), {layer_bytes * (k_count + 1)}),
-                Usage::TransferDst);
-            BufferHandle args = reset.write(
-                graph.create_buffer(f->names("gather.dispatch"), {args_bytes}), Usage::TransferDst);
-            BufferHandle list = graph.create_buffer(f->names("gather.tiles"), {layer_bytes});
-            d.lit0 = lit;
-            d.args0 = args;
+            d.tiles.declare_reset(graph, reset, *f, "gather");
             if (k_count > 1) {
                 for (int i = 0; i < kVolumeImages; ++i)
                     pong.c[i] = d.cleared.c[i] = reset.write(pong.c[i], Usage::TransferDst);
             }
             Volume src = injected;
             for (uint32_t k = 0; k < k_count; ++k) {
-                eng::rg::NodeBuilder t = node.pass(1 + 2 * k);
-                d.lit.push_back(t.read(lit, Usage::StorageRead));
-                d.args.push_back(args = t.modify(args, Usage::Atomic));
-                d.list.push_back(list = t.write(list, Usage::StorageWrite));
-
+                eng::rg::NodeBuilder list = node.pass(1 + 2 * k);
+                d.tiles.declare_list(list);
                 eng::rg::NodeBuilder p = node.pass(2 + 2 * k);
                 Volume& dst = (k % 2 == 0) ? ping : pong;
                 Volume s, w, a;
@@ -79,9 +128,7 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                                     : p.modify(acc.c[i], Usage::StorageReadWrite);
                 }
                 p.read(d.gv, Usage::StorageRead);
-                d.glit.push_back(lit = p.modify(lit, Usage::StorageReadWrite));
-                d.gargs.push_back(p.read(args, Usage::IndirectBuffer));
-                d.glist.push_back(p.read(list, Usage::StorageRead));
+                d.tiles.declare_run(p);
                 dst = w;
                 acc = a;
                 d.src.push_back(s);
@@ -90,15 +137,9 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                 src = w;
             }
         },
-        [f, k_count, tiles, layer_bytes, args_bytes](const Data& d, eng::rg::NodeContext& ctx) {
+        [f, k_count](const Data& d, eng::rg::NodeContext& ctx) {
             ctx.begin_pass(0);
-            const VkBuffer lit = ctx.buffer(d.lit0), args = ctx.buffer(d.args0);
-            vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes, 1u);
-            vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes, layer_bytes * k_count, 0u);
-            // VkDispatchIndirectCommand per iteration: (0, 1, 1), padded to 16 bytes.
-            std::vector<uint32_t> words(size_t(args_bytes / sizeof(uint32_t)), 1u);
-            for (size_t k = 0; k < words.size(); k += 4) words[k] = 0u;
-            vkCmdUpdateBuffer(ctx.cmd(), args, 0, args_bytes, words.data());
+            d.tiles.record_reset(ctx);
             if (k_count > 1) {
                 const VkClearColorValue zero{};
                 const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
@@ -110,16 +151,12 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
             ctx.end_pass();
             const auto uniforms = ctx.uniform(f->uniforms);
             const std::string format = f->format_suffix();
-            const auto& tile_pipeline = ctx.compute_pipeline("lpv/propagate_tiles.comp");
             const auto& first =
                 ctx.compute_pipeline("lpv/propagate_gather.first." + format + ".comp");
             const auto& later = ctx.compute_pipeline("lpv/propagate_gather." + format + ".comp");
             for (uint32_t k = 0; k < k_count; ++k) {
                 ctx.begin_pass(1 + 2 * k);
-                ctx.bind(tile_pipeline,
-                         {{0, uniforms}, {1, d.lit[k]}, {2, d.args[k]}, {3, d.list[k]}});
-                ctx.push(k);
-                ctx.dispatch_threads(tiles);
+                d.tiles.record_list(ctx, uniforms, "lpv/propagate_tiles.comp", k);
                 ctx.end_pass();
 
                 ctx.begin_pass(2 + 2 * k);
@@ -138,13 +175,13 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                                                   {11, a.c[1]},
                                                   {12, a.c[2]},
                                                   {13, a.c[3]},
-                                                  {14, d.glit[k]},
-                                                  {15, d.glist[k]}});
+                                                  {14, d.tiles.run_lit[k]},
+                                                  {15, d.tiles.run_list[k]}});
                 struct {
                     uint32_t iteration, last;
                 } push{k, k + 1 == k_count ? 1u : 0u};
                 ctx.push(push);
-                ctx.dispatch_indirect(d.gargs[k], VkDeviceSize(k) * 4 * sizeof(uint32_t));
+                d.tiles.dispatch_run(ctx, k);
                 ctx.end_pass();
             }
         });
@@ -168,6 +205,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
         ImageHandle gv;
         std::vector<BufferHandle> cur, next;  // per iteration
         BufferHandle load_cur, pack_cur, acc, slots;
+        TileList tiles;  // the atomic form's
     };
     // The slot form never uses atomics: float buffers whatever the device has.
     const std::string kind = slots || f->float_atomics ? "float." : "int.";
@@ -176,6 +214,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
         f->names(slots ? "propagate.compute-scatter-slots" : "propagate.compute-scatter"),
         eng::rg::NodeKind::Compute, passes,
         [&](eng::rg::NodeBuilder& node, Data& d) {
+            d.tiles = TileList(n, count, k_count);
             BufferHandle a = graph.create_buffer("lpv.scatter.a", {bytes});
             BufferHandle b = graph.create_buffer("lpv.scatter.b", {bytes});
             BufferHandle acc = graph.create_buffer("lpv.scatter.accum", {bytes});
@@ -187,6 +226,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                 d.injected.c[i] = load.read(injected.c[i], Usage::StorageRead);
             a = load.write(a, Usage::StorageWrite);
             acc = load.write(acc, Usage::StorageWrite);
+            if (!slots) d.tiles.declare_reset(graph, load, *f, "scatter");
             d.load_cur = a;
             for (uint32_t k = 0; k < k_count; ++k) {
                 BufferHandle& cur = (k % 2 == 0) ? a : b;
@@ -202,10 +242,12 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                     next = second.write(next, Usage::StorageWrite);
                 } else {
                     next = first.write(next, Usage::TransferDst);
+                    d.tiles.declare_list(first);
                     second.read(cur, Usage::StorageRead);
                     second.read(d.gv, Usage::StorageRead);
                     next = second.modify(next, Usage::Atomic);
                     acc = second.modify(acc, Usage::StorageReadWrite);
+                    d.tiles.declare_run(second);
                 }
                 d.cur.push_back(cur);
                 d.next.push_back(next);
@@ -231,6 +273,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                                                                           {5, d.load_cur},
                                                                           {6, d.acc}});
             ctx.dispatch_threads(n * count, n, n);
+            if (!slots) d.tiles.record_reset(ctx);
             ctx.end_pass();
             for (uint32_t k = 0; k < k_count; ++k) {
                 ctx.begin_pass(1 + 2 * k);
@@ -241,17 +284,26 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                     ctx.dispatch_threads(n * count, n, n);
                 } else {
                     vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.next[k]), 0, VK_WHOLE_SIZE, 0);
+                    d.tiles.record_list(ctx, uniforms, "lpv/propagate_tiles.scatter.comp", k);
                 }
                 ctx.end_pass();
                 ctx.begin_pass(2 + 2 * k);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline("lpv/scatter_sum.comp"),
                              {{0, uniforms}, {1, d.slots}, {2, d.next[k]}});
+                    ctx.dispatch_threads(n * count, n, n);
                 } else {
                     ctx.bind(ctx.compute_pipeline("lpv/propagate_scatter." + suffix),
-                             {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.next[k]}, {4, d.acc}});
+                             {{0, uniforms},
+                              {1, d.gv},
+                              {2, d.cur[k]},
+                              {3, d.next[k]},
+                              {4, d.acc},
+                              {5, d.tiles.run_lit[k]},
+                              {6, d.tiles.run_list[k]}});
+                    ctx.push(k);
+                    d.tiles.dispatch_run(ctx, k);
                 }
-                ctx.dispatch_threads(n * count, n, n);
                 ctx.end_pass();
             }
             ctx.begin_pass(ctx.pass_count() - 1);
