@@ -6,17 +6,14 @@
 // layered full-screen pass is one cell (pixel = texel.xy, layer = texel.z) and sums what its 6
 // neighbours send through its faces (lpv/propagate.glsl: the maths of propagate_gather.comp).
 // Targets 0-3: the next volume's R, G, B and mask (overwritten); 4-7: the accumulation, blended
-// additively (the first iteration clears it and writes injected + step, like the compute
-// shader's `first`).
+// additively (the first iteration clears it and writes injected + step: a build of its own,
+// LPV_FIRST_ITERATION, like propagate_gather.comp's, since llvmpipe runs both sides of a branch).
 
 layout(binding = 1) uniform sampler3D src_r;
 layout(binding = 2) uniform sampler3D src_g;
 layout(binding = 3) uniform sampler3D src_b;
 layout(binding = 4) uniform sampler3D src_m;
 layout(binding = 5) uniform sampler3D gv;
-layout(push_constant) uniform Push {
-    uint first;  // the first iteration starts the accumulation from the injected volume
-} push;
 
 layout(location = 0) in flat int g_layer;
 layout(location = 0) out vec4 dst_r;
@@ -40,16 +37,22 @@ LpvCell src_load(ivec3 texel) {
 #define LPV_GATHER
 #include "lpv/propagate.glsl"
 
+#ifdef LPV_FIRST_ITERATION
+const bool first = true;
+#else
+const bool first = false;
+#endif
+
 void main() {
     ivec3 t = ivec3(ivec2(gl_FragCoord.xy), g_layer);
-    LpvCell sum = gather_cell(lpv_cascade_of(t), lpv_cell_of(t), push.first == 0u);
+    LpvCell sum = gather_cell(lpv_cascade_of(t), lpv_cell_of(t), !first);
     LpvCell next = precompensated(sum, lpv_propagation_mode());
     dst_r = next.r;
     dst_g = next.g;
     dst_b = next.b;
     dst_m = next.m;
     LpvCell add = sum;
-    if (push.first != 0u) {
+    if (first) {
         LpvCell injected = src_load(t);
         add.r += injected.r;
         add.g += injected.g;

@@ -69,21 +69,24 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
     d.acc = acc;
 }
 
-// Records the K passes: the sources and the GV as textures, `first` set on pass 0.
+// Records the K passes: the sources and the GV as textures; pass 0 with `first_desc` and, for
+// shaders that read it, the push constant `first` set.
 void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d,
+                   const eng::vk::GraphicsPipelineDesc& first_desc,
                    const eng::vk::GraphicsPipelineDesc& desc, VkSampler point,
                    const Uniforms& uniforms, uint32_t vertices, uint32_t instances) {
     const auto block = ctx.uniform(uniforms);
     for (uint32_t k = 0; k < ctx.pass_count(); ++k) {
         ctx.begin_pass(k);
         const Volume& s = d.src[k];
-        ctx.bind(ctx.graphics_pipeline(desc), {{0, block},
-                                               {1, s.c[0], point},
-                                               {2, s.c[1], point},
-                                               {3, s.c[2], point},
-                                               {4, s.c[3], point},
-                                               {5, d.gv, point}});
-        ctx.push(uint32_t(k == 0 ? 1 : 0));
+        const auto& pipeline = ctx.graphics_pipeline(k == 0 ? first_desc : desc);
+        ctx.bind(pipeline, {{0, block},
+                            {1, s.c[0], point},
+                            {2, s.c[1], point},
+                            {3, s.c[2], point},
+                            {4, s.c[3], point},
+                            {5, d.gv, point}});
+        if (pipeline.push_constant_size > 0) ctx.push(uint32_t(k == 0 ? 1 : 0));
         ctx.draw(vertices, instances);
         ctx.end_pass();
     }
@@ -112,7 +115,9 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const
             // Every fragment overwrites its cell of the next volume and adds to the accumulation.
             desc.blend.assign(kVolumeImages, eng::vk::blend_disabled());
             desc.blend.resize(2 * kVolumeImages, eng::vk::blend_additive());
-            record_passes(ctx, d, desc, point_.handle(), f->uniforms, 3,
+            eng::vk::GraphicsPipelineDesc first = desc;
+            first.fragment = "lpv/propagate_gather.first.frag";
+            record_passes(ctx, d, first, desc, point_.handle(), f->uniforms, 3,
                           n);  // a triangle per slice
         });
     publish_accum(bb, f->names, data.acc);
@@ -139,7 +144,7 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, cons
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             // Several sources write one destination: blending sums them (in primitive order).
             desc.blend.assign(2 * kVolumeImages, eng::vk::blend_additive());
-            record_passes(ctx, d, desc, point_.handle(), f->uniforms, n * n * n * count,
+            record_passes(ctx, d, desc, desc, point_.handle(), f->uniforms, n * n * n * count,
                           1);  // a point per source cell
         });
     publish_accum(bb, f->names, data.acc);
