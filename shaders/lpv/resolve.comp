@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
+#include "lpv/gbuffer.glsl"
 #include "lpv/lpv_math.h"
 // Resolve: indirect diffuse light at every pixel. The accumulated LPV is read half a cell in
 // front of the surface with trilinear weights that leave out the cells behind the surface's plane
@@ -16,16 +17,26 @@
 // build of this shader (LPV_DAMPING), not a branch on the frame's flag, and the two cascades of a
 // blend are read in one loop of one or two trips, not in an `if`. Measured on the atrium at
 // 1024x600: 52 ms as branches (every pixel paid for 16 volume fetches), 30 ms now (4 fetches).
+//
+// At half resolution (LPV_RESOLVE_HALF, Settings::resolve) it resolves the top-left pixel of every
+// 2x2 block and writes its irradiance (times the GI intensity), normal and depth in one texel
+// (lpv_pack_sample), which resolve_upsample.comp interpolates for every pixel.
 
 layout(local_size_x = 8, local_size_y = 8) in;
+#ifndef LPV_RESOLVE_HALF
 layout(binding = 1) uniform sampler2D gbuffer_albedo;
+#endif
 layout(binding = 2) uniform sampler2D gbuffer_normal;
 layout(binding = 3) uniform sampler2D gbuffer_depth;
 layout(binding = 4) uniform sampler3D acc_r;
 layout(binding = 5) uniform sampler3D acc_g;
 layout(binding = 6) uniform sampler3D acc_b;
 layout(binding = 7) uniform sampler3D acc_m;
+#ifdef LPV_RESOLVE_HALF
+layout(binding = 8, rgba32ui) uniform writeonly uimage2D out_samples;
+#else
 layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
+#endif
 
 // Irradiance (W/m^2 per channel) from cascade c at world position p for normal n.
 vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
@@ -67,19 +78,26 @@ vec3 lpv_irradiance(vec3 p, vec3 n) {
 }
 
 void main() {
+#ifdef LPV_RESOLVE_HALF
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = ivec2(lpv.resolution.xy);
+    if (any(greaterThanEqual(q, (size + 1) / 2))) return;
+    ivec2 px = min(2 * q, size - 1);
+#else
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
+#endif
     float depth = texelFetch(gbuffer_depth, px, 0).r;
-    bool reversed = (lpv.dims.w & LPV_FLAG_REVERSED_DEPTH) != 0u;
-    if (reversed ? depth <= 0.0 : depth >= 1.0) {  // nothing drawn there
+    if (!lpv_drawn(depth)) {  // nothing drawn there
+#ifdef LPV_RESOLVE_HALF
+        imageStore(out_samples, q, lpv_pack_sample(vec3(0.0), false, vec3(0.0), depth));
+#else
         imageStore(out_indirect, px, vec4(0.0, 0.0, 0.0, 1.0));
+#endif
         return;
     }
-    vec2 uv = (vec2(px) + 0.5) / vec2(lpv.resolution.xy);
-    vec4 w = lpv.camera_inv_view_proj * vec4(uv * 2.0 - 1.0, depth, 1.0);
-    vec3 p = w.xyz / w.w;
+    vec3 p = lpv_world_position(px, depth);
     vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
-    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
     vec3 e = lpv_irradiance(p, n);
 #ifdef LPV_DAMPING
     // Half a cell in front of the surface the light arriving at it should be at least as
@@ -95,6 +113,11 @@ void main() {
     vec3 ratio = clamp(ahead / max(e, vec3(1e-12)), vec3(0.0), vec3(1.0));
     e *= ratio;
 #endif
+#ifdef LPV_RESOLVE_HALF
+    imageStore(out_samples, q, lpv_pack_sample(e * lpv.params.x, true, n, depth));
+#else
+    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
     vec3 indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * e * lpv.params.x;
     imageStore(out_indirect, px, vec4(indirect, 1.0));
+#endif
 }

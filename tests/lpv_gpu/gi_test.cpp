@@ -259,6 +259,66 @@ TEST_F(Gi, DampingNeverBrightensTheIndirectLightAndDimsSomeOfIt) {
     EXPECT_GT(damped_sum, 0.3 * plain_sum);
 }
 
+TEST_F(Gi, TheHalfResolutionResolveMatchesTheFullOneOnItsSamplesAndAlongSurfaces) {
+    // Resolve::Half resolves the top-left pixel of every 2x2 block (irradiance stored as f16) and
+    // interpolates the others along surfaces. Stated tolerances: on its samples 2e-3 relative
+    // (f16 rounding, 2^-11, of the irradiance; measured below); elsewhere the mean indirect light
+    // within 1 % and 99 % of the pixels within 5 % of the full image's 99th-percentile value (the
+    // interpolation error at edges and creases, where a pixel's 2x2 block straddles surfaces;
+    // measured 2.5 % at 640x360, and 14 % at 160x120, where a large share of the pixels lie on
+    // such edges: the mode is for screen resolutions; and along the LPV's cell boundaries, where
+    // the full resolve's plane-weighted trilinear steps slightly and the interpolation does
+    // not). Odd sizes: the last row and column have
+    // samples of their own.
+    for (const auto& [w, h] : {std::pair{640u, 360u}, std::pair{641u, 361u}}) {
+        const scene::Scene atrium = scene::atrium();
+        samples::Renderer r(context(), atrium);
+        r.settings = cornell_settings(w, h);
+        r.settings.lpv.resolve = lpv::Resolve::Full;
+        r.render(atrium.cameras[0], atrium.lights[0], {"indirect"});
+        const img::Image full = r.layer("indirect");
+        r.settings.lpv.resolve = lpv::Resolve::Half;
+        r.render(atrium.cameras[0], atrium.lights[0], {"indirect"});
+        const img::Image half = r.layer("indirect");
+        std::vector<double> values, differences;
+        double full_sum = 0, half_sum = 0, worst_sample = 0;
+        for (uint32_t y = 0; y < h; ++y) {
+            for (uint32_t x = 0; x < w; ++x) {
+                for (int c = 0; c < 3; ++c) {
+                    const double a = full.at(x, y)[c], b = half.at(x, y)[c];
+                    ASSERT_TRUE(std::isfinite(b)) << x << ", " << y;
+                    full_sum += a;
+                    half_sum += b;
+                    values.push_back(a);
+                    differences.push_back(std::abs(a - b));
+                    if (x % 2 == 0 && y % 2 == 0 && a > 1e-4) {
+                        worst_sample = std::max(worst_sample, std::abs(a - b) / a);
+                    }
+                }
+            }
+        }
+        img::Image difference(w, h);
+        for (size_t i = 0; i < difference.pixels.size(); ++i) {
+            difference.pixels[i] = i % 4 == 3 ? 1.0f : std::abs(full.pixels[i] - half.pixels[i]);
+        }
+        img::write_png(output_dir() / fmt::format("half_resolve_difference_{}x{}.png", w, h),
+                       difference, {8.0f, img::ToneMap::Clamp});
+        auto percentile = [](std::vector<double> v, double p) {
+            std::sort(v.begin(), v.end());
+            return v[size_t(p * double(v.size() - 1))];
+        };
+        const double scale = percentile(values, 0.99), p99 = percentile(differences, 0.99);
+        std::printf(
+            "%ux%u: half / full mean %.4f, samples within %.2g, 99 %% within %.3g of the "
+            "99th percentile\n",
+            w, h, half_sum / full_sum, worst_sample, p99 / scale);
+        EXPECT_GT(full_sum, 0.0);
+        EXPECT_NEAR(half_sum / full_sum, 1.0, 0.01);
+        EXPECT_LE(worst_sample, 2e-3);
+        EXPECT_LE(p99, 0.05 * scale);
+    }
+}
+
 TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     // Same maths, different schedules: gather vs scatter sum the same terms in another order,
     // the graphics forms round every blend to the f16 targets (the default format) where compute
@@ -308,6 +368,7 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixel) {
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
     r.settings = cornell_settings(160, 120);
+    r.settings.lpv.resolve = lpv::Resolve::Full;  // every pixel resolved, as the CPU does
     r.settings.lpv.cascades = 1;
     r.render(cornell.cameras[0], cornell.lights[0],
              {"indirect", "albedo", "normal", "depth", "lpv.accum.r", "lpv.accum.g", "lpv.accum.b",

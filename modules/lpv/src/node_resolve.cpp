@@ -44,35 +44,73 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     }
     struct Data {
         ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
+        ImageHandle half_samples;  // Resolve::Half: pass 0 writes, pass 1 reads
     };
-    const Data& data = graph.add_compute_node<Data>(
-        node,
-        [&](eng::rg::NodeBuilder& b, Data& d) {
-            d.albedo = b.read(bb.image(io.albedo));
+    const bool half = f->settings.resolve == Resolve::Half;
+    const Data& data = graph.add_multipass_node<Data>(
+        node, eng::rg::NodeKind::Compute, half ? 2 : 1,
+        [&](eng::rg::NodeBuilder& node_builder, Data& d) {
+            eng::rg::NodeBuilder b = node_builder.pass(0);
             d.normal = b.read(bb.image(io.normal));
             d.depth = b.read(bb.image(io.depth));
             for (int i = 0; i < kVolumeImages; ++i) {
                 d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             }
+            if (half) {
+                const uint32_t w = (r.width + 1) / 2, h = (r.height + 1) / 2;
+                d.half_samples = b.write(b.create_image(
+                    f->names("resolve.half"),
+                    eng::rg::ImageInfo::image_2d(VK_FORMAT_R32G32B32A32_UINT, w, h)));
+                b = node_builder.pass(1);
+                b.read(d.normal);
+                b.read(d.depth);
+                b.read(d.half_samples);
+            }
+            d.albedo = b.read(bb.image(io.albedo));
             d.out = b.write(target ? *target
                                    : b.create_image(io.indirect, eng::rg::ImageInfo::image_2d(
                                                                      eng::frame::kHdrFormat,
                                                                      r.width, r.height)));
         },
-        [this, f, r](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, r, half](const Data& d, eng::rg::NodeContext& ctx) {
+            const auto uniforms = ctx.uniform(f->uniforms);
             // Damping is a build of its own (resolve.comp says why).
-            const char* shader =
-                f->settings.damping ? "lpv/resolve.damping.comp" : "lpv/resolve.comp";
-            ctx.bind(ctx.compute_pipeline(shader), {{0, ctx.uniform(f->uniforms)},
-                                                    {1, d.albedo, point_.handle()},
-                                                    {2, d.normal, point_.handle()},
-                                                    {3, d.depth, point_.handle()},
-                                                    {4, d.acc[0], linear_.handle()},
-                                                    {5, d.acc[1], linear_.handle()},
-                                                    {6, d.acc[2], linear_.handle()},
-                                                    {7, d.acc[3], linear_.handle()},
-                                                    {8, d.out}});
+            const std::string shader = std::string("lpv/resolve") + (half ? ".half" : "") +
+                                       (f->settings.damping ? ".damping" : "") + ".comp";
+            const VkSampler point = point_.handle(), linear = linear_.handle();
+            ctx.begin_pass(0);
+            if (half) {
+                ctx.bind(ctx.compute_pipeline(shader), {{0, uniforms},
+                                                        {2, d.normal, point},
+                                                        {3, d.depth, point},
+                                                        {4, d.acc[0], linear},
+                                                        {5, d.acc[1], linear},
+                                                        {6, d.acc[2], linear},
+                                                        {7, d.acc[3], linear},
+                                                        {8, d.half_samples}});
+                ctx.dispatch_threads((r.width + 1) / 2, (r.height + 1) / 2);
+                ctx.end_pass();
+                ctx.begin_pass(1);
+                ctx.bind(ctx.compute_pipeline("lpv/resolve_upsample.comp"),
+                         {{0, uniforms},
+                          {1, d.albedo, point},
+                          {2, d.normal, point},
+                          {3, d.depth, point},
+                          {4, d.half_samples, point},
+                          {8, d.out}});
+            } else {
+                ctx.bind(ctx.compute_pipeline(shader), {{0, uniforms},
+                                                        {1, d.albedo, point},
+                                                        {2, d.normal, point},
+                                                        {3, d.depth, point},
+                                                        {4, d.acc[0], linear},
+                                                        {5, d.acc[1], linear},
+                                                        {6, d.acc[2], linear},
+                                                        {7, d.acc[3], linear},
+                                                        {8, d.out}});
+            }
             ctx.dispatch_threads(r.width, r.height);
+            ctx.end_pass();
         });
     bb.put(io.indirect, data.out);
 }

@@ -56,6 +56,17 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "GI updated only when needed: reuse the last volumes while the sun, the geometry, "
                "the settings and the cascades' placement stay the same [on]",
                [&](const std::string& v) { r.lpv.reuse = Cli::to_bool("--reuse", v); });
+    cli.option("--resolve", "full|half",
+               "resolution of the indirect light's resolve: every pixel, or every 2x2 block "
+               "interpolated along surfaces [half]",
+               [&](const std::string& v) {
+                   if (v == "full")
+                       r.lpv.resolve = lpv::Resolve::Full;
+                   else if (v == "half")
+                       r.lpv.resolve = lpv::Resolve::Half;
+                   else
+                       eng::fail("--resolve: '{}' is not full or half", v);
+               });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {

@@ -32,6 +32,15 @@ enum class Propagator {
     GraphicsScatter
 };
 
+// The resolution lpv.resolve evaluates the volumes at: every pixel, or the top-left pixel of
+// every 2x2 block, with an upsampling pass that interpolates along surfaces (normal- and
+// depth-aware; shaders/lpv/resolve_upsample.comp) and applies the albedo at full resolution.
+// Half is the default: the truth kit scores the same to 0.001 (tests/truth/README.md), the
+// image differs from Full by under 3 % of its bright values at 99 % of the pixels at 640x360
+// (at edges and creases), and the resolve costs 0.77x on lavapipe (more on a GPU, where the
+// volume fetches dominate).
+enum class Resolve { Full, Half };
+
 // The adds of compute injection, voxelization and compute scatter: float atomics
 // (shaderBufferFloat32AtomicAdd), or fixed point with integer atomics. Auto: float where the
 // device has them; Float: an error where it does not.
@@ -56,6 +65,7 @@ struct Settings {
     // masked_irradiance): no sunlit surface lights itself.
     bool emitter_mask = true;
     bool occlusion = true;  // geometry volume blocks propagation
+    Resolve resolve = Resolve::Half;
     VolumeFormat format = VolumeFormat::Float16;
     // Chosen independently: any injection feeds any propagation (both write the same volumes).
     Injection injection = Injection::Compute;

@@ -1,0 +1,69 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/frame.glsl"
+#include "lpv/gbuffer.glsl"
+#include "lpv/lpv_math.h"
+// The half-resolution resolve's second pass: the indirect light of every pixel from the
+// irradiance resolve.comp (LPV_RESOLVE_HALF) computed at the top-left pixel of every 2x2 block.
+// A pixel on such a sample takes it as it is; the others interpolate the 2 or 4 samples around
+// them (bilinear), each weighted by how well it lies on the pixel's surface: its normal against
+// the pixel's (cos^8) and its distance from the pixel's tangent plane, in units of two pixel
+// footprints there (1 / (1 + x^2)^2), so that light does not cross a crease, an edge or a depth
+// step. Written for llvmpipe, where every fetch and every operation counts: one texel per sample
+// (lpv_pack_sample), no pow or exp.
+// Where no sample lies on the pixel's surface (thin geometry), the best of the four stands in,
+// without the bilinear weights; where none was drawn at all, no indirect light. Then the
+// albedo, at full resolution, as resolve.comp applies it.
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(binding = 1) uniform sampler2D gbuffer_albedo;
+layout(binding = 2) uniform sampler2D gbuffer_normal;
+layout(binding = 3) uniform sampler2D gbuffer_depth;
+layout(binding = 4) uniform usampler2D half_samples;  // lpv_pack_sample
+layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
+
+void main() {
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 size = ivec2(lpv.resolution.xy);
+    if (any(greaterThanEqual(px, size))) return;
+    float depth = texelFetch(gbuffer_depth, px, 0).r;
+    if (!lpv_drawn(depth)) {
+        imageStore(out_indirect, px, vec4(0.0, 0.0, 0.0, 1.0));
+        return;
+    }
+    vec3 p = lpv_world_position(px, depth);
+    vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
+    // 1 / two pixel footprints at p.
+    float inv_scale = 0.5 / (distance(p, lpv.camera_position.xyz) * lpv.params.z);
+    ivec2 half_size = (size + 1) / 2;
+    ivec2 q0 = px / 2;
+    vec2 t = vec2(px - 2 * q0) * 0.5;  // 0 on a sample, 1/2 between two
+    vec3 sum = vec3(0.0), best_sum = vec3(0.0);
+    float weight = 0.0, best_weight = 0.0;
+    for (int j = 0; j < 4; ++j) {
+        ivec2 o = ivec2(j & 1, j >> 1);
+        ivec2 q = min(q0 + o, half_size - 1);
+        uvec4 packed = texelFetch(half_samples, q, 0);
+        vec2 b_drawn = unpackHalf2x16(packed.y);
+        vec3 e = vec3(unpackHalf2x16(packed.x), b_drawn.x);
+        vec3 at = lpv_world_position(min(2 * q, size - 1), uintBitsToFloat(packed.w));
+        float off_plane = dot(n, at - p) * inv_scale;
+        float facing = max(dot(n, lpv_unpack_normal(packed.z)), 0.0);
+        facing *= facing;
+        facing *= facing;
+        float near = 1.0 / (1.0 + off_plane * off_plane);
+        float on_surface = b_drawn.y * facing * facing * near * near;
+        vec2 b = mix(1.0 - t, t, vec2(o));
+        float w = b.x * b.y * on_surface;
+        sum += w * e;
+        weight += w;
+        if (on_surface > best_weight) {
+            best_weight = on_surface;
+            best_sum = e;
+        }
+    }
+    vec3 irradiance = weight > 1e-3 ? sum / weight : best_sum;
+    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
+    vec3 indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * irradiance;
+    imageStore(out_indirect, px, vec4(indirect, 1.0));
+}
