@@ -22,48 +22,68 @@ layout(binding = 3) uniform sampler2D gbuffer_depth;
 layout(binding = 4) uniform usampler2D half_samples;  // lpv_pack_sample
 layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 
+struct Sample {
+    vec3 irradiance;
+    vec3 position;
+    vec3 normal;
+    float drawn;
+};
+
+Sample sample_at(ivec2 q, ivec2 size) {
+    uvec4 packed = texelFetch(half_samples, q, 0);
+    vec2 b_drawn = unpackHalf2x16(packed.y);
+    Sample s;
+    s.irradiance = vec3(unpackHalf2x16(packed.x), b_drawn.x);
+    s.drawn = b_drawn.y;
+    s.position = lpv_world_position(min(2 * q, size - 1), uintBitsToFloat(packed.w));
+    s.normal = lpv_unpack_normal(packed.z);
+    return s;
+}
+
+// One invocation per 2x2 block: its four pixels share the four samples around them (the block's
+// own, its right, lower and diagonal neighbours'), decoded once.
 void main() {
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
     ivec2 size = ivec2(lpv.resolution.xy);
-    if (any(greaterThanEqual(px, size))) return;
-    float depth = texelFetch(gbuffer_depth, px, 0).r;
-    if (!lpv_drawn(depth)) {
-        imageStore(out_indirect, px, vec4(0.0, 0.0, 0.0, 1.0));
-        return;
-    }
-    vec3 p = lpv_world_position(px, depth);
-    vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
-    // 1 / two pixel footprints at p.
-    float inv_scale = 0.5 / (distance(p, lpv.camera_position.xyz) * lpv.params.z);
     ivec2 half_size = (size + 1) / 2;
-    ivec2 q0 = px / 2;
-    vec2 t = vec2(px - 2 * q0) * 0.5;  // 0 on a sample, 1/2 between two
-    vec3 sum = vec3(0.0), best_sum = vec3(0.0);
-    float weight = 0.0, best_weight = 0.0;
-    for (int j = 0; j < 4; ++j) {
-        ivec2 o = ivec2(j & 1, j >> 1);
-        ivec2 q = min(q0 + o, half_size - 1);
-        uvec4 packed = texelFetch(half_samples, q, 0);
-        vec2 b_drawn = unpackHalf2x16(packed.y);
-        vec3 e = vec3(unpackHalf2x16(packed.x), b_drawn.x);
-        vec3 at = lpv_world_position(min(2 * q, size - 1), uintBitsToFloat(packed.w));
-        float off_plane = dot(n, at - p) * inv_scale;
-        float facing = max(dot(n, lpv_unpack_normal(packed.z)), 0.0);
-        facing *= facing;
-        facing *= facing;
-        float near = 1.0 / (1.0 + off_plane * off_plane);
-        float on_surface = b_drawn.y * facing * facing * near * near;
-        vec2 b = mix(1.0 - t, t, vec2(o));
-        float w = b.x * b.y * on_surface;
-        sum += w * e;
-        weight += w;
-        if (on_surface > best_weight) {
-            best_weight = on_surface;
-            best_sum = e;
+    if (any(greaterThanEqual(q, half_size))) return;
+    Sample samples[4];
+    for (int j = 0; j < 4; ++j) samples[j] = sample_at(min(q + ivec2(j & 1, j >> 1), half_size - 1), size);
+    for (int k = 0; k < 4; ++k) {
+        ivec2 o = ivec2(k & 1, k >> 1);
+        ivec2 px = 2 * q + o;
+        if (any(greaterThanEqual(px, size))) continue;
+        float depth = texelFetch(gbuffer_depth, px, 0).r;
+        vec3 indirect = vec3(0.0);
+        if (lpv_drawn(depth)) {
+            vec3 p = lpv_world_position(px, depth);
+            vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
+            // 1 / two pixel footprints at p.
+            float inv_scale = 0.5 / (distance(p, lpv.camera_position.xyz) * lpv.params.z);
+            vec2 t = vec2(o) * 0.5;  // 0 on the block's sample, 1/2 between two
+            vec3 sum = vec3(0.0), best_sum = vec3(0.0);
+            float weight = 0.0, best_weight = 0.0;
+            for (int j = 0; j < 4; ++j) {
+                Sample s = samples[j];
+                float off_plane = dot(n, s.position - p) * inv_scale;
+                float facing = max(dot(n, s.normal), 0.0);
+                facing *= facing;
+                facing *= facing;
+                float near = 1.0 / (1.0 + off_plane * off_plane);
+                float on_surface = s.drawn * facing * facing * near * near;
+                vec2 b = mix(1.0 - t, t, vec2(j & 1, j >> 1));
+                float w = b.x * b.y * on_surface;
+                sum += w * s.irradiance;
+                weight += w;
+                if (on_surface > best_weight) {
+                    best_weight = on_surface;
+                    best_sum = s.irradiance;
+                }
+            }
+            vec3 irradiance = weight > 1e-3 ? sum / weight : best_sum;
+            vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
+            indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * irradiance;
         }
+        imageStore(out_indirect, px, vec4(indirect, 1.0));
     }
-    vec3 irradiance = weight > 1e-3 ? sum / weight : best_sum;
-    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
-    vec3 indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * irradiance;
-    imageStore(out_indirect, px, vec4(indirect, 1.0));
 }

@@ -109,7 +109,9 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                         {7, d.acc[3], linear},
                                                         {8, d.out}});
             }
-            ctx.dispatch_threads(r.width, r.height);
+            // The upsampling pass runs one invocation per 2x2 block too.
+            ctx.dispatch_threads(half ? (r.width + 1) / 2 : r.width,
+                                 half ? (r.height + 1) / 2 : r.height);
             ctx.end_pass();
         });
     bb.put(io.indirect, data.out);
