@@ -97,5 +97,57 @@ TEST_F(Graphics, NodeDrawsATriangleMatchingTheCpuRasterization) {
     EXPECT_GT(img::mean(actual).r, clear.r + 0.1);
 }
 
+// A node that throws while its rendering is open must not leave the command buffer
+// inside a render pass: the error reaches the caller and the executor stays usable, with no
+// validation messages (the fixture counts them), and renders the next frame.
+TEST_F(Graphics, ANodeThatThrowsInsideItsRenderingLeavesNoRenderPassOpen) {
+    const uint32_t w = 32, h = 32;
+    vk::Image target(context(),
+                     {VK_IMAGE_TYPE_2D,
+                      VK_FORMAT_R8G8B8A8_UNORM,
+                      {w, h, 1},
+                      1,
+                      1,
+                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                      false,
+                      "target"});
+    rg::GraphExecutor executor(context(), pipelines());
+    for (const bool fail_inside : {true, false}) {
+        rg::RenderGraph g;
+        rg::ImportedImage imp;
+        imp.image = target.handle();
+        imp.view = target.view();
+        imp.info = rg::ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_UNORM, w, h);
+        imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT};
+        auto color = g.import_image("target", imp);
+        struct D {
+            rg::ImageHandle color;
+        };
+        g.add_graphics_node<D>(
+            "clear",
+            [&](rg::NodeBuilder& b, D& d) {
+                d.color = b.color(color, rg::Attachment::cleared(0.0f, 1.0f, 0.0f, 1.0f));
+            },
+            [fail_inside](const D&, rg::NodeContext& c) {
+                if (fail_inside) fail("node '{}' gives up halfway", c.name());
+            });
+        if (fail_inside) {
+            try {
+                executor.run(g.compile());
+                FAIL() << "the node's error should reach the caller";
+            } catch (const Error& e) {
+                EXPECT_NE(std::string(e.what()).find("gives up halfway"), std::string::npos)
+                    << e.what();
+            }
+            continue;
+        }
+        executor.run(g.compile());
+        const auto bytes = vk::read_image(context(), target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        const img::Image actual = img::decode(bytes, VK_FORMAT_R8G8B8A8_UNORM, w, h);
+        EXPECT_FLOAT_EQ(img::mean(actual).g, 1.0f);
+    }
+}
+
 }  // namespace
 }  // namespace eng::test

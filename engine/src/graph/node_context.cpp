@@ -122,6 +122,15 @@ void NodeContext::end_pass() {
     ++passes_done_;
 }
 
+void NodeContext::abandon_pass() noexcept {
+    if (!in_pass_) return;
+    in_pass_ = false;
+    try {
+        if (graph_.step(node_, pass_).rendering) backend_.end_rendering();
+    } catch (...) {  // already handling the node's own error
+    }
+}
+
 // --- GPU helpers ---------------------------------------------------------------------------
 
 GpuServices& NodeContext::gpu() const {

@@ -66,6 +66,9 @@ public:
     void begin_pass(uint32_t index);
     void end_pass();
     uint32_t passes_recorded() const { return passes_done_; }
+    // Closes the open pass's rendering, if any, without counting the pass: what execution does
+    // when a node throws (engine/src/graph/execute.cpp).
+    void abandon_pass() noexcept;
 
     // --- GPU helpers (throw on the null backend) -----------------------------------------
     bool has_gpu() const { return backend_.gpu() != nullptr; }
