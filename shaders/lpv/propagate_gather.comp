@@ -34,6 +34,9 @@ layout(binding = 14, std430) buffer Lit {
 layout(binding = 15, std430) readonly buffer Tiles {
     uint tiles[];  // this iteration's active tiles
 };
+layout(binding = 16, std430) readonly buffer Dispatch {
+    uvec4 dispatch[];  // per iteration: its indirect dispatch, w: the list's length
+};
 layout(push_constant) uniform Push {
     uint iteration;
     uint last;  // the last iteration: nothing reads its next volume
@@ -54,7 +57,9 @@ LpvCell src_load(ivec3 texel) {
 #include "lpv/propagate.glsl"
 
 void main() {
-    const uvec3 tile = lpv_tile_of_index(tiles[gl_WorkGroupID.x]);
+    uint slot;
+    if (!lpv_list_slot(dispatch[push.iteration].w, slot)) return;
+    const uvec3 tile = lpv_tile_of_index(tiles[slot]);
     const ivec3 t = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
 #ifdef LPV_FIRST_ITERATION

@@ -23,6 +23,7 @@ layout(binding = 3, std430) buffer Next { float next[]; };
 layout(binding = 4, std430) buffer Acc { float acc[]; };
 layout(binding = 5, std430) buffer Lit { uint lit[]; };
 layout(binding = 6, std430) readonly buffer Tiles { uint tiles[]; };
+layout(binding = 7, std430) readonly buffer Dispatch { uvec4 dispatch[]; };  // w: list length
 layout(push_constant) uniform Push {
     uint iteration;
 } push;
@@ -48,7 +49,9 @@ vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
 #include "lpv/tiles.glsl"
 
 void main() {
-    const uvec3 tile = lpv_tile_of_index(tiles[gl_WorkGroupID.x]);
+    uint slot;
+    if (!lpv_list_slot(dispatch[push.iteration].w, slot)) return;
+    const uvec3 tile = lpv_tile_of_index(tiles[slot]);
     const ivec3 t = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);

@@ -15,7 +15,7 @@ layout(binding = 1, std430) readonly buffer Lit {
     uint lit[];
 };
 layout(binding = 2, std430) buffer Dispatch {
-    uvec4 dispatch[];  // per iteration: VkDispatchIndirectCommand (x counted here; y = z = 1)
+    uvec4 dispatch[];  // per iteration: (LPV_TILE_ROW, rows, 1, list length), counted here
 };
 layout(binding = 3, std430) writeonly buffer Tiles {
     uint tiles[];
@@ -36,5 +36,9 @@ void main() {
 #else
     bool needed = sources_lit(k, tile) || (k >= 2u && tile_lit(k - 1u, tile));
 #endif
-    if (needed) tiles[atomicAdd(dispatch[k].x, 1u)] = i;
+    if (needed) {
+        uint slot = atomicAdd(dispatch[k].w, 1u);
+        tiles[slot] = i;
+        atomicMax(dispatch[k].y, slot / LPV_TILE_ROW + 1u);
+    }
 }

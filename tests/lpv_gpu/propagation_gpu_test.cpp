@@ -167,3 +167,46 @@ INSTANTIATE_TEST_SUITE_P(Variants, DefaultFormat,
 
 }  // namespace
 }  // namespace eng::test
+
+namespace eng::test {
+namespace {
+
+class LargeVolume : public GpuTest {};
+
+TEST_F(LargeVolume, MoreTilesThanOneDispatchRowMayCountStillMatchTheCpuReference) {
+    // Two cascades of 128^3: 65536 tiles of 8x8x1, one more than a dispatch's x may count, so
+    // the iteration's tile list runs in rows (LPV_TILE_ROW). Sparse light: a few VPLs in each.
+    const std::vector<RandomVolume> cascades = {random_volume(128, 5, 4, 0),
+                                                random_volume(128, 6, 4, 0)};
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = 2;
+    module.settings.format = lpv::VolumeFormat::Float16;
+    const std::vector<lpv::ShGrid> gpu =
+        run_propagation(context(), pipelines(), module, registry, "compute-gather", cascades);
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        const lpv::ShGrid cpu = lpv::propagate(cascades[c].injected, cascades[c].gv, 2, true);
+        EXPECT_LE(coefficient_error(gpu[c], cpu, 1e-3 * largest_coefficient(cpu), 1e-2), 1.0)
+            << "cascade " << c;
+        EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(cascades[c].injected).r);
+    }
+    // The scatter's buffers (64 bytes a cell) are larger than lavapipe lets a shader see: a
+    // named error, not a validation error or a wrong image.
+    if (context().info().limits.maxStorageBufferRange < 2ull * 128 * 128 * 128 * 64) {
+        mod::Registry scatter_registry;
+        auto& scatter = scatter_registry.add<lpv::LpvModule>(context());
+        scatter.settings = module.settings;
+        scatter.settings.propagator = lpv::Propagator::ComputeScatter;
+        try {
+            (void)run_propagation(context(), pipelines(), scatter, scatter_registry,
+                                  "compute-scatter", cascades);
+            FAIL() << "the scatter should refuse its buffers";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("maxStorageBufferRange"), std::string::npos)
+                << e.what();
+        }
+    }
+}
+
+}  // namespace
+}  // namespace eng::test

@@ -423,6 +423,40 @@ TEST_F(Compute, AnIndirectDispatchRunsTheWorkgroupsAnEarlierNodeCountedAndNamesA
     }
 }
 
+TEST_F(Compute, AStorageBufferLargerThanTheDeviceLetsAShaderSeeIsANamedError) {
+    const VkDeviceSize limit = context().info().limits.maxStorageBufferRange;
+    RenderGraph g;
+    ImageHandle values =
+        g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
+    values =
+        g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+             VkClearColorValue clear{};
+             VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+             vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1, &range);
+         }).write(values, Usage::TransferDst);
+    auto small = g.create_buffer("small", {256});
+    auto huge = g.create_buffer("huge", {limit + 4});
+    vk::Sampler sampler(context(), {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
+    rg::NodeBuilder sum = g.add_node("sum", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+        c.bind(c.compute_pipeline("tests/sum.comp"),
+               {{0, values, sampler.handle()}, {1, small}, {2, huge}});
+    });
+    sum.read(values);
+    small = sum.write(small, Usage::StorageWrite);
+    huge = sum.write(huge, Usage::StorageWrite);
+    sum.side_effect();
+    rg::GraphExecutor executor(context(), pipelines());
+    try {
+        executor.run(g.compile());
+        FAIL();
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("'sum'"), std::string::npos) << m;
+        EXPECT_NE(m.find("'huge'"), std::string::npos) << m;
+        EXPECT_NE(m.find("maxStorageBufferRange"), std::string::npos) << m;
+    }
+}
+
 TEST_F(Compute, AMissingShaderNamesTheFoldersSearched) {
     try {
         pipelines().compute("tests/does_not_exist.comp");

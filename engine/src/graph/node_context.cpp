@@ -250,6 +250,19 @@ void NodeContext::write_descriptors(const vk::Pipeline& pipeline,
                             name(), b.binding, pipeline.name, uniform ? "uniform" : "storage",
                             graph_.graph->resource(b.buffer.index).name, usage_name(a->usage));
                     }
+                    const VkDeviceSize size = graph_.graph->resource(b.buffer.index).buffer.size;
+                    const VkDeviceSize limit = uniform
+                                                   ? device().info().limits.maxUniformBufferRange
+                                                   : device().info().limits.maxStorageBufferRange;
+                    if (size > limit) {
+                        fail(
+                            "node '{}': '{}' is {} bytes, more than this device lets a shader see "
+                            "of a {} buffer ({} bytes, {}); make it smaller (the LPV: fewer "
+                            "cascades or cells per axis)",
+                            name(), graph_.graph->resource(b.buffer.index).name, size,
+                            uniform ? "uniform" : "storage", limit,
+                            uniform ? "maxUniformBufferRange" : "maxStorageBufferRange");
+                    }
                     info = {backend_.buffer(graph_.plan.physical_of[b.buffer.index]), 0,
                             VK_WHOLE_SIZE};
                 } else {

@@ -16,6 +16,9 @@ using eng::rg::Usage;
 
 namespace {
 
+// Workgroups per row of an iteration's indirect dispatch (LPV_TILE_ROW in tiles.glsl).
+constexpr uint32_t kTileRow = 8;
+
 // The active tiles of one compute propagation node: the flags (one per 8x8x1 tile and layer,
 // layer 0 the injected volume's, all lit), the per-iteration dispatch arguments and the list, as
 // each pass declared them.
@@ -38,7 +41,9 @@ struct TileList {
             Usage::TransferDst);
         args_ = reset_args = pass.write(
             graph.create_buffer(f.names(prefix + ".dispatch"), {args_bytes()}), Usage::TransferDst);
-        list_ = graph.create_buffer(f.names(prefix + ".tiles"), {layer_bytes()});
+        // Room for the last row's spare workgroups (LPV_TILE_ROW in tiles.glsl).
+        list_ = graph.create_buffer(f.names(prefix + ".tiles"),
+                                    {layer_bytes() + kTileRow * sizeof(uint32_t)});
     }
     // Iteration k's tile pass, then its propagation pass (which sets the flags of layer k + 1).
     void declare_list(eng::rg::NodeBuilder& pass) {
@@ -49,6 +54,7 @@ struct TileList {
     void declare_run(eng::rg::NodeBuilder& pass) {
         run_lit.push_back(lit_ = pass.modify(lit_, Usage::StorageReadWrite));
         run_args.push_back(pass.read(args_, Usage::IndirectBuffer));
+        pass.read(args_, Usage::StorageRead);  // the list's length
         run_list.push_back(pass.read(list_, Usage::StorageRead));
     }
 
@@ -56,9 +62,9 @@ struct TileList {
         const VkBuffer lit = ctx.buffer(reset_lit);
         vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes(), 1u);
         vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes(), layer_bytes() * iterations, 0u);
-        // VkDispatchIndirectCommand per iteration: (0, 1, 1), padded to 16 bytes.
-        std::vector<uint32_t> words(size_t(iterations) * 4, 1u);
-        for (size_t k = 0; k < words.size(); k += 4) words[k] = 0u;
+        // Per iteration (LPV_TILE_ROW, rows, 1, list length): no rows, an empty list.
+        std::vector<uint32_t> words;
+        for (uint32_t k = 0; k < iterations; ++k) words.insert(words.end(), {kTileRow, 0, 1, 0});
         vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(reset_args), 0, args_bytes(), words.data());
     }
     void record_list(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,
@@ -176,7 +182,8 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                                                   {12, a.c[2]},
                                                   {13, a.c[3]},
                                                   {14, d.tiles.run_lit[k]},
-                                                  {15, d.tiles.run_list[k]}});
+                                                  {15, d.tiles.run_list[k]},
+                                                  {16, d.tiles.run_args[k]}});
                 struct {
                     uint32_t iteration, last;
                 } push{k, k + 1 == k_count ? 1u : 0u};
@@ -300,7 +307,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                               {3, d.next[k]},
                               {4, d.acc},
                               {5, d.tiles.run_lit[k]},
-                              {6, d.tiles.run_list[k]}});
+                              {6, d.tiles.run_list[k]},
+                              {7, d.tiles.run_args[k]}});
                     ctx.push(k);
                     d.tiles.dispatch_run(ctx, k);
                 }

@@ -1,8 +1,9 @@
-// The compute gather's active tiles (propagate_tiles.comp, propagate_gather.comp). Include after
-// lpv/frame.glsl and lpv/lpv_math.h, with the flags bound as
+// The compute propagators' active tiles (propagate_tiles.comp, propagate_gather.comp,
+// propagate_scatter.comp). Include after lpv/frame.glsl and lpv/lpv_math.h, with the flags bound
+// as
 //     buffer ... { uint lit[]; };
 //
-// A tile is 8x8x1 cells of the whole volume (the gather's workgroup), indexed x-fastest over
+// A tile is 8x8x1 cells of the whole volume (a propagator's workgroup), indexed x-fastest over
 // lpv_tile_grid(). Flag layer L says whether some cell of the tile sent light out of iteration
 // L - 1 (layer 0, the injected volume: every tile). Iteration k reads layer k and writes layer
 // k + 1.
@@ -15,6 +16,17 @@
 
 #define LPV_TILE_X 8
 #define LPV_TILE_Y 8
+// An iteration's list is dispatched as rows of this many workgroups (VkDispatchIndirectCommand
+// (LPV_TILE_ROW, rows, 1), its 4th word the list's length): a volume can have more tiles than a
+// dispatch's x may count (65535), and a row of 8 wastes at most 7 workgroups.
+#define LPV_TILE_ROW 8u
+
+// The list entry of this workgroup, or false past the list's end (the last row's spare
+// workgroups). `count`: the list's length.
+bool lpv_list_slot(uint count, out uint slot) {
+    slot = gl_WorkGroupID.y * LPV_TILE_ROW + gl_WorkGroupID.x;
+    return slot < count;
+}
 
 uvec3 lpv_tile_grid() {
     uint n = uint(lpv_n());
