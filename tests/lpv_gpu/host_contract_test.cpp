@@ -331,6 +331,25 @@ TEST_F(HostContract, ACameraOnlyFrameReusesTheVolumesAndIsBitIdenticalToARebuilt
     EXPECT_GT(mean_rgb(reused), 0.0);
 }
 
+TEST_F(HostContract, AFrameThatChangesOnlyResolveSettingsReusesTheVolumesAndMatchesARebuild) {
+    gi_->settings.atomics = lpv::Atomics::FixedPoint;  // rebuilds bit-identical (see above)
+    const scene::CameraMatrices camera = view(cornell_);
+    const img::Image first = indirect(camera);
+    gi_->settings.intensity = 2.0f;
+    gi_->settings.damping = true;
+    gi_->settings.resolve = lpv::Resolve::Full;
+    const img::Image reused = indirect(camera);
+    EXPECT_TRUE(gi_->last_frame_reused());
+    auto graph = graph_with_gbuffer(camera);
+    lpv::FrameInputs in = inputs(camera);
+    in.rebuild = true;
+    gi_->add(*graph, in);
+    auto rb = read(*graph, eng::frame::kIndirect);
+    run(*graph);
+    EXPECT_TRUE(bit_identical(reused, rb->image()));
+    EXPECT_GT(mean_rgb(reused), 1.5 * mean_rgb(first)) << "twice the intensity, a little damped";
+}
+
 TEST_F(HostContract, TheVolumesAreRebuiltWhenTheSunTheSettingsTheCascadesOrTheGeometryChange) {
     const scene::CameraMatrices camera = view(cornell_);
     const auto frame = [&](const lpv::FrameInputs& in) {
@@ -348,6 +367,12 @@ TEST_F(HostContract, TheVolumesAreRebuiltWhenTheSunTheSettingsTheCascadesOrTheGe
     gi_->settings.propagations = 8;
     EXPECT_FALSE(frame(in)) << "settings";
     EXPECT_TRUE(frame(in));
+    // What only the resolve reads keeps the volumes.
+    gi_->settings.intensity = 2.0f;
+    gi_->settings.damping = true;
+    gi_->settings.emitter_mask = false;
+    gi_->settings.resolve = lpv::Resolve::Full;
+    EXPECT_TRUE(frame(in)) << "resolve-only settings";
     // The finest cascade placed a cell further (as a camera moving out of its cell does, in a
     // scene larger than the cascade; the Cornell box is not).
     lpv::FrameInputs moved = in;

@@ -284,8 +284,8 @@ bool LpvModule::can_reuse(const Frame& f, const FrameInputs& inputs) const {
                            inputs.geometry->version == kept_.geometry_version;
     const eng::scene::DirectionalLight& a = inputs.sun;
     const eng::scene::DirectionalLight& b = kept_.sun;
-    return same_geometry && f.settings == kept_.settings && a.direction == b.direction &&
-           a.color == b.color && a.irradiance == b.irradiance &&
+    return same_geometry && same_volumes(f.settings, kept_.settings) &&
+           a.direction == b.direction && a.color == b.color && a.irradiance == b.irradiance &&
            same_cascades(f.cascades, kept_.cascades);
 }
 

@@ -160,4 +160,14 @@ void validate(const Settings& s) {
     }
 }
 
+bool same_volumes(const Settings& a, const Settings& b) {
+    Settings resolved_like_a = b;
+    resolved_like_a.intensity = a.intensity;
+    resolved_like_a.damping = a.damping;
+    resolved_like_a.emitter_mask = a.emitter_mask;
+    resolved_like_a.resolve = a.resolve;
+    resolved_like_a.reuse = a.reuse;
+    return a == resolved_like_a;
+}
+
 }  // namespace lpv

@@ -112,4 +112,9 @@ std::string variant_name(const Settings& settings);
 // Throws eng::Error naming the setting and the valid range.
 void validate(const Settings& settings);
 
+// Whether two settings build the same volumes: they differ at most in what only the resolve
+// reads (intensity, damping, emitter mask, resolve resolution) and in `reuse`. GI updated only
+// when needed keeps its volumes across such a change.
+bool same_volumes(const Settings& a, const Settings& b);
+
 }  // namespace lpv
