@@ -457,6 +457,56 @@ TEST_F(Compute, AStorageBufferLargerThanTheDeviceLetsAShaderSeeIsANamedError) {
     }
 }
 
+// A buffer declared twice in one pass (indirect arguments and storage) binds as the declaration
+// that fits the descriptor; declared only as indirect arguments it does not bind as storage.
+TEST_F(Compute, ABufferBindsAsTheDeclarationThatFitsItsDescriptor) {
+    for (const bool also_storage : {true, false}) {
+        RenderGraph g;
+        ImageHandle values =
+            g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
+        values = g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+                      VkClearColorValue clear{};
+                      VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+                      vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1,
+                                           &range);
+                  }).write(values, Usage::TransferDst);
+        auto args = g.create_buffer("args", {256});
+        args = g.add_node("count", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
+                    const uint32_t groups[4] = {1, 1, 1, 0};
+                    vkCmdUpdateBuffer(c.cmd(), c.buffer(args), 0, sizeof(groups), groups);
+                }).write(args, Usage::TransferDst);
+        auto out = g.create_buffer("out", {256});
+        vk::Sampler sampler(context(), {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
+        rg::NodeBuilder sum = g.add_node("sum", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
+            c.bind(c.compute_pipeline("tests/sum.comp"),
+                   {{0, values, sampler.handle()}, {1, args}, {2, out}});
+            struct {
+                uint32_t width, count;
+            } push{8, 4};
+            c.push(push);
+            c.dispatch_indirect(args);
+        });
+        sum.read(values);
+        sum.read(args, Usage::IndirectBuffer);
+        if (also_storage) sum.read(args, Usage::StorageRead);
+        out = sum.write(out, Usage::StorageWrite);
+        sum.side_effect();
+        rg::GraphExecutor executor(context(), pipelines());
+        if (also_storage) {
+            executor.run(g.compile());
+            continue;
+        }
+        try {
+            executor.run(g.compile());
+            FAIL();
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find("'args'"), std::string::npos) << m;
+            EXPECT_NE(m.find("storage"), std::string::npos) << m;
+        }
+    }
+}
+
 TEST_F(Compute, AMissingShaderNamesTheFoldersSearched) {
     try {
         pipelines().compute("tests/does_not_exist.comp");

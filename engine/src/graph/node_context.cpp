@@ -37,17 +37,24 @@ uint32_t NodeContext::pass_count() const {
     return graph_.graph->node(node_).pass_count;
 }
 
-const Access* NodeContext::declared(uint32_t resource, const char* what) const {
+const Access* NodeContext::declared(uint32_t resource, const char* what,
+                                    bool (*accept)(Usage)) const {
     const NodeDecl& node = graph_.graph->node(node_);
     if (resource >= graph_.graph->resource_count()) {
         fail("node '{}' asks for the {} of an invalid handle", node.name, what);
     }
     const Access* other_pass = nullptr;
+    const Access* first = nullptr;
     for (const Access& a : node.accesses) {
         if (a.resource != resource) continue;
-        if (!in_pass_ || a.pass == pass_) return &a;
-        other_pass = &a;
+        if (in_pass_ && a.pass != pass_) {
+            other_pass = &a;
+            continue;
+        }
+        if (!accept || accept(a.usage)) return &a;
+        if (!first) first = &a;
     }
+    if (first) return first;
     const std::string& res = graph_.graph->resource(resource).name;
     if (other_pass) {
         fail(
@@ -241,9 +248,14 @@ void NodeContext::write_descriptors(const vk::Pipeline& pipeline,
                 } else if (b.external_buffer) {
                     info = {b.external_buffer, b.offset, b.range};
                 } else if (b.buffer.valid()) {
-                    const Access* a = declared(b.buffer.index, "buffer");
                     const bool uniform = d->type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-                    if (uniform != (a->usage == Usage::Uniform)) {
+                    bool (*fits)(Usage) =
+                        uniform ? +[](Usage u) { return u == Usage::Uniform; } : +[](Usage u) {
+                            return u == Usage::StorageRead || u == Usage::StorageWrite ||
+                                   u == Usage::StorageReadWrite || u == Usage::Atomic;
+                        };
+                    const Access* a = declared(b.buffer.index, "buffer", fits);
+                    if (!fits(a->usage)) {
                         fail(
                             "node '{}': binding {} of '{}' is a {} buffer, but '{}' is declared "
                             "as {}",
@@ -324,7 +336,8 @@ void NodeContext::dispatch_indirect(BufferHandle args, VkDeviceSize offset) {
     if (!bound_ || bound_->bind_point != VK_PIPELINE_BIND_POINT_COMPUTE) {
         fail("node '{}' dispatches without a compute pipeline bound", name());
     }
-    const Access* access = declared(args.index, "buffer");
+    const Access* access =
+        declared(args.index, "buffer", [](Usage u) { return u == Usage::IndirectBuffer; });
     if (access->usage != Usage::IndirectBuffer) {
         fail(
             "node '{}' dispatches from '{}', declared as {} in this pass; declare it with "

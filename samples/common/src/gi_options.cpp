@@ -54,7 +54,7 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
         [&](const std::string& v) { r.lpv.emitter_mask = Cli::to_bool("--emitter-mask", v); });
     cli.option("--reuse", "on|off",
                "GI updated only when needed: reuse the last volumes while the sun, the geometry, "
-               "the settings and the cascades' placement stay the same [on]",
+               "the settings that shape the volumes and the cascades' placement stay the same [on]",
                [&](const std::string& v) { r.lpv.reuse = Cli::to_bool("--reuse", v); });
     cli.option("--resolve", "full|half",
                "resolution of the indirect light's resolve: every pixel, or every 2x2 block "

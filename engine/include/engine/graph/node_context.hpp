@@ -105,7 +105,10 @@ public:
     UniformSlice uniform_bytes(const void* data, size_t size);
 
 private:
-    const Access* declared(uint32_t resource, const char* what) const;
+    // The access of `resource` declared for the current pass; of several (a buffer read both as
+    // indirect arguments and as storage), the first with a usage `accept` takes, else the first.
+    const Access* declared(uint32_t resource, const char* what,
+                           bool (*accept)(Usage) = nullptr) const;
     void write_descriptors(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings,
                            bool require_all);
     GpuServices& gpu() const;
