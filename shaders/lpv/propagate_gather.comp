@@ -42,6 +42,7 @@ layout(push_constant) uniform Push {
     uint last;  // the last iteration: nothing reads its next volume
 } push;
 
+#define LPV_TILE_LIST
 #include "lpv/tiles.glsl"
 
 vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
@@ -57,10 +58,9 @@ LpvCell src_load(ivec3 texel) {
 #include "lpv/propagate.glsl"
 
 void main() {
-    uint slot;
-    if (!lpv_list_slot(dispatch[push.iteration].w, slot)) return;
-    const uvec3 tile = lpv_tile_of_index(tiles[slot]);
-    const ivec3 t = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
+    uvec3 tile;
+    ivec3 t;
+    if (!lpv_listed_texel(dispatch[push.iteration].w, tile, t)) return;
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
 #ifdef LPV_FIRST_ITERATION
     const bool first = true;

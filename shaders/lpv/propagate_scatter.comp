@@ -46,13 +46,13 @@ void add(int at, float v) {
 
 vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
 #include "lpv/propagate.glsl"
+#define LPV_TILE_LIST
 #include "lpv/tiles.glsl"
 
 void main() {
-    uint slot;
-    if (!lpv_list_slot(dispatch[push.iteration].w, slot)) return;
-    const uvec3 tile = lpv_tile_of_index(tiles[slot]);
-    const ivec3 t = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
+    uvec3 tile;
+    ivec3 t;
+    if (!lpv_listed_texel(dispatch[push.iteration].w, tile, t)) return;
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
@@ -73,8 +73,7 @@ void main() {
         if (!lpv_inside(dst)) continue;
         LpvCell o = scatter_to(k, nb, s);
         if (!cell_is_dark(o)) {
-            uvec3 texel = uvec3(lpv_texel(c, dst));
-            lit[lit_slot(push.iteration + 1u, texel / uvec3(LPV_TILE_X, LPV_TILE_Y, 1))] = 1u;
+            lit[lit_slot(push.iteration + 1u, lpv_tile_of_texel(lpv_texel(c, dst)))] = 1u;
         }
         int d = lpv_index(c, dst) * LPV_CELL_FLOATS;
         for (int q = 0; q < 4; ++q) {

@@ -96,9 +96,12 @@ protected:
     }
 
     // One view, the default instance through add(): the indirect layer.
-    img::Image indirect(const scene::CameraMatrices& camera) {
+    // `rebuild`: build the volumes even where the last frame's could be reused.
+    img::Image indirect(const scene::CameraMatrices& camera, bool rebuild = false) {
         auto graph = graph_with_gbuffer(camera);
-        gi_->add(*graph, inputs(camera));
+        lpv::FrameInputs in = inputs(camera);
+        in.rebuild = rebuild;
+        gi_->add(*graph, in);
         auto rb = read(*graph, eng::frame::kIndirect);
         run(*graph);
         return rb->image();
@@ -319,14 +322,9 @@ TEST_F(HostContract, ACameraOnlyFrameReusesTheVolumesAndIsBitIdenticalToARebuilt
     const img::Image reused = indirect(moved);
     EXPECT_TRUE(gi_->last_frame_reused());
     // The same frame rebuilt.
-    auto graph = graph_with_gbuffer(moved);
-    lpv::FrameInputs in = inputs(moved);
-    in.rebuild = true;
-    gi_->add(*graph, in);
+    const img::Image rebuilt = indirect(moved, true);
     EXPECT_FALSE(gi_->last_frame_reused());
-    auto rb = read(*graph, eng::frame::kIndirect);
-    run(*graph);
-    EXPECT_TRUE(bit_identical(reused, rb->image()));
+    EXPECT_TRUE(bit_identical(reused, rebuilt));
     EXPECT_GT(relative_difference(reused, first), 0.0) << "the camera moved: the pixels differ";
     EXPECT_GT(mean_rgb(reused), 0.0);
 }
@@ -340,13 +338,7 @@ TEST_F(HostContract, AFrameThatChangesOnlyResolveSettingsReusesTheVolumesAndMatc
     gi_->settings.resolve = lpv::Resolve::Full;
     const img::Image reused = indirect(camera);
     EXPECT_TRUE(gi_->last_frame_reused());
-    auto graph = graph_with_gbuffer(camera);
-    lpv::FrameInputs in = inputs(camera);
-    in.rebuild = true;
-    gi_->add(*graph, in);
-    auto rb = read(*graph, eng::frame::kIndirect);
-    run(*graph);
-    EXPECT_TRUE(bit_identical(reused, rb->image()));
+    EXPECT_TRUE(bit_identical(reused, indirect(camera, true)));
     EXPECT_GT(mean_rgb(reused), 1.5 * mean_rgb(first)) << "twice the intensity, a little damped";
 }
 

@@ -41,6 +41,32 @@ vk::Buffer readback_buffer(vk::Context& ctx, uint32_t w, uint32_t h) {
                             vk::MemoryUsage::Readback, "readback"});
 }
 
+// An R32F image cleared to `clear` by a transfer node "clear <name>".
+ImageHandle cleared_image(RenderGraph& g, const std::string& name, uint32_t w, uint32_t h,
+                          VkClearColorValue clear = {}) {
+    ImageHandle image = g.create_image(name, rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h));
+    return g
+        .add_node("clear " + name, rg::NodeKind::Transfer,
+                  [image, clear](rg::NodeContext& c) {
+                      VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+                      vkCmdClearColorImage(c.cmd(), c.image(image), c.layout(image), &clear, 1,
+                                           &range);
+                  })
+        .write(image, Usage::TransferDst);
+}
+
+// Runs the graph and expects an eng::Error whose message holds every one of `parts`.
+void expect_error(rg::GraphExecutor& executor, RenderGraph& g,
+                  std::initializer_list<const char*> parts) {
+    try {
+        executor.run(g.compile());
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        for (const char* part : parts) EXPECT_NE(m.find(part), std::string::npos) << m;
+    }
+}
+
 std::vector<float> read_values(const vk::Buffer& host, uint32_t w, uint32_t h) {
     std::vector<float> out(size_t(w) * h);
     host.invalidate();
@@ -335,14 +361,7 @@ TEST_F(Compute, ComputeToComputeThroughAnImageAndABuffer) {
 
 TEST_F(Compute, BindingAResourceWithTheWrongUsageIsAnError) {
     RenderGraph g;
-    ImageHandle values =
-        g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
-    values =
-        g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
-             VkClearColorValue clear{};
-             VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-             vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1, &range);
-         }).write(values, Usage::TransferDst);
+    ImageHandle values = cleared_image(g, "values", 8, 8);
     // Declared as sampled, bound as a storage image.
     rg::NodeBuilder wrong = g.add_node("wrong", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
         c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});
@@ -350,15 +369,7 @@ TEST_F(Compute, BindingAResourceWithTheWrongUsageIsAnError) {
     wrong.read(values, Usage::Sampled);
     wrong.side_effect();
     rg::GraphExecutor executor(context(), pipelines());
-    try {
-        executor.run(g.compile());
-        FAIL();
-    } catch (const Error& e) {
-        const std::string m = e.what();
-        EXPECT_NE(m.find("'wrong'"), std::string::npos) << m;
-        EXPECT_NE(m.find("'values'"), std::string::npos) << m;
-        EXPECT_NE(m.find("storage"), std::string::npos) << m;
-    }
+    expect_error(executor, g, {"'wrong'", "'values'", "storage"});
 }
 
 // Workgroup counts written by an earlier node on the device (here a transfer) drive a dispatch;
@@ -374,14 +385,7 @@ TEST_F(Compute, AnIndirectDispatchRunsTheWorkgroupsAnEarlierNodeCountedAndNamesA
                     const uint32_t groups[4] = {w / 8, h / 16, 1, 0};
                     vkCmdUpdateBuffer(c.cmd(), c.buffer(args), 0, sizeof(groups), groups);
                 }).write(args, Usage::TransferDst);
-        ImageHandle values =
-            g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, w, h));
-        values = g.add_node("clear", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
-                      VkClearColorValue clear{{-1.0f, 0.0f, 0.0f, 0.0f}};
-                      VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-                      vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1,
-                                           &range);
-                  }).write(values, Usage::TransferDst);
+        ImageHandle values = cleared_image(g, "values", w, h, {{-1.0f, 0.0f, 0.0f, 0.0f}});
         rg::NodeBuilder fill = g.add_node("fill", rg::NodeKind::Compute, [&](rg::NodeContext& c) {
             c.bind(c.compute_pipeline("tests/fill.comp"), {{0, values}});
             c.push(FillPush{0.0f, w, h});
@@ -401,15 +405,7 @@ TEST_F(Compute, AnIndirectDispatchRunsTheWorkgroupsAnEarlierNodeCountedAndNamesA
         dst = copy.write(dst, Usage::TransferDst);
         rg::GraphExecutor executor(context(), pipelines());
         if (!declared_indirect) {
-            try {
-                executor.run(g.compile());
-                FAIL();
-            } catch (const Error& e) {
-                const std::string m = e.what();
-                EXPECT_NE(m.find("'fill'"), std::string::npos) << m;
-                EXPECT_NE(m.find("'args'"), std::string::npos) << m;
-                EXPECT_NE(m.find("IndirectBuffer"), std::string::npos) << m;
-            }
+            expect_error(executor, g, {"'fill'", "'args'", "IndirectBuffer"});
             continue;
         }
         executor.run(g.compile());
@@ -426,14 +422,7 @@ TEST_F(Compute, AnIndirectDispatchRunsTheWorkgroupsAnEarlierNodeCountedAndNamesA
 TEST_F(Compute, AStorageBufferLargerThanTheDeviceLetsAShaderSeeIsANamedError) {
     const VkDeviceSize limit = context().info().limits.maxStorageBufferRange;
     RenderGraph g;
-    ImageHandle values =
-        g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
-    values =
-        g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
-             VkClearColorValue clear{};
-             VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-             vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1, &range);
-         }).write(values, Usage::TransferDst);
+    ImageHandle values = cleared_image(g, "values", 8, 8);
     auto small = g.create_buffer("small", {256});
     auto huge = g.create_buffer("huge", {limit + 4});
     vk::Sampler sampler(context(), {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
@@ -446,15 +435,7 @@ TEST_F(Compute, AStorageBufferLargerThanTheDeviceLetsAShaderSeeIsANamedError) {
     huge = sum.write(huge, Usage::StorageWrite);
     sum.side_effect();
     rg::GraphExecutor executor(context(), pipelines());
-    try {
-        executor.run(g.compile());
-        FAIL();
-    } catch (const Error& e) {
-        const std::string m = e.what();
-        EXPECT_NE(m.find("'sum'"), std::string::npos) << m;
-        EXPECT_NE(m.find("'huge'"), std::string::npos) << m;
-        EXPECT_NE(m.find("maxStorageBufferRange"), std::string::npos) << m;
-    }
+    expect_error(executor, g, {"'sum'", "'huge'", "maxStorageBufferRange"});
 }
 
 // A buffer declared twice in one pass (indirect arguments and storage) binds as the declaration
@@ -462,14 +443,7 @@ TEST_F(Compute, AStorageBufferLargerThanTheDeviceLetsAShaderSeeIsANamedError) {
 TEST_F(Compute, ABufferBindsAsTheDeclarationThatFitsItsDescriptor) {
     for (const bool also_storage : {true, false}) {
         RenderGraph g;
-        ImageHandle values =
-            g.create_image("values", rg::ImageInfo::image_2d(VK_FORMAT_R32_SFLOAT, 8, 8));
-        values = g.add_node("make", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
-                      VkClearColorValue clear{};
-                      VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-                      vkCmdClearColorImage(c.cmd(), c.image(values), c.layout(values), &clear, 1,
-                                           &range);
-                  }).write(values, Usage::TransferDst);
+        ImageHandle values = cleared_image(g, "values", 8, 8);
         auto args = g.create_buffer("args", {256});
         args = g.add_node("count", rg::NodeKind::Transfer, [&](rg::NodeContext& c) {
                     const uint32_t groups[4] = {1, 1, 1, 0};
@@ -496,14 +470,7 @@ TEST_F(Compute, ABufferBindsAsTheDeclarationThatFitsItsDescriptor) {
             executor.run(g.compile());
             continue;
         }
-        try {
-            executor.run(g.compile());
-            FAIL();
-        } catch (const Error& e) {
-            const std::string m = e.what();
-            EXPECT_NE(m.find("'args'"), std::string::npos) << m;
-            EXPECT_NE(m.find("storage"), std::string::npos) << m;
-        }
+        expect_error(executor, g, {"'args'", "storage"});
     }
 }
 

@@ -46,13 +46,9 @@ img::Image rasterize(const TrianglePush& t, uint32_t w, uint32_t h, glm::vec4 cl
 
 class Graphics : public GpuTest {};
 
-TEST_F(Graphics, NodeDrawsATriangleMatchingTheCpuRasterization) {
-    const uint32_t w = 96, h = 64;
-    const glm::vec4 clear(0.1f, 0.2f, 0.3f, 1.0f);
-    TrianglePush tri{{{-0.8f, -0.7f, 0, 0}, {0.9f, -0.2f, 0, 0}, {-0.1f, 0.85f, 0, 0}},
-                     {1.0f, 0.5f, 0.25f, 1.0f}};
-
-    vk::Image target(context(),
+// An RGBA8 colour target the tests read back, and its import, left ready to copy from.
+vk::Image make_target(vk::Context& context, uint32_t w, uint32_t h) {
+    return vk::Image(context,
                      {VK_IMAGE_TYPE_2D,
                       VK_FORMAT_R8G8B8A8_UNORM,
                       {w, h, 1},
@@ -61,14 +57,27 @@ TEST_F(Graphics, NodeDrawsATriangleMatchingTheCpuRasterization) {
                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                       false,
                       "target"});
-    rg::RenderGraph g;
+}
+
+rg::ImageHandle import_target(rg::RenderGraph& g, const vk::Image& target, uint32_t w, uint32_t h) {
     rg::ImportedImage imp;
     imp.image = target.handle();
     imp.view = target.view();
     imp.info = rg::ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_UNORM, w, h);
     imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT};
-    auto color = g.import_image("target", imp);
+    return g.import_image("target", imp);
+}
+
+TEST_F(Graphics, NodeDrawsATriangleMatchingTheCpuRasterization) {
+    const uint32_t w = 96, h = 64;
+    const glm::vec4 clear(0.1f, 0.2f, 0.3f, 1.0f);
+    TrianglePush tri{{{-0.8f, -0.7f, 0, 0}, {0.9f, -0.2f, 0, 0}, {-0.1f, 0.85f, 0, 0}},
+                     {1.0f, 0.5f, 0.25f, 1.0f}};
+
+    vk::Image target = make_target(context(), w, h);
+    rg::RenderGraph g;
+    auto color = import_target(g, target, w, h);
     struct D {
         rg::ImageHandle color;
     };
@@ -102,25 +111,11 @@ TEST_F(Graphics, NodeDrawsATriangleMatchingTheCpuRasterization) {
 // validation messages (the fixture counts them), and renders the next frame.
 TEST_F(Graphics, ANodeThatThrowsInsideItsRenderingLeavesNoRenderPassOpen) {
     const uint32_t w = 32, h = 32;
-    vk::Image target(context(),
-                     {VK_IMAGE_TYPE_2D,
-                      VK_FORMAT_R8G8B8A8_UNORM,
-                      {w, h, 1},
-                      1,
-                      1,
-                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                      false,
-                      "target"});
+    vk::Image target = make_target(context(), w, h);
     rg::GraphExecutor executor(context(), pipelines());
     for (const bool fail_inside : {true, false}) {
         rg::RenderGraph g;
-        rg::ImportedImage imp;
-        imp.image = target.handle();
-        imp.view = target.view();
-        imp.info = rg::ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_UNORM, w, h);
-        imp.final = rg::ResourceState{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT};
-        auto color = g.import_image("target", imp);
+        auto color = import_target(g, target, w, h);
         struct D {
             rg::ImageHandle color;
         };

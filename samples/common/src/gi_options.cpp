@@ -1,8 +1,23 @@
 #include "samples/gi_options.hpp"
 
+#include <utility>
+
 #include "engine/util/error.hpp"
 
 namespace samples {
+
+namespace {
+
+// The value of option `option` named `value` among two; an error naming both otherwise.
+template <typename E>
+E one_of(const char* option, const std::string& value, std::pair<const char*, E> a,
+         std::pair<const char*, E> b) {
+    if (value == a.first) return a.second;
+    if (value == b.first) return b.second;
+    eng::fail("{}: '{}' is not {} or {}", option, value, a.first, b.first);
+}
+
+}  // namespace
 
 void add_gi_options(Cli& cli, RenderSettings& r) {
     cli.section("Global illumination (Light Propagation Volumes)");
@@ -41,12 +56,9 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "how a step reprojects the light crossing a face: onto the face's normal (the "
                "paper's) or along the direction it crossed in [direction-preserving]",
                [&](const std::string& v) {
-                   if (v == "standard")
-                       r.lpv.propagation = lpv::Propagation::Standard;
-                   else if (v == "direction-preserving")
-                       r.lpv.propagation = lpv::Propagation::DirectionPreserving;
-                   else
-                       eng::fail("--propagation: '{}' is not standard or direction-preserving", v);
+                   r.lpv.propagation = one_of(
+                       "--propagation", v, std::pair{"standard", lpv::Propagation::Standard},
+                       std::pair{"direction-preserving", lpv::Propagation::DirectionPreserving});
                });
     cli.option(
         "--emitter-mask", "on|off",
@@ -60,22 +72,14 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "resolution of the indirect light's resolve: every pixel, or every 2x2 block "
                "interpolated along surfaces [half]",
                [&](const std::string& v) {
-                   if (v == "full")
-                       r.lpv.resolve = lpv::Resolve::Full;
-                   else if (v == "half")
-                       r.lpv.resolve = lpv::Resolve::Half;
-                   else
-                       eng::fail("--resolve: '{}' is not full or half", v);
+                   r.lpv.resolve = one_of("--resolve", v, std::pair{"full", lpv::Resolve::Full},
+                                          std::pair{"half", lpv::Resolve::Half});
                });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {
-        if (v == "f16")
-            r.lpv.format = lpv::VolumeFormat::Float16;
-        else if (v == "f32")
-            r.lpv.format = lpv::VolumeFormat::Float32;
-        else
-            eng::fail("--volume-format: '{}' is not f16 or f32", v);
+        r.lpv.format = one_of("--volume-format", v, std::pair{"f16", lpv::VolumeFormat::Float16},
+                              std::pair{"f32", lpv::VolumeFormat::Float32});
     });
     cli.option("--atomics", "auto|float|fixed-point",
                "adds of compute injection, voxelization and scatter: float atomics where the "

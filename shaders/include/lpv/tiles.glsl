@@ -2,6 +2,8 @@
 // propagate_scatter.comp). Include after lpv/frame.glsl and lpv/lpv_math.h, with the flags bound
 // as
 //     buffer ... { uint lit[]; };
+// and, where LPV_TILE_LIST is defined (the propagators), the iteration's list as
+//     buffer ... { uint tiles[]; };
 //
 // A tile is 8x8x1 cells of the whole volume (a propagator's workgroup), indexed x-fastest over
 // lpv_tile_grid(). Flag layer L says whether some cell of the tile sent light out of iteration
@@ -21,13 +23,6 @@
 // dispatch's x may count (65535), and a row of 8 wastes at most 7 workgroups.
 #define LPV_TILE_ROW 8u
 
-// The list entry of this workgroup, or false past the list's end (the last row's spare
-// workgroups). `count`: the list's length.
-bool lpv_list_slot(uint count, out uint slot) {
-    slot = gl_WorkGroupID.y * LPV_TILE_ROW + gl_WorkGroupID.x;
-    return slot < count;
-}
-
 uvec3 lpv_tile_grid() {
     uint n = uint(lpv_n());
     return uvec3((n * uint(lpv_cascades()) + LPV_TILE_X - 1) / LPV_TILE_X,
@@ -45,6 +40,21 @@ uvec3 lpv_tile_of_index(uint i) {
     uvec3 g = lpv_tile_grid();
     return uvec3(i % g.x, (i / g.x) % g.y, i / (g.x * g.y));
 }
+
+#ifdef LPV_TILE_LIST
+// The tile this workgroup of an iteration's dispatch works on, and the texel of this invocation
+// in it; false for the last row's spare workgroups, past the list's end (`count`, its length).
+bool lpv_listed_texel(uint count, out uvec3 tile, out ivec3 texel) {
+    uint slot = gl_WorkGroupID.y * LPV_TILE_ROW + gl_WorkGroupID.x;
+    tile = lpv_tile_of_index(slot < count ? tiles[slot] : 0u);
+    texel = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
+    return slot < count;
+}
+
+// The tile that holds texel t of the whole volume.
+uvec3 lpv_tile_of_texel(ivec3 t) { return uvec3(t) / uvec3(LPV_TILE_X, LPV_TILE_Y, 1); }
+
+#endif
 
 // Where tile `tile`'s flag of layer `layer` is.
 uint lit_slot(uint layer, uvec3 tile) { return layer * lpv_tile_count() + lpv_tile_index(tile); }
