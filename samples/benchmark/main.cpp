@@ -394,22 +394,30 @@ int run(const Options& o) {
     results["roofline"] = jr;
 
     // --- GI updated only when needed: a camera-only frame against one that rebuilds --------
-    // Two renderers in interleaved frames: one rebuilds the volumes every frame, the other has
-    // Settings::reuse on and a camera that moves a millimetre a frame (within a cell).
+    // Renderers in interleaved frames, in pairs that see the same frames: one that rebuilds the
+    // volumes every frame and one with Settings::reuse on whose camera moves a millimetre a frame
+    // (within a cell); then the same two with a camera that walks a finest cell a frame (reuse
+    // builds the cascades that moved and keeps the others).
     bench::Table reuse_table{"GI updated only when needed: whole GPU frame (ms)",
-                             {"frame", "ms", "GI nodes run", "vs rebuilt"},
+                             {"frame", "ms", "GI nodes run", "cascades built", "vs rebuilt"},
                              {}};
     {
-        samples::Renderer reusing(context, scene);
-        reusing.settings = bench.base;
-        reusing.settings.lpv.reuse = true;
-        bench.renderer.settings = bench.base;
+        samples::Renderer reusing(context, scene), walking(context, scene),
+            walking_rebuilt(context, scene);
+        bench.renderer.settings = walking_rebuilt.settings = bench.base;
+        reusing.settings = walking.settings = bench.base;
+        reusing.settings.lpv.reuse = walking.settings.lpv.reuse = true;
         eng::scene::Camera camera =
             scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
+        // Along the scene's longer horizontal side. Cascades clamped to a scene smaller than
+        // they are do not move at all (the atrium: its finest cascade covers it).
+        eng::scene::Camera walker = camera;
+        const glm::vec3 extent = scene.bounds().size();
+        const glm::vec3 walk = extent.x >= extent.z ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
         const eng::scene::DirectionalLight sun =
             scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
-        samples::TimingStats rebuilt, camera_only;
-        size_t rebuilt_nodes = 0, reused_nodes = 0;
+        samples::TimingStats rebuilt, camera_only, walked, walked_rebuilt;
+        size_t rebuilt_nodes = 0, reused_nodes = 0, walking_nodes = 0, walking_built = 0;
         const auto total = [](const samples::Renderer& r, size_t& gi_nodes) {
             double ms = 0;
             gi_nodes = 0;
@@ -423,19 +431,38 @@ int run(const Options& o) {
             bench.renderer.render(camera, sun);
             camera.position.x += 1e-3f;
             reusing.render(camera, sun);
+            walking_rebuilt.render(walker, sun);
+            walking.render(walker, sun);
+            walker.position += walk * walking.lpv().cascades().at(0).cell_size;
             if (f < o.warmup) continue;
             rebuilt.add_frame(total(bench.renderer, rebuilt_nodes));
             camera_only.add_frame(total(reusing, reused_nodes));
+            size_t unused = 0;
+            walked_rebuilt.add_frame(total(walking_rebuilt, unused));
+            walked.add_frame(total(walking, walking_nodes));
+            walking_built += walking.lpv().last_frame_built().size();
             if (!reusing.lpv().last_frame_reused()) {
                 eng::fail("the camera-only frame {} rebuilt its volumes", f);
             }
         }
-        const double a = rebuilt.frame().median, b = camera_only.frame().median;
-        reuse_table.rows.push_back({"rebuilt every frame (reuse off)", fmt::format("{:.1f}", a),
-                                    std::to_string(rebuilt_nodes), "1"});
-        reuse_table.rows.push_back({"camera-only frame (reuse on)", fmt::format("{:.1f}", b),
-                                    std::to_string(reused_nodes), fmt::format("{:.2f}x", b / a)});
-        results["reuse"] = json{{"rebuilt_ms", a}, {"camera_only_ms", b}};
+        const double a = rebuilt.frame().median, b = camera_only.frame().median,
+                     c = walked_rebuilt.frame().median, d = walked.frame().median;
+        const std::string all = std::to_string(bench.base.lpv.cascades);
+        const double built_per_frame = double(walking_built) / double(o.frames);
+        reuse_table.rows = {
+            {"still camera, rebuilt every frame (reuse off)", fmt::format("{:.1f}", a),
+             std::to_string(rebuilt_nodes), all, "1"},
+            {"camera-only frame (reuse on)", fmt::format("{:.1f}", b), std::to_string(reused_nodes),
+             "0", fmt::format("{:.2f}x", b / a)},
+            {"camera walking a finest cell a frame, rebuilt every frame (reuse off)",
+             fmt::format("{:.1f}", c), std::to_string(rebuilt_nodes), all, "1"},
+            {"the same walk (reuse on)", fmt::format("{:.1f}", d), std::to_string(walking_nodes),
+             fmt::format("{:.2f} (mean)", built_per_frame), fmt::format("{:.2f}x", d / c)}};
+        results["reuse"] = json{{"rebuilt_ms", a},
+                                {"camera_only_ms", b},
+                                {"walking_rebuilt_ms", c},
+                                {"walking_ms", d},
+                                {"walking_cascades_built_per_frame", built_per_frame}};
     }
 
     // --- Figures 3 and 4 ----------------------------------------------------------------------

@@ -1,7 +1,10 @@
 #include "probes.hpp"
 
+#include <algorithm>
+
 #include "engine/graph/executor.hpp"
 #include "engine/graph/node_context.hpp"
+#include "engine/vk/context.hpp"
 #include "samples/timing_stats.hpp"
 
 namespace bench {
@@ -10,6 +13,8 @@ DeviceLimits probe_device(eng::vk::Context& context, eng::vk::PipelineCache& pip
                           size_t bytes, int repeats) {
     using namespace eng::rg;
     eng::vk::register_embedded_shaders(embedded_shaders());
+    // The compute copy binds the whole buffer: no more than the device lets a shader see.
+    bytes = std::min<size_t>(bytes, context.info().limits.maxStorageBufferRange & ~size_t(15));
     const uint32_t count = uint32_t(bytes / 16);
     constexpr uint32_t kAluThreads = 256 * 1024, kAluIterations = 512;
     GraphExecutor executor(context, pipelines);

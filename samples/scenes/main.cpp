@@ -2,6 +2,7 @@
 // printing per-node GPU timings. See --help.
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -303,8 +304,15 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
         }
         stats.add_frame(total);
         const bool reused = renderer.settings.gi && renderer.lpv().last_frame_reused();
+        std::string gi_note = reused ? ", GI volumes reused" : "";
+        if (renderer.settings.gi) {
+            const auto& built = renderer.lpv().last_frame_built();
+            if (!built.empty() && built.size() < renderer.lpv().cascades().size())
+                gi_note = fmt::format(", GI cascades {} built, the others reused",
+                                      fmt::join(built, ", "));
+        }
         fmt::print("frame {}/{}: {} (wall {:.0f} ms){}\n", i + 1, o.frames, timing_line(times),
-                   wall, reused ? ", GI volumes reused" : "");
+                   wall, gi_note);
         reused_frames += reused ? 1 : 0;
     }
     fmt::print("\nsummary over {} frames:\n{}", o.frames, stats.table());

@@ -329,6 +329,57 @@ TEST_F(HostContract, ACameraOnlyFrameReusesTheVolumesAndIsBitIdenticalToARebuilt
     EXPECT_GT(mean_rgb(reused), 0.0);
 }
 
+TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagator) {
+    // Fixed-point atomics: a rebuild adds in whatever order, and integer adds do not care.
+    gi_->settings.atomics = lpv::Atomics::FixedPoint;
+    gi_->settings.propagations = 4;
+    const scene::CameraMatrices camera = view(cornell_);
+    // The indirect layer and the bytes of the four accumulated volumes (every cascade: the
+    // Cornell box's view reads only some of them).
+    struct Result {
+        img::Image indirect;
+        std::vector<uint8_t> volumes;
+    };
+    const auto frame = [&](const lpv::FrameInputs& in) {
+        auto graph = graph_with_gbuffer(in.camera);
+        gi_->add(*graph, in);
+        auto indirect = read(*graph, eng::frame::kIndirect);
+        std::vector<std::unique_ptr<rg::ImageReadback>> volumes;
+        for (const std::string& name : gi_->names().accum) volumes.push_back(read(*graph, name));
+        run(*graph);
+        Result r{indirect->image(), {}};
+        for (const auto& v : volumes) {
+            const auto* bytes = static_cast<const uint8_t*>(v->data());
+            r.volumes.insert(r.volumes.end(), bytes, bytes + v->size());
+        }
+        return r;
+    };
+    for (lpv::Propagator p : lpv::all_propagators()) {
+        SCOPED_TRACE(lpv::to_string(p));
+        gi_->settings.propagator = p;
+        lpv::FrameInputs in = inputs(camera);
+        const Result first = frame(in);
+        ASSERT_EQ(gi_->last_frame_built().size(), 4u) << "a new propagator builds every cascade";
+        // Cascades 0 and 2 moved by a cell, 1 and 3 stayed.
+        in.cascades = gi_->cascades();
+        in.cascades[0].origin.x += in.cascades[0].cell_size;
+        in.cascades[2].origin.y -= in.cascades[2].cell_size;
+        const Result partial = frame(in);
+        EXPECT_EQ(gi_->last_frame_built(), (std::vector<uint32_t>{0, 2}));
+        EXPECT_FALSE(gi_->last_frame_reused());
+        in.rebuild = true;
+        const Result rebuilt = frame(in);
+        EXPECT_EQ(gi_->last_frame_built().size(), 4u);
+        EXPECT_TRUE(partial.volumes == rebuilt.volumes) << "kept cascades differ from a rebuild";
+        EXPECT_TRUE(bit_identical(partial.indirect, rebuilt.indirect));
+        EXPECT_FALSE(partial.volumes == first.volumes) << "the moved cascades must change";
+        EXPECT_GT(mean_rgb(partial.indirect), 0.0);
+        in.rebuild = false;
+        frame(in);
+        EXPECT_TRUE(gi_->last_frame_reused()) << "nothing moved since";
+    }
+}
+
 TEST_F(HostContract, AFrameThatChangesOnlyResolveSettingsReusesTheVolumesAndMatchesARebuild) {
     gi_->settings.atomics = lpv::Atomics::FixedPoint;  // rebuilds bit-identical (see above)
     const scene::CameraMatrices camera = view(cornell_);

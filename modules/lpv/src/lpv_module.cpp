@@ -236,33 +236,55 @@ void LpvModule::add_propagation(RenderGraph& graph, const FramePtr& f, Propagato
     eng::fail("LPV: propagator {} is not one of the enum's values", int(propagator));
 }
 
+namespace {
+
+// The frame restricted to some of its cascades, for a build that keeps the others: the same
+// settings and uniforms (the fixed-point scale included, so that a cascade built alone holds the
+// numbers it holds when built with the rest), its cascades renumbered in the given order. A
+// cascade's light depends on nothing but its own placement: each has its own RSM tile,
+// voxelization and volume, and no propagation crosses from one into another.
+std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<uint32_t>& which) {
+    auto s = std::make_shared<Frame>(f);
+    s->settings.cascades = uint32_t(which.size());
+    s->cascades.clear();
+    for (size_t j = 0; j < which.size(); ++j) {
+        s->cascades.push_back(f.cascades[which[j]]);
+        s->uniforms.cascade[j] = f.uniforms.cascade[which[j]];
+    }
+    s->uniforms.dims.y = uint32_t(which.size());
+    return s;
+}
+
+}  // namespace
+
 eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& inputs) {
     set_frame(inputs);
     const FramePtr f = frame_;
-    last_reused_ = can_reuse(*f, inputs);
-    if (last_reused_) {
-        import_kept(graph, *f);
-    } else {
-        add_rsm(graph, f);
-        add_voxelize(graph, f);
-        add_injection(graph, f, f->settings.injection);
-        add_propagation(graph, f, f->settings.propagator);
-        if (f->settings.reuse) keep_volumes(graph, f, inputs);
+    last_built_ = cascades_to_build(*f, inputs);
+    if (!last_built_.empty()) {
+        // Everything up to the propagation for the cascades to build only; the resolve reads
+        // every cascade, from the kept volumes where reuse is on.
+        const FramePtr build =
+            last_built_.size() < f->cascades.size() ? cascade_subset(*f, last_built_) : f;
+        add_rsm(graph, build);
+        add_voxelize(graph, build);
+        add_injection(graph, build, build->settings.injection);
+        add_propagation(graph, build, build->settings.propagator);
+        if (f->settings.reuse) keep_volumes(graph, *f, *build, last_built_, inputs);
     }
+    if (f->settings.reuse) import_kept(graph, *f);
     add_resolve(graph, f);
     return graph.blackboard().image(instance_.bindings.indirect);
 }
 
 namespace {
 
-bool same_cascades(const std::vector<CascadeGrid>& a, const std::vector<CascadeGrid>& b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 0; i < a.size(); ++i) {
-        if (a[i].origin != b[i].origin || a[i].cell_size != b[i].cell_size || a[i].n != b[i].n) {
-            return false;
-        }
-    }
-    return true;
+std::string kept_name(const Frame& f, size_t i) {
+    return f.names.accum[i] + ".kept";
+}
+
+bool same_cascade(const CascadeGrid& a, const CascadeGrid& b) {
+    return a.origin == b.origin && a.cell_size == b.cell_size && a.n == b.n;
 }
 
 // Written by a copy, sampled by the resolve, read back by whoever captures the accumulation.
@@ -276,21 +298,33 @@ const eng::rg::ResourceState kKeptState{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
 
 }  // namespace
 
-bool LpvModule::can_reuse(const Frame& f, const FrameInputs& inputs) const {
-    if (!f.settings.reuse || inputs.rebuild || !kept_.valid) return false;
+std::vector<uint32_t> LpvModule::cascades_to_build(const Frame& f,
+                                                   const FrameInputs& inputs) const {
+    std::vector<uint32_t> all(f.cascades.size());
+    for (uint32_t c = 0; c < all.size(); ++c) all[c] = c;
+    if (!f.settings.reuse || inputs.rebuild || !kept_.valid) return all;
     const bool same_geometry =
         inputs.scene ? inputs.scene == kept_.scene
                      : inputs.geometry && inputs.geometry->version != 0 && !kept_.scene &&
                            inputs.geometry->version == kept_.geometry_version;
     const eng::scene::DirectionalLight& a = inputs.sun;
     const eng::scene::DirectionalLight& b = kept_.sun;
-    return same_geometry && same_volumes(f.settings, kept_.settings) &&
-           a.direction == b.direction && a.color == b.color && a.irradiance == b.irradiance &&
-           same_cascades(f.cascades, kept_.cascades);
+    if (!same_geometry || !same_volumes(f.settings, kept_.settings) || a.direction != b.direction ||
+        a.color != b.color || a.irradiance != b.irradiance ||
+        f.cascades.size() != kept_.cascades.size()) {
+        return all;
+    }
+    std::vector<uint32_t> moved;
+    for (uint32_t c : all) {
+        if (!same_cascade(f.cascades[c], kept_.cascades[c])) moved.push_back(c);
+    }
+    return moved;
 }
 
-void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameInputs& inputs) {
-    const eng::rg::ImageInfo info = f->volume_info();
+void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame& built,
+                             const std::vector<uint32_t>& cascades, const FrameInputs& inputs) {
+    const uint32_t n = full.settings.grid;
+    const eng::rg::ImageInfo info = full.volume_info();
     if (!kept_.accum[0] || !(kept_.info == info)) {
         for (size_t i = 0; i < kept_.accum.size(); ++i) {
             eng::vk::ImageDesc d;
@@ -298,7 +332,7 @@ void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameI
             d.format = info.format;
             d.extent = info.extent;
             d.usage = kKeptUsage;
-            d.name = f->names.accum[i] + ".kept";
+            d.name = built.names.accum[i] + ".kept";
             kept_.accum[i] = std::make_unique<eng::vk::Image>(context_, d);
         }
         kept_.info = info;
@@ -308,38 +342,48 @@ void LpvModule::keep_volumes(RenderGraph& graph, const FramePtr& f, const FrameI
         eng::rg::ImageHandle from[4], to[4];
     };
     auto& bb = graph.blackboard();
-    eng::rg::ImageHandle kept[4];
-    for (size_t i = 0; i < 4; ++i) kept[i] = import_kept_image(graph, *f, i);
-    const VkExtent3D extent = info.extent;
-    graph.add_transfer_node<Data>(
-        f->names("keep"),
+    // Built cascade j (at j n along X in the built volumes) goes to its own place in the kept.
+    std::vector<VkImageCopy> regions;
+    for (size_t j = 0; j < cascades.size(); ++j) {
+        VkImageCopy region{};
+        region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.srcOffset = {int32_t(j * n), 0, 0};
+        region.dstOffset = {int32_t(cascades[j] * n), 0, 0};
+        region.extent = {n, n, n};
+        regions.push_back(region);
+    }
+    const Data& data = graph.add_transfer_node<Data>(
+        built.names("keep"),
         [&](eng::rg::NodeBuilder& b, Data& d) {
             for (size_t i = 0; i < 4; ++i) {
-                d.from[i] = b.read(bb.image(f->names.accum[i]), eng::rg::Usage::TransferSrc);
-                d.to[i] = b.write(kept[i], eng::rg::Usage::TransferDst);
+                d.from[i] = b.read(bb.image(built.names.accum[i]), eng::rg::Usage::TransferSrc);
+                // The cascades not built this frame stay as they were.
+                d.to[i] = b.modify(kept_image(graph, full, i), eng::rg::Usage::TransferDst);
             }
         },
-        [extent](const Data& d, eng::rg::NodeContext& ctx) {
+        [regions](const Data& d, eng::rg::NodeContext& ctx) {
             for (size_t i = 0; i < 4; ++i) {
-                VkImageCopy region{};
-                region.srcSubresource =
-                    region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-                region.extent = extent;
                 vkCmdCopyImage(ctx.cmd(), ctx.image(d.from[i]), ctx.layout(d.from[i]),
-                               ctx.image(d.to[i]), ctx.layout(d.to[i]), 1, &region);
+                               ctx.image(d.to[i]), ctx.layout(d.to[i]), uint32_t(regions.size()),
+                               regions.data());
             }
         });
+    for (size_t i = 0; i < 4; ++i) bb.put(kept_name(full, i), data.to[i]);
+    kept_.cascades.resize(full.cascades.size());
+    for (size_t j = 0; j < cascades.size(); ++j) kept_.cascades[cascades[j]] = built.cascades[j];
     kept_.valid = true;
     kept_.fresh = false;
-    kept_.settings = f->settings;
+    kept_.settings = full.settings;
     kept_.sun = inputs.sun;
-    kept_.cascades = f->cascades;
     kept_.scene = inputs.scene;
     kept_.geometry_version = inputs.geometry ? inputs.geometry->version : 0;
 }
 
-eng::rg::ImageHandle LpvModule::import_kept_image(RenderGraph& graph, const Frame& f,
-                                                  size_t i) const {
+eng::rg::ImageHandle LpvModule::kept_image(RenderGraph& graph, const Frame& f, size_t i) const {
+    // Imported once per graph: its latest version is on the blackboard.
+    auto& bb = graph.blackboard();
+    const std::string name = kept_name(f, i);
+    if (bb.has(name)) return bb.image(name);
     const eng::rg::ImageInfo& info = kept_.info;
     eng::rg::ImportedImage im;
     im.image = kept_.accum[i]->handle();
@@ -349,13 +393,14 @@ eng::rg::ImageHandle LpvModule::import_kept_image(RenderGraph& graph, const Fram
     im.usage = kKeptUsage;
     im.initial = kept_.fresh ? eng::rg::ResourceState{} : kKeptState;
     im.final = kKeptState;
-    return graph.import_image(f.names.accum[i] + ".kept", im, eng::rg::Lifetime::Persistent);
+    const eng::rg::ImageHandle h = graph.import_image(name, im, eng::rg::Lifetime::Persistent);
+    bb.put(name, h);
+    return h;
 }
 
 void LpvModule::import_kept(RenderGraph& graph, const Frame& f) {
-    for (size_t i = 0; i < 4; ++i) {
-        graph.blackboard().put(f.names.accum[i], import_kept_image(graph, f, i));
-    }
+    for (size_t i = 0; i < 4; ++i)
+        graph.blackboard().put(f.names.accum[i], kept_image(graph, f, i));
 }
 
 void LpvModule::set_frame(const FrameInputs& inputs) {

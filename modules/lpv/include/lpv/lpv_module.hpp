@@ -140,9 +140,13 @@ public:
     Settings settings;
 
     // Whether the last add() resolved from the kept volumes (Settings::reuse) instead of
-    // building them. Reuse assumes the graphs are recorded in the order add() built them: the
-    // frame that keeps the volumes before those that read them.
-    bool last_frame_reused() const { return last_reused_; }
+    // building any of them. Reuse assumes the graphs are recorded in the order add() built them:
+    // the frame that keeps the volumes before those that read them.
+    bool last_frame_reused() const { return last_built_.empty(); }
+    // The cascades the last add() built, in order: all of them without reuse, those that moved
+    // since the kept volumes were built when only the cascades' placement changed, none when it
+    // reused them all.
+    const std::vector<uint32_t>& last_frame_built() const { return last_built_; }
 
     const Instance& instance() const { return instance_; }
     const Names& names() const { return names_; }
@@ -179,13 +183,15 @@ private:
     // A graphics node on a device without what it needs: a named error.
     void require_features(const std::string& node,
                           std::initializer_list<eng::vk::Feature> features) const;
-    // Settings::reuse: whether the frame can resolve from the kept volumes; the copy into them
-    // after a frame's propagation; their import as the accumulation of a frame that reuses them.
-    bool can_reuse(const Frame& f, const FrameInputs& inputs) const;
-    void keep_volumes(eng::rg::RenderGraph& graph, const FramePtr& f, const FrameInputs& inputs);
+    // Settings::reuse: the cascades the frame must build (the others resolve from the kept
+    // volumes); the copy of the built ones into the kept volumes after their propagation; the
+    // kept volumes' import as the frame's accumulation.
+    std::vector<uint32_t> cascades_to_build(const Frame& f, const FrameInputs& inputs) const;
+    void keep_volumes(eng::rg::RenderGraph& graph, const Frame& full, const Frame& built,
+                      const std::vector<uint32_t>& cascades, const FrameInputs& inputs);
     void import_kept(eng::rg::RenderGraph& graph, const Frame& f);
-    eng::rg::ImageHandle import_kept_image(eng::rg::RenderGraph& graph, const Frame& f,
-                                           size_t i) const;
+    // Kept volume i in this graph (imported on first use).
+    eng::rg::ImageHandle kept_image(eng::rg::RenderGraph& graph, const Frame& f, size_t i) const;
 
     eng::vk::Context& context_;
     Instance instance_;
@@ -196,7 +202,8 @@ private:
         const eng::scene::GpuScene* scene = nullptr;
         eng::scene::Bounds robust;
     } auto_cell_;
-    // The volumes of the last frame that built them, and what they were built from.
+    // The kept volumes and what they were built from: every cascade with the same settings,
+    // sun and geometry, each at its own placement (a partial build updates those it built).
     struct Kept {
         bool valid = false;
         bool fresh = true;  // never written: its first import starts from UNDEFINED
@@ -208,7 +215,7 @@ private:
         eng::rg::ImageInfo info;
         std::array<std::unique_ptr<eng::vk::Image>, 4> accum;
     } kept_;
-    bool last_reused_ = false;
+    std::vector<uint32_t> last_built_;
     eng::vk::Sampler point_;
     eng::vk::Sampler linear_;
 };

@@ -74,10 +74,12 @@ struct Settings {
     // Fixed point: the most flux one cascade can hold, in the volumes' units (relative to the sun,
     // LpvModule::volume_scale); 0: what the sun can put into its RSM.
     float max_flux = 0.0f;
-    // GI updated only when needed (LpvModule::add): a frame whose settings, sun, cascade
-    // placement and geometry are those of the last frame that built the volumes resolves from a
-    // copy of that frame's volumes instead of building them again (bit-identical). Camera-only
-    // frames within a cell of the finest cascade are such frames.
+    // GI updated only when needed (LpvModule::add): the volumes are kept between frames, and a
+    // frame whose settings, sun and geometry are those they were built with builds only the
+    // cascades whose placement changed (RSM, voxelization, injection and propagation of those
+    // alone; the others resolve from their kept volumes, bit-identical to a rebuild). Camera-only
+    // frames within a cell of the finest cascade build nothing; a camera walking on builds the
+    // finest cascade every cell and a coarser one every 2^k cells.
     bool reuse = true;
 
     bool operator==(const Settings&) const = default;
