@@ -49,7 +49,16 @@ void main() {
     if (any(greaterThanEqual(q, half_size))) return;
     Sample samples[4];
     for (int j = 0; j < 4; ++j) samples[j] = sample_at(min(q + ivec2(j & 1, j >> 1), half_size - 1), size);
-    for (int k = 0; k < 4; ++k) {
+    // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
+    {
+        vec3 indirect = vec3(0.0);
+        if (samples[0].drawn > 0.0) {
+            vec4 albedo = texelFetch(gbuffer_albedo, 2 * q, 0);
+            indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * samples[0].irradiance;
+        }
+        imageStore(out_indirect, 2 * q, vec4(indirect, 1.0));
+    }
+    for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
         ivec2 px = 2 * q + o;
         if (any(greaterThanEqual(px, size))) continue;
