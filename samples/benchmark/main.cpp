@@ -465,6 +465,45 @@ int run(const Options& o) {
                                 {"walking_cascades_built_per_frame", built_per_frame}};
     }
 
+    // --- Extensions: what each costs when on -----------------------------------------------
+    // Renderers with and without the extension in interleaved frames, both building the GI
+    // every frame (reuse off): the GI nodes' time, and the extension's own nodes.
+    bench::Table extensions{"Extensions: GI nodes per frame, built every frame (ms)",
+                            {"extension", "off", "on", "its own nodes", "on / off"},
+                            {}};
+    {
+        samples::Renderer off(context, scene), on(context, scene);
+        off.settings = on.settings = bench.base;
+        on.settings.lpv.sky_light = true;
+        const eng::scene::Camera camera =
+            scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
+        const eng::scene::DirectionalLight sun =
+            scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
+        samples::TimingStats gi_off, gi_on, own;
+        const auto gi_ms = [](const samples::Renderer& r, const char* prefix) {
+            double ms = 0;
+            for (const auto& t : r.timings()) {
+                if (t.name.starts_with(prefix)) ms += t.ms;
+            }
+            return ms;
+        };
+        for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
+            off.render(camera, sun);
+            on.render(camera, sun);
+            if (f < o.warmup) continue;
+            gi_off.add_frame(gi_ms(off, "lpv."));
+            gi_on.add_frame(gi_ms(on, "lpv."));
+            own.add_frame(gi_ms(on, "lpv.sky"));
+        }
+        const double a = gi_off.frame().median, b = gi_on.frame().median;
+        extensions.rows.push_back(
+            {"sky light (--sky-light on)", fmt::format("{:.1f}", a), fmt::format("{:.1f}", b),
+             fmt::format("{:.1f} (lpv.sky.depth, lpv.sky)", own.frame().median),
+             fmt::format("{:.2f}x", b / a)});
+        results["extensions"]["sky_light"] =
+            json{{"gi_off_ms", a}, {"gi_on_ms", b}, {"own_nodes_ms", own.frame().median}};
+    }
+
     // --- Figures 3 and 4 ----------------------------------------------------------------------
     auto frame = [&](samples::RenderSettings s) {
         bench.renderer.settings = s;
@@ -497,7 +536,8 @@ int run(const Options& o) {
 
     // --- Output -----------------------------------------------------------------------------
     markdown += t1.markdown() + "\n" + t2.markdown() + "\n" + t3.markdown() + "\n" +
-                derived.markdown() + "\n" + roof.markdown() + "\n" + reuse_table.markdown() + "\n";
+                derived.markdown() + "\n" + roof.markdown() + "\n" + reuse_table.markdown() + "\n" +
+                extensions.markdown() + "\n";
     std::fputs(("\n" + markdown).c_str(), stdout);
     bench::write_text(o.out / "tables.md", markdown);
     bench::write_text(o.out / "table1.csv", t1.csv());

@@ -114,6 +114,10 @@ int main(int argc, char** argv) {
             renderer.settings = o.render;
             renderer.settings.width = t.width();
             renderer.settings.height = t.height();
+            if (t.sky) {  // scored against the sky's direct light (truth/kit.hpp)
+                renderer.settings.lpv.sky_light = true;
+                renderer.settings.sky_radiance = *t.sky;
+            }
             renderer.render(scene.cameras[0], scene.lights[0], {"indirect", "direct"});
             const eng::img::Image ours =
                 o.images.empty() ? renderer.layer("indirect")

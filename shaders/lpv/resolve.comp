@@ -21,6 +21,9 @@
 // At half resolution (LPV_RESOLVE_HALF, Settings::resolve) it resolves the top-left pixel of every
 // 2x2 block and writes its irradiance (times the GI intensity), normal and depth in one texel
 // (lpv_pack_sample), which resolve_upsample.comp interpolates for every pixel.
+//
+// With the sky light (LPV_SKY, Settings::sky_light) it adds the sky's irradiance from the sky
+// volume, read at the same place and blended between cascades the same way.
 
 layout(local_size_x = 8, local_size_y = 8) in;
 #ifndef LPV_RESOLVE_HALF
@@ -32,6 +35,10 @@ layout(binding = 4) uniform sampler3D acc_r;
 layout(binding = 5) uniform sampler3D acc_g;
 layout(binding = 6) uniform sampler3D acc_b;
 layout(binding = 7) uniform sampler3D acc_m;
+#ifdef LPV_SKY
+// Settings::sky_light: the sky's light per unit of its radiance (sky_visibility.comp).
+layout(binding = 9) uniform sampler3D sky_volume;
+#endif
 #ifdef LPV_RESOLVE_HALF
 layout(binding = 8, rgba32ui) uniform writeonly uimage2D out_samples;
 #else
@@ -51,7 +58,12 @@ vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
     v.b = texture(acc_b, uvw);
     v.m = texture(acc_m, uvw);
     bool mask = (lpv.dims.w & LPV_FLAG_EMITTER_MASK) != 0u;
-    return cell_irradiance(v, n, mask);
+    vec3 e = cell_irradiance(v, n, mask);
+#ifdef LPV_SKY
+    // The sky's light arrives from the sky, not from emitters: the plain clamped cosine.
+    e += lpv.sky.rgb * irradiance(texture(sky_volume, uvw), n);
+#endif
+    return e;
 }
 
 // How far p is inside cascade c, in cells from its nearest face (negative: outside).

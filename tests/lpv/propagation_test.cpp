@@ -256,6 +256,72 @@ TEST(Propagation, DirectionPreservingLightTravelsOnWhereStandardLightDiffuses) {
     EXPECT_GT(preserving, 7.5);  // measured 8.1
 }
 
+TEST(Propagation, ABeamThroughADoorwayFallsShortOfWhereTheGeometrySaysToday) {
+    // A VPL aimed up through a doorway in a wall: behind the wall its light should go on along
+    // the lines from the VPL through the doorway (the goal of the paper's first extension). Today
+    // neither step does: both spread it around the doorway's height, the direction-preserving one
+    // a little higher. This test asserts what they do, so that a step that gets the beam there
+    // has to update it. The geometric answer: the cosine-weighted mean
+    // height at which those lines cross the plane x = kProbe (rays from the VPL's position
+    // through every point of the doorway). The propagated answer: the flux-weighted mean height
+    // of the accumulated light in the slab of cells at x = kProbe.
+    constexpr int n = 40, kWall = 12, kProbe = 22, iterations = 32;
+    const glm::ivec3 source(4, 6, 20);
+    const int door_lo = 10, door_hi = 13;  // cells y in [10, 13] and z in [18, 21] are open
+    GvGrid gv(n, 1.0f, glm::vec3(0.0f));
+    std::vector<lpv::Surfel> wall;
+    for (int k = 0; k < n; ++k) {
+        for (int j = 0; j < n; ++j) {
+            const bool open = j >= door_lo && j <= door_hi && k >= 18 && k <= 21;
+            if (!open)
+                wall.push_back(
+                    {gv.cell_centre(glm::ivec3(kWall, j, k)), glm::vec3(-1, 0, 0), 1.0f});
+        }
+    }
+    lpv::inject_geometry(gv, wall);
+    const glm::vec3 from = gv.cell_centre(source);
+    const glm::vec3 aim = glm::normalize(glm::vec3(kWall, 0.5f * (door_lo + door_hi + 1), 20.0f) -
+                                         glm::vec3(from.x, from.y, from.z));
+    // The geometry: sample the doorway (the wall's plane x = kWall) and follow each line on.
+    double weight = 0.0, height = 0.0;
+    for (int a = 0; a < 64; ++a) {
+        for (int b = 0; b < 64; ++b) {
+            const glm::vec3 door(float(kWall), door_lo + (door_hi + 1 - door_lo) * (a + 0.5f) / 64,
+                                 18.0f + 4.0f * (b + 0.5f) / 64);
+            const glm::vec3 d = glm::normalize(door - from);
+            const double w = std::max(0.0f, glm::dot(d, aim));
+            const float t = (float(kProbe) + 0.5f - from.x) / d.x;
+            weight += w;
+            height += w * (from.y + t * d.y);
+        }
+    }
+    const double geometric = height / weight - 0.5;  // in cell indices (centre at j + 0.5)
+    std::map<lpv::PropagationMode, double> landed;
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+        const ShGrid acc = lpv::propagate(single_vpl(n, source, aim, glm::vec3(1.0f)), gv,
+                                          iterations, true, lpv::PropagationForm::gather, mode);
+        double flux = 0.0, weighted = 0.0;
+        for (int k = 0; k < n; ++k)
+            for (int j = 0; j < n; ++j) {
+                const double f = lpv::shared::cell_flux(acc.r[acc.index(glm::ivec3(kProbe, j, k))]);
+                flux += f;
+                weighted += f * j;
+            }
+        ASSERT_GT(flux, 0.0);
+        landed[mode] = weighted / flux;
+    }
+    const double standard = landed[lpv::PropagationMode::standard];
+    const double preserving = landed[lpv::PropagationMode::direction_preserving];
+    std::printf(
+        "beam through a doorway, mean height 10 cells behind it: geometry %.2f, "
+        "direction-preserving %.2f, standard %.2f (cells)\n",
+        geometric, preserving, standard);
+    EXPECT_NEAR(geometric, 19.38, 0.01);
+    EXPECT_NEAR(preserving, 10.85, 0.3);  // the goal: within a cell or two of the geometry
+    EXPECT_NEAR(standard, 10.38, 0.3);
+    EXPECT_GT(preserving, standard);
+}
+
 TEST(Propagation, LightMovesOneCellPerStepAndNotBehindTheLobe) {
     const GvGrid open(8, 1.0f, glm::vec3(0.0f));
     const glm::ivec3 c(4, 4, 4);

@@ -4,4 +4,5 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     injection_gpu_test.cpp
     gi_test.cpp
     host_contract_test.cpp
+    sky_test.cpp
     LIBS lpv::gi lpv::direct sample_common)

@@ -329,7 +329,7 @@ TEST_F(HostContract, ACameraOnlyFrameReusesTheVolumesAndIsBitIdenticalToARebuilt
     EXPECT_GT(mean_rgb(reused), 0.0);
 }
 
-TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagator) {
+TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorAndTheSkyLight) {
     // Fixed-point atomics: a rebuild adds in whatever order, and integer adds do not care.
     gi_->settings.atomics = lpv::Atomics::FixedPoint;
     gi_->settings.propagations = 4;
@@ -346,6 +346,7 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagator) {
         auto indirect = read(*graph, eng::frame::kIndirect);
         std::vector<std::unique_ptr<rg::ImageReadback>> volumes;
         for (const std::string& name : gi_->names().accum) volumes.push_back(read(*graph, name));
+        if (gi_->settings.sky_light) volumes.push_back(read(*graph, gi_->names().sky));
         run(*graph);
         Result r{indirect->image(), {}};
         for (const auto& v : volumes) {
@@ -354,10 +355,16 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagator) {
         }
         return r;
     };
-    for (lpv::Propagator p : lpv::all_propagators()) {
-        SCOPED_TRACE(lpv::to_string(p));
+    // Every propagator, and the default one with the sky light, whose volume is kept too.
+    std::vector<std::pair<lpv::Propagator, bool>> runs;
+    for (lpv::Propagator p : lpv::all_propagators()) runs.push_back({p, false});
+    runs.push_back({lpv::Propagator::ComputeGather, true});
+    for (const auto& [p, sky] : runs) {
+        SCOPED_TRACE(std::string(lpv::to_string(p)) + (sky ? " with the sky light" : ""));
         gi_->settings.propagator = p;
+        gi_->settings.sky_light = sky;
         lpv::FrameInputs in = inputs(camera);
+        in.sky_radiance = glm::vec3(0.5f);
         const Result first = frame(in);
         ASSERT_EQ(gi_->last_frame_built().size(), 4u) << "a new propagator builds every cascade";
         // Cascades 0 and 2 moved by a cell, 1 and 3 stayed.
@@ -377,6 +384,12 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagator) {
         in.rebuild = false;
         frame(in);
         EXPECT_TRUE(gi_->last_frame_reused()) << "nothing moved since";
+        if (sky) {
+            in.sky_radiance = glm::vec3(1.0f, 0.5f, 0.25f);
+            const Result other_sky = frame(in);
+            EXPECT_TRUE(gi_->last_frame_reused()) << "the sky's radiance is the resolve's";
+            EXPECT_FALSE(bit_identical(other_sky.indirect, partial.indirect));
+        }
     }
 }
 

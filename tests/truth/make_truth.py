@@ -253,6 +253,17 @@ def courtyard():
     return k
 
 
+def courtyard_sky():
+    k = courtyard()
+    k.name = "courtyard_sky"
+    k.description = (
+        "The courtyard lit by a uniform white sky of radiance 1 W/(m^2 sr) alone (no sun): "
+        "direct.exr is the sky's direct light, indirect.exr its one diffuse bounce.")
+    k.set_sun(62.0, 30.0, irradiance=0.0)
+    k.sky = {"radiance_W_per_m2_sr": [1.0, 1.0, 1.0]}
+    return k
+
+
 def town():
     k = Kit(
         "town",
@@ -308,13 +319,14 @@ def plaza():
 
 
 SCENES = {"cornell": cornell, "divided": divided, "courtyard": courtyard, "town": town,
-          "plaza": plaza}
+          "plaza": plaza, "courtyard_sky": courtyard_sky}
 
 # Samples per pixel, chosen so that two seeds' indirect light differs by under 3 % (relative
 # L1 over surface pixels, per pixel; --noise-check measures it). Measured at 1024 spp: cornell
 # 9.1 %, divided 14.9 % (its dark half sees the light only through the doorway), courtyard
 # 1.0 %, town 1.7 %, plaza 1.7 %; the noise falls as 1 / sqrt(samples).
-SAMPLES = {"cornell": 12288, "divided": 28672, "courtyard": 1024, "town": 1024, "plaza": 1024}
+SAMPLES = {"cornell": 12288, "divided": 28672, "courtyard": 1024, "town": 1024, "plaza": 1024,
+           "courtyard_sky": 1024}
 
 
 # ---- Blender scene ------------------------------------------------------------------------
@@ -391,7 +403,12 @@ def build(kit):
 
     world = bpy.data.worlds.new("world")
     world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    background = world.node_tree.nodes["Background"]
+    if kit.sky:
+        background.inputs["Color"].default_value = (*kit.sky["radiance_W_per_m2_sr"], 1.0)
+        background.inputs["Strength"].default_value = 1.0
+    else:
+        background.inputs["Strength"].default_value = 0.0
     scene.world = world
     scene.render.resolution_x, scene.render.resolution_y = WIDTH, HEIGHT
     scene.render.resolution_percentage = 100
@@ -507,16 +524,19 @@ def info(kit, samples, seed):
         "samples": samples,
         "seed": seed,
         "renderer": f"Blender {bpy.app.version_string} Cycles (CPU), pure Lambert, "
-                    "exactly one diffuse bounce, no sky, box filter 1 px, no denoising",
+                    "exactly one diffuse bounce, " + ("a uniform sky" if kit.sky else "no sky") +
+                    ", box filter 1 px, no denoising",
         "camera": {"position": cam["position"], "target": cam["target"],
                    "vertical_fov_deg": cam["vfov_deg"], "aspect": WIDTH / HEIGHT},
         "sun": kit.sun,
+        "sky": kit.sky,
         "materials": {n: {"albedo": rgb} for n, rgb in kit.materials.items()},
         "regions": kit.regions,
         "groups": kit.groups,
         "files": {
             "gltf": f"{kit.name}.gltf",
-            "direct": "direct.exr (direct sunlight only, linear, half float)",
+            "direct": "direct.exr (direct light only: the sun's, or the sky's where there is "
+                      "one; linear, half float)",
             "indirect": "indirect.exr (exactly one diffuse bounce, direct excluded)",
             "albedo": "albedo.exr (diffuse colour at the first hit)",
             "normal": "normal.exr (world normal at the first hit, glTF axes)",
@@ -545,10 +565,12 @@ def noise_check(names, samples_override):
     for name in names:
         samples = samples_override or SAMPLES[name]
         lum = []
+        # What the engine is scored against: the one bounce, or a sky-lit scene's sky light.
+        scored = "direct.exr" if SCENES[name]().sky else "indirect.exr"
         for seed in (1, 2):
             out = os.path.join(scratch, f"seed{seed}")
             make(name, out, samples, seed)
-            lum.append(read_exr_luminance(os.path.join(out, name, "indirect.exr")))
+            lum.append(read_exr_luminance(os.path.join(out, name, scored)))
             mask = read_exr_luminance(os.path.join(out, name, "index.exr"))
         a, b = lum
         surface = [i for i, m in enumerate(mask) if m > 0.5]

@@ -47,6 +47,10 @@ protected:
         samples::Renderer r(context(), l.scene);
         r.settings.width = l.truth.width();
         r.settings.height = l.truth.height();
+        if (l.truth.sky) {  // scored against the sky's direct light (truth/kit.hpp)
+            r.settings.lpv.sky_light = true;
+            r.settings.sky_radiance = *l.truth.sky;
+        }
         if (change) change(r.settings);
         scene::DirectionalLight light = l.scene.lights.at(0);
         if (sun) sun(light);
@@ -103,6 +107,20 @@ TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
         EXPECT_GE(s.energy, 0.8) << name;
         EXPECT_LE(s.energy, 1.25) << name;
     }
+}
+
+TEST_F(Truth, TheSkyLightOfTheSkyLitCourtyardIsWithinTheGoal) {
+    // The sky light's goal: 0.8-1.25 of the energy of the sky's direct light (Cycles, a uniform
+    // sky alone) and a correlation of at least 0.8. Measured: 0.94 and 0.88.
+    const truth::Score s = score("courtyard_sky");
+    EXPECT_GE(s.energy, 0.8);
+    EXPECT_LE(s.energy, 1.25);
+    EXPECT_GE(s.correlation, 0.8);
+    // The south wall: above the arcade it faces the open sky, behind the walkway it sees the sky
+    // only between the pillars (measured 1.13x of its truth).
+    const auto& south = s.regions.at("south_wall");
+    EXPECT_GT(south.ratio(), 0.8);
+    EXPECT_LT(south.ratio(), 1.25);
 }
 
 TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {

@@ -170,6 +170,10 @@ const vk::Pipeline& NodeContext::graphics_pipeline(vk::GraphicsPipelineDesc desc
 }
 
 void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings) {
+    bind(pipeline, std::span<const Binding>(bindings.begin(), bindings.size()));
+}
+
+void NodeContext::bind(const vk::Pipeline& pipeline, std::span<const Binding> bindings) {
     gpu();
     vkCmdBindPipeline(cmd(), pipeline.bind_point, pipeline.pipeline);
     bound_ = &pipeline;
@@ -178,11 +182,11 @@ void NodeContext::bind(const vk::Pipeline& pipeline, std::initializer_list<Bindi
 
 void NodeContext::push_bindings(std::initializer_list<Binding> bindings) {
     if (!bound_) fail("node '{}' pushes descriptors before binding a pipeline", name());
-    write_descriptors(*bound_, bindings, false);
+    write_descriptors(*bound_, std::span<const Binding>(bindings.begin(), bindings.size()), false);
 }
 
-void NodeContext::write_descriptors(const vk::Pipeline& pipeline,
-                                    std::initializer_list<Binding> bindings, bool require_all) {
+void NodeContext::write_descriptors(const vk::Pipeline& pipeline, std::span<const Binding> bindings,
+                                    bool require_all) {
     GpuServices& services = gpu();
     VkCommandBuffer command = cmd();
     if (pipeline.bindings.empty()) return;

@@ -102,4 +102,39 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
     return v;
 }
 
+std::vector<glm::vec3> sky_directions() {
+    std::vector<glm::vec3> d;
+    const float golden = 3.14159265f * (3.0f - std::sqrt(5.0f));
+    for (int i = 0; i < kSkyDirections; ++i) {
+        const float y = 1.0f - (float(i) + 0.5f) / float(kSkyDirections);  // cos(zenith)
+        const float r = std::sqrt(std::max(0.0f, 1.0f - y * y)), phi = golden * float(i);
+        d.push_back(glm::vec3(r * std::cos(phi), y, r * std::sin(phi)));
+    }
+    return d;
+}
+
+SkyUniforms sky_uniforms(const std::vector<CascadeGrid>& cascades, const eng::scene::Bounds& scene,
+                         uint32_t grid) {
+    if (cascades.size() > size_t(kMaxCascades)) {
+        eng::fail("LPV sky light: {} cascades, at most {}", cascades.size(), kMaxCascades);
+    }
+    SkyUniforms u;
+    const glm::vec3 scene_centre = 0.5f * (scene.min + scene.max);
+    const float scene_radius = 0.5f * glm::length(scene.max - scene.min);
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        const glm::vec3 centre = cascades[c].origin + 0.5f * cascades[c].extent();
+        const float radius = 0.5f * glm::length(cascades[c].extent());
+        u.cascade[c] = glm::vec4(centre, radius);
+        // Every occluder between a cell and the sky lies within this distance towards the sky.
+        u.reach[c] = glm::vec4(radius + glm::distance(centre, scene_centre) + scene_radius);
+    }
+    const std::vector<glm::vec3> d = sky_directions();
+    for (int k = 0; k < kSkyDirections; ++k) {
+        u.direction[k] = glm::vec4(d[size_t(k)], 2.0f * 3.14159265f / float(kSkyDirections));
+    }
+    // About two texels per cell across a view (its width is the cube's diagonal).
+    u.dims = glm::uvec4(kSkyDirections, uint32_t(cascades.size()), 2 * grid, grid);
+    return u;
+}
+
 }  // namespace lpv

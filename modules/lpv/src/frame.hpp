@@ -14,6 +14,7 @@ struct Frame {
     VkExtent2D resolution{0, 0};
     std::vector<CascadeGrid> cascades;
     Uniforms uniforms;
+    SkyUniforms sky;  // Settings::sky_light
     float volume_scale = 1.0f;
     bool float_atomics = false;
 
@@ -26,6 +27,12 @@ struct Frame {
     }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
+    // The volumes a frame keeps for reuse: the accumulation's four, and the sky light's.
+    std::vector<std::string> kept_volumes() const {
+        std::vector<std::string> v(names.accum.begin(), names.accum.end());
+        if (settings.sky_light) v.push_back(names.sky);
+        return v;
+    }
     eng::rg::ImageInfo volume_info() const {
         const uint32_t n = settings.grid;
         // Layered: the graphics variants render into the slices.

@@ -50,8 +50,10 @@ void ModuleGeometryPass::draw(const eng::frame::MeshDraw& d) {
     if (&pipeline != bound_) {
         if (surface_) {
             ctx_.bind(pipeline, {uniforms_, texture});
-        } else {
+        } else if (storage_.valid()) {
             ctx_.bind(pipeline, {uniforms_, {1, storage_}});
+        } else {
+            ctx_.bind(pipeline, {uniforms_});
         }
         bound_ = &pipeline;
     } else if (surface_) {

@@ -21,7 +21,7 @@ public:
                        uint32_t instances, bool surface);
     void set_white(eng::rg::ImageHandle white, VkSampler sampler);
     void set_position_constant(float value) { position_constant_ = value; }
-    // Position-only passes: a storage buffer at binding 1.
+    // Position-only passes: a storage buffer at binding 1 (none: the uniforms alone).
     void set_storage(eng::rg::BufferHandle buffer) { storage_ = buffer; }
 
     void draw(const eng::frame::MeshDraw& draw) override;

@@ -32,6 +32,7 @@ Names::Names(std::string_view name) : instance(name) {
     rsm_normal = (*this)("rsm.normal");
     rsm_depth = (*this)("rsm.depth");
     gv = (*this)("gv");
+    sky = (*this)("sky");
     for (int i = 0; i < 4; ++i) {
         const char c[2] = {"rgbm"[i], 0};
         injected[size_t(i)] = (*this)(std::string("injected.") + c);
@@ -171,6 +172,14 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
          "the frame's geometry into the geometry volume's face coverage");
     node("resolve", {io.albedo, io.normal, io.depth, accum[0], accum[1], accum[2], accum[3]},
          {io.indirect}, &LpvModule::add_resolve, "indirect diffuse light at every pixel");
+    node("sky", {}, {n.sky}, &LpvModule::add_sky,
+         "the sky light's volume: depth views from the sky, then what every cell sees of it");
+    registry.add_variant({instance_.stage + ".sky",
+                          "on",
+                          {n("sky")},
+                          "light from a uniform sky (Settings::sky_light; build before the "
+                          "resolve)"});
+    registry.add_variant({instance_.stage + ".sky", "off", {}, "no sky light"});
     const std::string& stage = instance_.stage;
     for (Injection i : all_injections()) {
         const std::string what = std::string("inject.") + to_string(i);
@@ -250,8 +259,10 @@ std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<ui
     for (size_t j = 0; j < which.size(); ++j) {
         s->cascades.push_back(f.cascades[which[j]]);
         s->uniforms.cascade[j] = f.uniforms.cascade[which[j]];
+        s->sky.cascade[j] = f.sky.cascade[which[j]];
+        s->sky.reach[j] = f.sky.reach[which[j]];
     }
-    s->uniforms.dims.y = uint32_t(which.size());
+    s->uniforms.dims.y = s->sky.dims.y = uint32_t(which.size());
     return s;
 }
 
@@ -270,6 +281,7 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
         add_voxelize(graph, build);
         add_injection(graph, build, build->settings.injection);
         add_propagation(graph, build, build->settings.propagator);
+        if (f->settings.sky_light) add_sky(graph, build);
         if (f->settings.reuse) keep_volumes(graph, *f, *build, last_built_, inputs);
     }
     if (f->settings.reuse) import_kept(graph, *f);
@@ -280,7 +292,7 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
 namespace {
 
 std::string kept_name(const Frame& f, size_t i) {
-    return f.names.accum[i] + ".kept";
+    return f.kept_volumes()[i] + ".kept";
 }
 
 bool same_cascade(const CascadeGrid& a, const CascadeGrid& b) {
@@ -325,21 +337,23 @@ void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame&
                              const std::vector<uint32_t>& cascades, const FrameInputs& inputs) {
     const uint32_t n = full.settings.grid;
     const eng::rg::ImageInfo info = full.volume_info();
-    if (!kept_.accum[0] || !(kept_.info == info)) {
-        for (size_t i = 0; i < kept_.accum.size(); ++i) {
+    const std::vector<std::string> volumes = full.kept_volumes();
+    if (kept_.images.size() != volumes.size() || !(kept_.info == info)) {
+        kept_.images.clear();
+        for (const std::string& name : volumes) {
             eng::vk::ImageDesc d;
             d.type = VK_IMAGE_TYPE_3D;
             d.format = info.format;
             d.extent = info.extent;
             d.usage = kKeptUsage;
-            d.name = built.names.accum[i] + ".kept";
-            kept_.accum[i] = std::make_unique<eng::vk::Image>(context_, d);
+            d.name = name + ".kept";
+            kept_.images.push_back(std::make_unique<eng::vk::Image>(context_, d));
         }
         kept_.info = info;
         kept_.fresh = true;
     }
     struct Data {
-        eng::rg::ImageHandle from[4], to[4];
+        std::vector<eng::rg::ImageHandle> from, to;
     };
     auto& bb = graph.blackboard();
     // Built cascade j (at j n along X in the built volumes) goes to its own place in the kept.
@@ -355,20 +369,20 @@ void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame&
     const Data& data = graph.add_transfer_node<Data>(
         built.names("keep"),
         [&](eng::rg::NodeBuilder& b, Data& d) {
-            for (size_t i = 0; i < 4; ++i) {
-                d.from[i] = b.read(bb.image(built.names.accum[i]), eng::rg::Usage::TransferSrc);
+            for (size_t i = 0; i < volumes.size(); ++i) {
+                d.from.push_back(b.read(bb.image(volumes[i]), eng::rg::Usage::TransferSrc));
                 // The cascades not built this frame stay as they were.
-                d.to[i] = b.modify(kept_image(graph, full, i), eng::rg::Usage::TransferDst);
+                d.to.push_back(b.modify(kept_image(graph, full, i), eng::rg::Usage::TransferDst));
             }
         },
         [regions](const Data& d, eng::rg::NodeContext& ctx) {
-            for (size_t i = 0; i < 4; ++i) {
+            for (size_t i = 0; i < d.from.size(); ++i) {
                 vkCmdCopyImage(ctx.cmd(), ctx.image(d.from[i]), ctx.layout(d.from[i]),
                                ctx.image(d.to[i]), ctx.layout(d.to[i]), uint32_t(regions.size()),
                                regions.data());
             }
         });
-    for (size_t i = 0; i < 4; ++i) bb.put(kept_name(full, i), data.to[i]);
+    for (size_t i = 0; i < volumes.size(); ++i) bb.put(kept_name(full, i), data.to[i]);
     kept_.cascades.resize(full.cascades.size());
     for (size_t j = 0; j < cascades.size(); ++j) kept_.cascades[cascades[j]] = built.cascades[j];
     kept_.valid = true;
@@ -386,8 +400,8 @@ eng::rg::ImageHandle LpvModule::kept_image(RenderGraph& graph, const Frame& f, s
     if (bb.has(name)) return bb.image(name);
     const eng::rg::ImageInfo& info = kept_.info;
     eng::rg::ImportedImage im;
-    im.image = kept_.accum[i]->handle();
-    im.view = kept_.accum[i]->view();
+    im.image = kept_.images.at(i)->handle();
+    im.view = kept_.images.at(i)->view();
     im.info = eng::rg::ImageInfo::image_3d(info.format, info.extent.width, info.extent.height,
                                            info.extent.depth);
     im.usage = kKeptUsage;
@@ -399,8 +413,9 @@ eng::rg::ImageHandle LpvModule::kept_image(RenderGraph& graph, const Frame& f, s
 }
 
 void LpvModule::import_kept(RenderGraph& graph, const Frame& f) {
-    for (size_t i = 0; i < 4; ++i)
-        graph.blackboard().put(f.names.accum[i], kept_image(graph, f, i));
+    const std::vector<std::string> volumes = f.kept_volumes();
+    for (size_t i = 0; i < volumes.size(); ++i)
+        graph.blackboard().put(volumes[i], kept_image(graph, f, i));
 }
 
 void LpvModule::set_frame(const FrameInputs& inputs) {
@@ -530,6 +545,18 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     u.camera_inv_view_proj = inputs.camera.inv_view_proj;
     u.camera_position = glm::vec4(inputs.camera.position, 1.0f);
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);
+    if (settings.sky_light) {
+        const glm::vec3 sky = inputs.sky_radiance;
+        if (!std::isfinite(sky.r) || !std::isfinite(sky.g) || !std::isfinite(sky.b) ||
+            std::min({sky.r, sky.g, sky.b}) < 0.0f) {
+            eng::fail(
+                "LPV '{}': the sky's radiance ({}, {}, {}) W/(m^2 sr) must be finite and not "
+                "negative (FrameInputs::sky_radiance)",
+                instance_.name, sky.r, sky.g, sky.b);
+        }
+        u.sky = glm::vec4(sky / f->volume_scale, 0.0f);
+        f->sky = sky_uniforms(f->cascades, bounds, settings.grid);
+    }
     f->uniforms = u;
     frame_ = std::move(f);
 }

@@ -45,8 +45,15 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     struct Data {
         ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
         ImageHandle half_samples;  // Resolve::Half: pass 0 writes, pass 1 reads
+        ImageHandle sky;           // Settings::sky_light
     };
-    const bool half = f->settings.resolve == Resolve::Half;
+    const bool half = f->settings.resolve == Resolve::Half, sky = f->settings.sky_light;
+    if (sky && !bb.has(f->names.sky)) {
+        eng::fail(
+            "{}: the sky light is on but '{}' is not on the blackboard; build the stage "
+            "'{}.sky' (variant 'on') before the resolve",
+            node, f->names.sky, instance_.stage);
+    }
     const Data& data = graph.add_multipass_node<Data>(
         node, eng::rg::NodeKind::Compute, half ? 2 : 1,
         [&](eng::rg::NodeBuilder& node_builder, Data& d) {
@@ -56,6 +63,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
             for (int i = 0; i < kVolumeImages; ++i) {
                 d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             }
+            if (sky) d.sky = b.read(bb.image(f->names.sky));
             if (half) {
                 const uint32_t w = (r.width + 1) / 2, h = (r.height + 1) / 2;
                 d.half_samples = b.write(b.create_image(
@@ -72,22 +80,24 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                                      eng::frame::kHdrFormat,
                                                                      r.width, r.height)));
         },
-        [this, f, r, half](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, r, half, sky](const Data& d, eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
-            // Damping is a build of its own (resolve.comp says why).
+            // Damping and the sky light are builds of their own (resolve.comp says why).
             const std::string shader = std::string("lpv/resolve") + (half ? ".half" : "") +
+                                       (sky ? ".sky" : "") +
                                        (f->settings.damping ? ".damping" : "") + ".comp";
             const VkSampler point = point_.handle(), linear = linear_.handle();
+            // The volumes' pass: at every pixel, or at one of every 2x2 block into the samples.
+            std::vector<eng::rg::Binding> volumes{
+                {0, uniforms},         {2, d.normal, point},
+                {3, d.depth, point},   {4, d.acc[0], linear},
+                {5, d.acc[1], linear}, {6, d.acc[2], linear},
+                {7, d.acc[3], linear}, {8, half ? d.half_samples : d.out}};
+            if (!half) volumes.push_back({1, d.albedo, point});
+            if (sky) volumes.push_back({9, d.sky, linear});
             ctx.begin_pass(0);
+            ctx.bind(ctx.compute_pipeline(shader), volumes);
             if (half) {
-                ctx.bind(ctx.compute_pipeline(shader), {{0, uniforms},
-                                                        {2, d.normal, point},
-                                                        {3, d.depth, point},
-                                                        {4, d.acc[0], linear},
-                                                        {5, d.acc[1], linear},
-                                                        {6, d.acc[2], linear},
-                                                        {7, d.acc[3], linear},
-                                                        {8, d.half_samples}});
                 ctx.dispatch_threads((r.width + 1) / 2, (r.height + 1) / 2);
                 ctx.end_pass();
                 ctx.begin_pass(1);
@@ -98,16 +108,6 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                           {3, d.depth, point},
                           {4, d.half_samples, point},
                           {8, d.out}});
-            } else {
-                ctx.bind(ctx.compute_pipeline(shader), {{0, uniforms},
-                                                        {1, d.albedo, point},
-                                                        {2, d.normal, point},
-                                                        {3, d.depth, point},
-                                                        {4, d.acc[0], linear},
-                                                        {5, d.acc[1], linear},
-                                                        {6, d.acc[2], linear},
-                                                        {7, d.acc[3], linear},
-                                                        {8, d.out}});
             }
             // The upsampling pass runs one invocation per 2x2 block too.
             ctx.dispatch_threads(half ? (r.width + 1) / 2 : r.width,

@@ -75,6 +75,22 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                    r.lpv.resolve = one_of("--resolve", v, std::pair{"full", lpv::Resolve::Full},
                                           std::pair{"half", lpv::Resolve::Half});
                });
+    cli.option("--sky-light", "on|off",
+               "light from a uniform sky, seen from every cell through the geometry volume's "
+               "scene (the paper's second extension) [off]",
+               [&](const std::string& v) { r.lpv.sky_light = Cli::to_bool("--sky-light", v); });
+    cli.option("--sky-radiance", "R,G,B",
+               "the sky's radiance in W/(m^2 sr) (with --sky-light on) [pale blue, 0.05x the "
+               "sun's irradiance]",
+               [&](const std::string& v) {
+                   const std::vector<float> c = Cli::to_floats("--sky-radiance", v, 3);
+                   for (float x : c) {
+                       if (!(x >= 0.0f && x <= 1e6f)) {
+                           eng::fail("--sky-radiance {}: each channel must be in [0, 1e6]", v);
+                       }
+                   }
+                   r.sky_radiance = glm::vec3(c[0], c[1], c[2]);
+               });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {

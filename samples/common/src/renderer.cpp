@@ -94,6 +94,8 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
         in.scene = gpu_scene_.get();
         in.camera = matrices;
         in.sun = sun;
+        in.sky_radiance =
+            settings.sky_radiance.value_or(0.05f * sun.irradiance * kDefaultSkyColour);
         in.resolution = size;
         const std::string internal = lpv_->instance().name + ".";
         in.rebuild = !settings.extra_nodes.empty();

@@ -81,6 +81,12 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
             s.groups[group] = list.get<std::vector<std::string>>();
         }
         s.sun_irradiance = info.at("sun").at("irradiance_W_per_m2").get<float>();
+        if (info.contains("sky") && !info.at("sky").is_null()) {
+            const auto c = info.at("sky").at("radiance_W_per_m2_sr").get<std::vector<float>>();
+            if (c.size() != 3)
+                eng::fail("truth kit: {}: sky radiance needs 3 channels", info_path.string());
+            s.sky = glm::vec3(c[0], c[1], c[2]);
+        }
         s.gltf = s.folder / info.at("files").at("gltf").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
         eng::fail("truth kit: {} is not a valid scene description ({}); {}", info_path.string(),
@@ -94,6 +100,10 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
     s.albedo = read(s.folder, "albedo.exr");
     s.normal = read(s.folder, "normal.exr");
     s.index = read(s.folder, "index.exr");
+    if (s.sky) {
+        s.bounce = std::move(s.indirect);
+        s.indirect = s.direct;
+    }
     for (const eng::img::Image* im : {&s.direct, &s.albedo, &s.normal, &s.index}) {
         if (im->width != s.indirect.width || im->height != s.indirect.height) {
             eng::fail("truth kit: the images of {} differ in size ({}x{} vs {}x{}); {}",

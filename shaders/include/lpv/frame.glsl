@@ -31,6 +31,7 @@ layout(std140, binding = 0) uniform LpvFrame {
     mat4 camera_inv_view_proj;
     vec4 camera_position;
     uvec4 resolution;           // xy: G-buffer size
+    vec4 sky;                   // rgb: the sky's radiance / volume scale (Settings::sky_light)
 } lpv;
 
 int lpv_n() { return int(lpv.dims.x); }

@@ -5,6 +5,7 @@
 #include <vulkan/vulkan.h>
 
 #include <initializer_list>
+#include <span>
 #include <string>
 
 #include "engine/graph/backend.hpp"
@@ -79,6 +80,8 @@ public:
     // Binds the pipeline and pushes its descriptors; every binding the pipeline declares must
     // be given.
     void bind(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings);
+    // The same for a list built at record time (bindings that depend on the node's settings).
+    void bind(const vk::Pipeline& pipeline, std::span<const Binding> bindings);
     // Pushes descriptors again for the bound pipeline (per-draw textures); only those given.
     void push_bindings(std::initializer_list<Binding> bindings);
     template <typename T>
@@ -109,7 +112,7 @@ private:
     // indirect arguments and as storage), the first with a usage `accept` takes, else the first.
     const Access* declared(uint32_t resource, const char* what,
                            bool (*accept)(Usage) = nullptr) const;
-    void write_descriptors(const vk::Pipeline& pipeline, std::initializer_list<Binding> bindings,
+    void write_descriptors(const vk::Pipeline& pipeline, std::span<const Binding> bindings,
                            bool require_all);
     GpuServices& gpu() const;
 

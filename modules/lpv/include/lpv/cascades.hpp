@@ -9,6 +9,7 @@
 
 #include "engine/scene/scene.hpp"
 #include "lpv/settings.hpp"
+#include "lpv/uniforms.hpp"
 
 namespace lpv {
 
@@ -53,5 +54,15 @@ struct RsmView {
 // depth range along the light (casters outside the cube still shadow it).
 RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
                  const eng::scene::Bounds& scene);
+
+// The directions towards the sky that the sky light looks along: kSkyDirections of equal solid
+// angle (2 pi / kSkyDirections) over the upper hemisphere (+Y), spread by the golden angle in
+// azimuth over equal steps of cos(zenith).
+std::vector<glm::vec3> sky_directions();
+
+// The sky light's views of every cascade (shaders/include/lpv/sky.glsl): each cascade's bounding
+// sphere, reaching towards the sky as far as the scene goes.
+SkyUniforms sky_uniforms(const std::vector<CascadeGrid>& cascades, const eng::scene::Bounds& scene,
+                         uint32_t grid);
 
 }  // namespace lpv

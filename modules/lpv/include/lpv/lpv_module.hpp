@@ -11,7 +11,10 @@
 //                        lpv.rsm.*                             -> lpv.injected.r/g/b/m
 //   lpv.propagate.compute-gather | compute-scatter | compute-scatter-slots | graphics-gather |
 //   graphics-scatter     lpv.injected.*, lpv.gv                -> lpv.accum.r/g/b/m
-//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*      -> lighting.indirect
+//   lpv.sky.depth, lpv.sky (graphics, compute; Settings::sky_light) the frame's geometry
+//                                                              -> lpv.sky
+//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.sky (with the sky light)
+//                                                              -> lighting.indirect
 //
 // Volumes: the cascades side by side along X (N * cascades x N x N); one RGBA image per colour
 // channel holds the 4 SH coefficients, a fourth the emitter mask (see
@@ -21,7 +24,9 @@
 //   gi               the paper's four pairings (compute-gather, ...), rsm to resolve;
 //   gi.injection     compute | graphics;
 //   gi.propagation   compute-gather | compute-scatter | compute-scatter-slots | graphics-gather |
-//                    graphics-scatter.
+//                    graphics-scatter;
+//   gi.sky           on (lpv.sky.depth and lpv.sky, before the resolve) | off (nothing): the
+//                    resolve reads lpv.sky when Settings::sky_light is on.
 // A host that does not use the registry calls LpvModule::add(graph, inputs) instead.
 //
 // Stateless frames: add() (and set_frame() before a registry build) captures the settings and the
@@ -59,6 +64,7 @@ struct Names {
     std::array<std::string, 4> injected;
     std::string gv;
     std::array<std::string, 4> accum;
+    std::string sky;  // the sky light's volume (Settings::sky_light)
     // "<instance>.<what>": node names ("rsm", "inject.compute") and internal resources.
     std::string operator()(std::string_view what) const;
 };
@@ -96,6 +102,9 @@ struct FrameInputs {
     std::optional<eng::frame::Geometry> geometry;
     eng::scene::CameraMatrices camera;
     eng::scene::DirectionalLight sun;
+    // Radiance of a uniform sky, W/(m^2 sr) per channel: what Settings::sky_light lights with.
+    // Read by the resolve only: changing it rebuilds nothing.
+    glm::vec3 sky_radiance{0.0f};
     VkExtent2D resolution{0, 0};  // of the G-buffer
     // Cascade placement; empty: centred on the camera (tests place them explicitly).
     std::vector<CascadeGrid> cascades;
@@ -179,6 +188,7 @@ private:
     void add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
     void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
+    void add_sky(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
     void require_features(const std::string& node,
@@ -213,7 +223,8 @@ private:
         const eng::scene::GpuScene* scene = nullptr;
         uint64_t geometry_version = 0;
         eng::rg::ImageInfo info;
-        std::array<std::unique_ptr<eng::vk::Image>, 4> accum;
+        // The accumulation's four volumes, then the sky light's where it is on.
+        std::vector<std::unique_ptr<eng::vk::Image>> images;
     } kept_;
     std::vector<uint32_t> last_built_;
     eng::vk::Sampler point_;

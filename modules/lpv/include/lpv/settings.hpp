@@ -81,6 +81,14 @@ struct Settings {
     // frames within a cell of the finest cascade build nothing; a camera walking on builds the
     // finest cascade every cell and a coarser one every 2^k cells.
     bool reuse = true;
+    // Light from a uniform sky (FrameInputs::sky_radiance), the paper's second extension done as
+    // a volume beside the LPV: per cell, what a sky of radiance 1 sends its centre through the
+    // scene, seen along 32 directions over the hemisphere (lpv.sky: depth views from the sky,
+    // then a visibility pass; shaders/include/lpv/sky.glsl); the resolve adds it to the
+    // bounce light. Off by default: its nodes are then not built and the resolve reads nothing
+    // more. Built and reused with the volumes (it depends on the geometry and the cascades, not
+    // on the sky's radiance).
+    bool sky_light = false;
 
     bool operator==(const Settings&) const = default;
 };

@@ -29,8 +29,19 @@ struct Uniforms {
     glm::mat4 camera_inv_view_proj{1.0f};
     glm::vec4 camera_position{0.0f};
     glm::uvec4 resolution{0u};
+    glm::vec4 sky{0.0f};  // rgb: the sky's radiance (W/(m^2 sr)) / volume scale; 0: no sky light
 };
 static_assert(sizeof(CascadeUniform) == 160);
-static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 2);
+static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 3);
+
+// The sky light's views and constants (shaders/include/lpv/sky.glsl, std140).
+inline constexpr int kSkyDirections = 32;
+struct SkyUniforms {
+    glm::vec4 cascade[kMaxCascades]{};      // xyz: centre of the cascade's cube, w: radius
+    glm::vec4 reach[kMaxCascades]{};        // x: how far the view reaches towards the sky
+    glm::vec4 direction[kSkyDirections]{};  // xyz: unit direction towards the sky, w: solid angle
+    glm::uvec4 dims{0u};                    // directions, cascades, tile size, N
+};
+static_assert(sizeof(SkyUniforms) == 16 * (2 * kMaxCascades + kSkyDirections + 1));
 
 }  // namespace lpv

@@ -29,6 +29,9 @@ eng::scene::Scene load_scene(const std::string& name, const eng::scene::LoadOpti
 const std::vector<std::string>& layer_names();
 const char* layer_resource(const std::string& layer);
 
+// The colour of the default sky (RenderSettings::sky_radiance), luminance 1.
+inline constexpr glm::vec3 kDefaultSkyColour{0.815f, 1.019f, 1.359f};
+
 struct RenderSettings {
     uint32_t width = 1280;
     uint32_t height = 720;
@@ -36,6 +39,10 @@ struct RenderSettings {
     direct::ToneMapSettings tonemap;
     bool gi = true;
     lpv::Settings lpv;
+    // The uniform sky that lpv.sky_light lights with, W/(m^2 sr) per channel; none: a pale blue
+    // sky of 0.05x the sun's irradiance in luminance (kDefaultSkyColour), about 16 % of the sun's
+    // light on an open floor, as a clear day's.
+    std::optional<glm::vec3> sky_radiance;
     // Node factories built after the GI stage whose outputs are kept although nothing reads
     // them (the benchmark times compute and graphics injection in one frame this way).
     std::vector<std::string> extra_nodes;

@@ -4,10 +4,12 @@
 // one scene's files; score.hpp compares our images against them.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/image/image.hpp"
+#include "engine/util/glm.hpp"
 
 namespace truth {
 
@@ -23,6 +25,12 @@ struct TruthScene {
     std::map<std::string, int> regions;  // name -> index
     std::map<std::string, std::vector<std::string>> groups;  // name -> region names
     float sun_irradiance = 0.0f;                             // W/m^2
+    // A scene lit by a uniform sky alone (scene.json "sky"): the sky's radiance, W/(m^2 sr).
+    // Our indirect layer then holds the sky light (Settings::sky_light), which is scored against
+    // the sky's direct light: for such a scene `indirect` holds direct.exr, and `bounce` the
+    // sky light's one diffuse bounce (indirect.exr), which the sky light does not model.
+    std::optional<glm::vec3> sky;
+    eng::img::Image bounce;
 
     uint32_t width() const { return indirect.width; }
     uint32_t height() const { return indirect.height; }

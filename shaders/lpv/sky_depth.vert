@@ -1,0 +1,30 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "lpv/sky.glsl"
+// The sky light's depth views (lpv/sky.glsl) in one instanced draw per mesh: instance
+// c * directions + k renders cascade c's view along direction k into tile (k, c) of the atlas,
+// clipped to its tile. Depth only.
+
+layout(location = 0) in vec3 in_position;
+
+layout(push_constant) uniform Push {
+    mat4 model;  // model to world (engine/frame/geometry.hpp)
+    vec4 unused;
+} push;
+
+out gl_PerVertex {
+    vec4 gl_Position;
+    float gl_ClipDistance[4];
+};
+
+void main() {
+    int directions = int(sky.dims.x), cascades = int(sky.dims.y);
+    int c = gl_InstanceIndex / directions, k = gl_InstanceIndex % directions;
+    vec3 p = sky_project(c, k, (push.model * vec4(in_position, 1.0)).xyz);
+    gl_ClipDistance[0] = p.x + 1.0;
+    gl_ClipDistance[1] = 1.0 - p.x;
+    gl_ClipDistance[2] = p.y + 1.0;
+    gl_ClipDistance[3] = 1.0 - p.y;
+    gl_Position = vec4((p.x + 1.0 + 2.0 * float(k)) / float(directions) - 1.0,
+                       (p.y + 1.0 + 2.0 * float(c)) / float(cascades) - 1.0, p.z, 1.0);
+}
