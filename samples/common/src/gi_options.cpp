@@ -76,8 +76,8 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                                           std::pair{"half", lpv::Resolve::Half});
                });
     cli.option("--sky-light", "on|off",
-               "light from a uniform sky, seen from every cell through the geometry volume's "
-               "scene (the paper's second extension) [off]",
+               "light from a uniform sky: what every cell sees of it through the scene (the "
+               "paper's second extension) [off]",
                [&](const std::string& v) { r.lpv.sky_light = Cli::to_bool("--sky-light", v); });
     cli.option("--sky-radiance", "R,G,B",
                "the sky's radiance in W/(m^2 sr) (with --sky-light on) [pale blue, 0.05x the "
