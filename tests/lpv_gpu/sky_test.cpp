@@ -169,9 +169,10 @@ TEST_F(Sky, OffItBuildsNothingAndOnItAddsLightInProportionToTheSky) {
     EXPECT_GT(mean_rgb(on.indirect), mean_rgb(off.indirect));
 }
 
-TEST_F(Sky, ANegativeOrNonFiniteSkyIsANamedError) {
+TEST_F(Sky, ANegativeNonFiniteOrTooBrightSkyIsANamedError) {
     const scene::Scene atrium = scene::atrium();
-    for (float bad : {-1.0f, NAN, INFINITY}) {
+    // 1e5 W/(m^2 sr): pi 1e5 W/m^2 on an open floor, past what the frame's 16-bit floats hold.
+    for (float bad : {-1.0f, NAN, INFINITY, 1e5f}) {
         try {
             atrium_frame(context(), atrium, true, glm::vec3(0.1f, bad, 0.1f));
             FAIL() << "accepted a sky radiance of " << bad;

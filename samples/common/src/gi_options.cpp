@@ -83,12 +83,8 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "the sky's radiance in W/(m^2 sr) (with --sky-light on) [pale blue, 0.05x the "
                "sun's irradiance]",
                [&](const std::string& v) {
+                   // The range is checked where the frame is set up (FrameInputs::sky_radiance).
                    const std::vector<float> c = Cli::to_floats("--sky-radiance", v, 3);
-                   for (float x : c) {
-                       if (!(x >= 0.0f && x <= 1e6f)) {
-                           eng::fail("--sky-radiance {}: each channel must be in [0, 1e6]", v);
-                       }
-                   }
                    r.sky_radiance = glm::vec3(c[0], c[1], c[2]);
                });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
