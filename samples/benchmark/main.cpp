@@ -355,7 +355,10 @@ int run(const Options& o) {
 
     // --- Roofline -------------------------------------------------------------------------
     const bench::DeviceLimits limits = bench::probe_device(
-        context, bench.renderer.pipelines(), o.quick ? (32u << 20) : (256u << 20), o.quick ? 2 : 5);
+        // 256 MiB even when quick (fewer repeats): the probe shrinks it to what the device lets
+        // a shader see (maxStorageBufferRange, 128 MiB on lavapipe), and CI's quick run checks
+        // that.
+        context, bench.renderer.pipelines(), 256u << 20, o.quick ? 1 : 5);
     bench::Table roof{
         fmt::format(
             "Roofline: compute copy {:.1f} GB/s, transfer copy {:.1f} GB/s, FMA {:.1f} GFLOP/s",

@@ -33,7 +33,8 @@ TEST(Bench, QuickModeWritesTablesFiguresAndPlotsThatParse) {
     while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
     const int status = ::pclose(pipe);
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
-    for (const char* heading : {"Table 1", "Table 2", "Table 3", "Derived", "Roofline"}) {
+    for (const char* heading : {"Table 1", "Table 2", "Table 3", "Derived", "Roofline",
+                                "only when needed", "Extensions"}) {
         EXPECT_NE(output.find(heading), std::string::npos) << heading << " not printed";
     }
 
@@ -48,6 +49,14 @@ TEST(Bench, QuickModeWritesTablesFiguresAndPlotsThatParse) {
         EXPECT_TRUE(results["roofline"]["variants"].contains(v)) << v;
         EXPECT_TRUE(results["derived"].contains(v)) << v;
     }
+    // The probe asked for 256 MiB and got what the device allows a storage binding.
+    EXPECT_GT(results["roofline"]["probe_bytes"].get<double>(), 0.0);
+    EXPECT_LE(results["roofline"]["probe_bytes"].get<double>(), double(256u << 20));
+    for (const char* key : {"rebuilt_ms", "camera_only_ms", "walking_rebuilt_ms", "walking_ms",
+                            "walking_cascades_built_per_frame"}) {
+        EXPECT_TRUE(results["reuse"].contains(key)) << key;
+    }
+    EXPECT_GT(results["extensions"]["sky_light"]["own_nodes_ms"].get<double>(), 0.0);
     for (const char* file : {"table1.json", "table2.json", "table3.json"}) {
         EXPECT_NO_THROW(nlohmann::json::parse(slurp(out / file))) << file;
     }
