@@ -3,9 +3,11 @@
 // device's roofline. Writes Markdown, CSV, JSON and PNG plots to --out. See --help.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "engine/image/image_files.hpp"
@@ -474,19 +476,41 @@ int run(const Options& o) {
     bench::Table extensions{"Extensions: GI nodes per frame, built every frame (ms)",
                             {"extension", "off", "on", "its own nodes", "on / off"},
                             {}};
-    {
+    struct Extension {
+        const char* name;
+        std::function<void(samples::RenderSettings&)> on;
+        std::vector<std::string> nodes;  // its own
+        const char* key;
+    };
+    const std::vector<Extension> extension_list{
+        {"sky light (--sky-light on)",
+         [](samples::RenderSettings& r) { r.lpv.sky_light = true; },
+         {"lpv.sky.depth", "lpv.sky"},
+         "sky_light"},
+        {"fog (--fog 0.03)",
+         [](samples::RenderSettings& r) { r.lpv.fog = 0.03f; },
+         {"lpv.sun", "lpv.fog"},
+         "fog"}};
+    for (const Extension& x : extension_list) {
         samples::Renderer off(context, scene), on(context, scene);
         off.settings = on.settings = bench.base;
-        on.settings.lpv.sky_light = true;
+        x.on(on.settings);
         const eng::scene::Camera camera =
             scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0];
         const eng::scene::DirectionalLight sun =
             scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
         samples::TimingStats gi_off, gi_on, own;
-        const auto gi_ms = [](const samples::Renderer& r, const char* prefix) {
+        const auto gi_ms = [](const samples::Renderer& r) {
             double ms = 0;
             for (const auto& t : r.timings()) {
-                if (t.name.starts_with(prefix)) ms += t.ms;
+                if (t.name.starts_with("lpv.")) ms += t.ms;
+            }
+            return ms;
+        };
+        const auto own_ms = [&](const samples::Renderer& r) {
+            double ms = 0;
+            for (const auto& t : r.timings()) {
+                if (std::find(x.nodes.begin(), x.nodes.end(), t.name) != x.nodes.end()) ms += t.ms;
             }
             return ms;
         };
@@ -494,16 +518,17 @@ int run(const Options& o) {
             off.render(camera, sun);
             on.render(camera, sun);
             if (f < o.warmup) continue;
-            gi_off.add_frame(gi_ms(off, "lpv."));
-            gi_on.add_frame(gi_ms(on, "lpv."));
-            own.add_frame(gi_ms(on, "lpv.sky"));
+            gi_off.add_frame(gi_ms(off));
+            gi_on.add_frame(gi_ms(on));
+            own.add_frame(own_ms(on));
         }
         const double a = gi_off.frame().median, b = gi_on.frame().median;
-        extensions.rows.push_back(
-            {"sky light (--sky-light on)", fmt::format("{:.1f}", a), fmt::format("{:.1f}", b),
-             fmt::format("{:.1f} (lpv.sky.depth, lpv.sky)", own.frame().median),
-             fmt::format("{:.2f}x", b / a)});
-        results["extensions"]["sky_light"] =
+        std::string names;
+        for (const auto& n : x.nodes) names += (names.empty() ? "" : ", ") + n;
+        extensions.rows.push_back({x.name, fmt::format("{:.1f}", a), fmt::format("{:.1f}", b),
+                                   fmt::format("{:.1f} ({})", own.frame().median, names),
+                                   fmt::format("{:.2f}x", b / a)});
+        results["extensions"][x.key] =
             json{{"gi_off_ms", a}, {"gi_on_ms", b}, {"own_nodes_ms", own.frame().median}};
     }
 

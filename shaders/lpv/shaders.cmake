@@ -60,3 +60,7 @@ engine_add_shader(lpv/resolve.comp VARIANT sky DEFINES LPV_SKY=1)
 engine_add_shader(lpv/resolve.comp VARIANT sky.damping DEFINES LPV_SKY=1 LPV_DAMPING=1)
 engine_add_shader(lpv/resolve.comp VARIANT half.sky DEFINES LPV_RESOLVE_HALF=1 LPV_SKY=1)
 engine_add_shader(lpv/resolve.comp VARIANT half.sky.damping DEFINES LPV_RESOLVE_HALF=1 LPV_SKY=1 LPV_DAMPING=1)
+# Fog (Settings::fog): the sun's visibility volume, the ray march.
+engine_add_shader(lpv/sun_visibility.comp VARIANT f16 DEFINES LPV_FORMAT=rgba16f)
+engine_add_shader(lpv/sun_visibility.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f)
+engine_add_shader(lpv/fog.comp)

@@ -56,7 +56,9 @@ TEST(Bench, QuickModeWritesTablesFiguresAndPlotsThatParse) {
                             "walking_cascades_built_per_frame"}) {
         EXPECT_TRUE(results["reuse"].contains(key)) << key;
     }
-    EXPECT_GT(results["extensions"]["sky_light"]["own_nodes_ms"].get<double>(), 0.0);
+    for (const char* x : {"sky_light", "fog"}) {
+        EXPECT_GT(results["extensions"][x]["own_nodes_ms"].get<double>(), 0.0) << x;
+    }
     for (const char* file : {"table1.json", "table2.json", "table3.json"}) {
         EXPECT_NO_THROW(nlohmann::json::parse(slurp(out / file))) << file;
     }

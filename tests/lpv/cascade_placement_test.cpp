@@ -74,4 +74,23 @@ TEST(CascadePlacement, AbsurdSettingsAreRefusedByName) {
     EXPECT_THROW(lpv::place_cascades(glm::vec3(0), 0.0f, 4, 32, kScene), eng::Error);
 }
 
+TEST(CascadePlacement, OnlyWhatShapesTheVolumesRebuildsThem) {
+    lpv::Settings a, b;
+    b.intensity = 3.0f;
+    b.damping = true;
+    b.resolve = lpv::Resolve::Full;
+    EXPECT_TRUE(lpv::same_volumes(a, b)) << "resolve-only settings";
+    a.fog = 0.01f;
+    b.fog = 0.05f;
+    EXPECT_TRUE(lpv::same_volumes(a, b)) << "the fog's density is the fog node's";
+    b.fog = 0.0f;
+    EXPECT_FALSE(lpv::same_volumes(a, b)) << "fog on or off: the sun's volume or none";
+    b.fog = a.fog;
+    b.sky_light = true;
+    EXPECT_FALSE(lpv::same_volumes(a, b)) << "the sky light's volume";
+    b.sky_light = false;
+    b.propagations = 8;
+    EXPECT_FALSE(lpv::same_volumes(a, b));
+}
+
 }  // namespace

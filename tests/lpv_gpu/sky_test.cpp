@@ -1,5 +1,6 @@
 // The sky light (Settings::sky_light): its volume against the sky's exact irradiance in a scene
-// built here, its cost when off, reuse with it, and its errors.
+// built here, its cost when off, reuse with it, and its errors. The fog (Settings::fog) against
+// the analytic attenuation and in-scattering of a sunlit medium over open ground.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +24,7 @@ constexpr float kPi = 3.14159265f;
 
 // An 80 m x 80 m ground at y = 0 (so that no low direction passes under its edge from below it)
 // and a 4 m x 4 m roof 2 m above its centre, open on every side.
-scene::Scene carport() {
+scene::Scene carport(bool roof = true) {
     scene::Scene s;
     s.name = "carport";
     s.materials.push_back({"grey", glm::vec4(0.5f, 0.5f, 0.5f, 1.0f)});
@@ -37,7 +38,7 @@ scene::Scene carport() {
         s.meshes.push_back({"quad", 1});
     };
     quad(40.0f, 0.0f);
-    quad(2.0f, 2.0f);
+    if (roof) quad(2.0f, 2.0f);
     s.lights.push_back({});
     s.node_count = uint32_t(s.meshes.size()) + 1;
     return s;
@@ -216,6 +217,82 @@ TEST_F(Sky, ARegistryBuildTakesTheSkyAsAStageAndTheResolveAsksForIt) {
         FAIL() << "the resolve was set up without the sky volume";
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("'gi.sky'"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(Sky, FogAttenuatesTheFrameAndScattersTheSunAsTheAnalyticMediumDoes) {
+    // Open ground under a sun straight above, seen from 1.5 m up; the LPV's light taken out
+    // (GI intensity 0), so the fog scatters the sun alone and is sunlit everywhere above the
+    // ground. A pixel whose surface lies d away then holds
+    //     frame e^(-sigma d) + E / (4 pi) (1 - e^(-sigma d)) V,
+    // V = 1 but where the ray's end, in the last half cell above the ground, reads cells below it.
+    const scene::Scene s = carport(false);
+    scene::Camera camera;
+    camera.position = glm::vec3(-10.0f, 1.5f, 0.0f);
+    camera.forward = glm::normalize(glm::vec3(1.0f, -0.25f, 0.0f));
+    camera.up =
+        glm::normalize(glm::cross(glm::cross(camera.forward, glm::vec3(0, 1, 0)), camera.forward));
+    camera.vertical_fov = 0.9f;
+    camera.zfar = 200.0f;
+    const float sigma = 0.05f;
+    const auto render = [&](float fog, std::vector<std::string> layers) {
+        samples::Renderer r(context(), s);
+        r.settings.width = 96;
+        r.settings.height = 64;
+        r.settings.lpv.intensity = 0.0f;
+        r.settings.lpv.cell_size = 1.0f;
+        r.settings.lpv.fog = fog;
+        r.render(camera, s.lights[0], layers);
+        std::vector<img::Image> out;
+        for (const auto& l : layers) out.push_back(r.layer(l));
+        bool has_fog_node = false;
+        for (const auto& t : r.timings()) has_fog_node |= t.name == "lpv.fog";
+        EXPECT_EQ(has_fog_node, fog > 0.0f);
+        return out;
+    };
+    const auto clear = render(0.0f, {"final", "depth"});
+    const auto foggy = render(sigma, {"final"});
+    const scene::CameraMatrices m = scene::camera_matrices(camera, 96.0f / 64.0f);
+    const float e = s.lights[0].irradiance;
+    size_t pixels = 0;
+    double worst = 0.0;
+    for (uint32_t y = 0; y < 64; ++y) {
+        for (uint32_t x = 0; x < 96; ++x) {
+            const float depth = clear[1].at(x, y)[0];
+            if (depth >= 1.0f) continue;  // the background
+            const glm::vec2 ndc((float(x) + 0.5f) / 96.0f * 2.0f - 1.0f,
+                                (float(y) + 0.5f) / 64.0f * 2.0f - 1.0f);
+            const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, depth, 1.0f);
+            const float d = glm::distance(glm::vec3(w) / w.w, camera.position);
+            const float t = std::exp(-sigma * d);
+            for (int c = 0; c < 3; ++c) {
+                const float frame = clear[0].at(x, y)[c], fogged = foggy[0].at(x, y)[c];
+                ASSERT_TRUE(std::isfinite(fogged));
+                const double v = (fogged - frame * t) / (e / (4.0f * kPi) * (1.0f - t));
+                worst = std::max(worst, std::abs(v - 1.0));
+                EXPECT_GT(v, 0.85) << x << "," << y << " d " << d;
+                EXPECT_LT(v, 1.02) << x << "," << y << " d " << d;
+            }
+            ++pixels;
+        }
+    }
+    std::printf(
+        "fog over open ground: %zu pixels, in-scattered sun within %.1f %% of the "
+        "analytic medium's\n",
+        pixels, 100.0 * worst);
+    EXPECT_GT(pixels, 1000u);
+}
+
+TEST_F(Sky, FogOutsideItsRangeIsANamedError) {
+    lpv::Settings s;
+    for (float bad : {-0.1f, 11.0f, float(NAN)}) {
+        s.fog = bad;
+        try {
+            lpv::validate(s);
+            FAIL() << "accepted fog " << bad;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("fog"), std::string::npos) << e.what();
+        }
     }
 }
 

@@ -31,6 +31,7 @@ struct Frame {
     std::vector<std::string> kept_volumes() const {
         std::vector<std::string> v(names.accum.begin(), names.accum.end());
         if (settings.sky_light) v.push_back(names.sky);
+        if (settings.fog > 0.0f) v.push_back(names.sun);
         return v;
     }
     eng::rg::ImageInfo volume_info() const {

@@ -33,6 +33,7 @@ Names::Names(std::string_view name) : instance(name) {
     rsm_depth = (*this)("rsm.depth");
     gv = (*this)("gv");
     sky = (*this)("sky");
+    sun = (*this)("sun");
     for (int i = 0; i < 4; ++i) {
         const char c[2] = {"rgbm"[i], 0};
         injected[size_t(i)] = (*this)(std::string("injected.") + c);
@@ -180,6 +181,12 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
                           "light from a uniform sky (Settings::sky_light; build before the "
                           "resolve)"});
     registry.add_variant({instance_.stage + ".sky", "off", {}, "no sky light"});
+    registry.add_node({n("fog"),
+                       {io.frame, io.depth},
+                       {io.frame},
+                       [this](RenderGraph& g) { add_fog(g); },
+                       "fog (Settings::fog): the composed frame attenuated along every view ray, "
+                       "with the sun's and the LPV's light it scatters; after the compose"});
     const std::string& stage = instance_.stage;
     for (Injection i : all_injections()) {
         const std::string what = std::string("inject.") + to_string(i);
@@ -282,6 +289,7 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
         add_injection(graph, build, build->settings.injection);
         add_propagation(graph, build, build->settings.propagator);
         if (f->settings.sky_light) add_sky(graph, build);
+        if (f->settings.fog > 0.0f) add_sun_visibility(graph, build);
         if (f->settings.reuse) keep_volumes(graph, *f, *build, last_built_, inputs);
     }
     if (f->settings.reuse) import_kept(graph, *f);
@@ -545,6 +553,7 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     u.camera_inv_view_proj = inputs.camera.inv_view_proj;
     u.camera_position = glm::vec4(inputs.camera.position, 1.0f);
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);
+    u.fog = glm::vec4(settings.fog, f->volume_scale, 0.0f, 0.0f);
     if (settings.sky_light) {
         // An open floor under the brightest sky allowed gets the brightest sun's irradiance
         // (eng::scene::kMaxIrradiance): what the 16-bit float frame holds.

@@ -155,6 +155,9 @@ void validate(const Settings& s) {
             "values",
             int(s.injection), int(s.propagator), int(s.atomics));
     }
+    if (!(s.fog >= 0.0f && s.fog <= 10.0f)) {
+        eng::fail("LPV fog {} (extinction per metre) is not in [0, 10]; 0 turns it off", s.fog);
+    }
     if (s.format != VolumeFormat::Float16 && s.format != VolumeFormat::Float32) {
         eng::fail("LPV volume format {} is neither Float16 nor Float32", int(s.format));
     }
@@ -167,6 +170,8 @@ bool same_volumes(const Settings& a, const Settings& b) {
     resolved_like_a.emitter_mask = a.emitter_mask;
     resolved_like_a.resolve = a.resolve;
     resolved_like_a.reuse = a.reuse;
+    // The fog's density is the fog node's; whether there is fog decides the sun's volume.
+    if ((a.fog > 0.0f) == (b.fog > 0.0f)) resolved_like_a.fog = a.fog;
     return a == resolved_like_a;
 }
 

@@ -116,7 +116,14 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
         graph->blackboard().put(names::kFrameTarget,
                                 graph->import_image("frame.target", target->image));
     }
-    registry_.build(*graph, "output", "tonemap");
+    if (settings.gi && settings.lpv.fog > 0.0f) {
+        // The fog goes between the compose and the tone map.
+        registry_.build_node(*graph, "direct.compose");
+        lpv_->add_fog(*graph);
+        registry_.build_node(*graph, "direct.tonemap");
+    } else {
+        registry_.build(*graph, "output", "tonemap");
+    }
     if (target && !target->panel.empty()) {
         auto& bb = graph->blackboard();
         const float scale = target->image.info.extent.width >= 1000 ? 2.0f : 1.0f;

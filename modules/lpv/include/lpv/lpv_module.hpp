@@ -15,6 +15,9 @@
 //                                                              -> lpv.sky
 //   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.sky (with the sky light)
 //                                                              -> lighting.indirect
+//   lpv.sun              (compute; Settings::fog) lpv.rsm.depth  -> lpv.sun
+//   lpv.fog              (compute; add_fog, after the host's compose) frame.hdr, gbuffer.depth,
+//                        lpv.accum.*, lpv.sun                  -> frame.hdr (fogged)
 //
 // Volumes: the cascades side by side along X (N * cascades x N x N); one RGBA image per colour
 // channel holds the 4 SH coefficients, a fourth the emitter mask (see
@@ -65,6 +68,7 @@ struct Names {
     std::string gv;
     std::array<std::string, 4> accum;
     std::string sky;  // the sky light's volume (Settings::sky_light)
+    std::string sun;  // the sun's visibility from every cell (Settings::fog)
     // "<instance>.<what>": node names ("rsm", "inject.compute") and internal resources.
     std::string operator()(std::string_view what) const;
 };
@@ -77,6 +81,9 @@ struct Bindings {
     std::string normal = eng::frame::kNormal;
     std::string depth = eng::frame::kDepth;
     std::string indirect = eng::frame::kIndirect;
+    // The composed HDR frame that the fog (Settings::fog) attenuates and adds its light to, in
+    // eng::frame::kHdrFormat; replaced on the blackboard by the fogged one.
+    std::string frame = "frame.hdr";
 };
 
 // One GI instance: a name that prefixes its nodes and resources, the prefix of its registry
@@ -142,6 +149,12 @@ public:
     // on the graph's blackboard under the instance's bindings.
     eng::rg::ImageHandle add(eng::rg::RenderGraph& graph, const FrameInputs& inputs);
 
+    // Fog (Settings::fog > 0): after the host composed the frame under Bindings::frame and before
+    // it tone-maps it, attenuates it along every view ray and adds the light the fog scatters
+    // towards the camera (lpv.fog; the frame set up by the last add() or set_frame()). Nothing
+    // when the fog is off.
+    void add_fog(eng::rg::RenderGraph& graph);
+
     // For registry builds: captures `settings` and `inputs` for the nodes set up after it (until
     // the next call). Validates both.
     void set_frame(const FrameInputs& inputs);
@@ -189,6 +202,7 @@ private:
     void add_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
     void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
     void add_sky(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
     void require_features(const std::string& node,

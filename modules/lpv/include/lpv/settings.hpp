@@ -89,6 +89,12 @@ struct Settings {
     // more. Built and reused with the volumes (it depends on the geometry and the cascades, not
     // on the sky's radiance).
     bool sky_light = false;
+    // Fog: a homogeneous medium of this extinction coefficient (1/m; 0: none) that scatters
+    // all it takes out (albedo 1), evenly in every direction, lit by the sun (through a
+    // visibility volume made from the RSM's depth, lpv.sun) and by the LPV's light. lpv.fog
+    // marches every pixel's view ray through the cascades and attenuates the composed frame
+    // (LpvModule::add_fog, after the host's compose). Off by default.
+    float fog = 0.0f;
 
     bool operator==(const Settings&) const = default;
 };
@@ -123,8 +129,8 @@ std::string variant_name(const Settings& settings);
 void validate(const Settings& settings);
 
 // Whether two settings build the same volumes: they differ at most in what only the resolve
-// reads (intensity, damping, emitter mask, resolve resolution) and in `reuse`. GI updated only
-// when needed keeps its volumes across such a change.
+// reads (intensity, damping, emitter mask, resolve resolution, the fog's density) and in `reuse`.
+// GI updated only when needed keeps its volumes across such a change.
 bool same_volumes(const Settings& a, const Settings& b);
 
 }  // namespace lpv

@@ -1,0 +1,80 @@
+// Fog (Settings::fog): lpv.sun, the sun's visibility from every cell (built with the volumes, from
+// the RSM's depth: shaders/lpv/sun_visibility.comp), and lpv.fog, the ray march that attenuates
+// the composed frame and adds what the fog scatters towards the camera (shaders/lpv/fog.comp).
+#include "engine/frame/gbuffer.hpp"
+#include "engine/graph/node_context.hpp"
+#include "engine/util/error.hpp"
+#include "frame.hpp"
+#include "volumes.hpp"
+
+namespace lpv {
+
+using eng::rg::ImageHandle;
+
+void LpvModule::add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& f) {
+    auto& bb = graph.blackboard();
+    const uint32_t n = f->settings.grid, count = f->settings.cascades;
+    struct Data {
+        ImageHandle depth, volume;
+    };
+    const Data& data = graph.add_compute_node<Data>(
+        f->names("sun"),
+        [&](eng::rg::NodeBuilder& b, Data& d) {
+            d.depth = b.read(bb.image(f->names.rsm_depth));
+            d.volume = b.write(b.create_image(f->names.sun, f->volume_info()));
+        },
+        [this, f, n, count](const Data& d, eng::rg::NodeContext& ctx) {
+            ctx.bind(ctx.compute_pipeline("lpv/sun_visibility." + std::string(f->format_suffix()) +
+                                          ".comp"),
+                     {{0, ctx.uniform(f->uniforms)}, {1, d.depth, point_.handle()}, {2, d.volume}});
+            ctx.dispatch_threads(n * count, n, n);
+        });
+    bb.put(f->names.sun, data.volume);
+}
+
+void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
+    const FramePtr f = frame_for_setup("fog");
+    if (!(f->settings.fog > 0.0f)) return;
+    auto& bb = graph.blackboard();
+    const std::string node = f->names("fog");
+    const Bindings& io = f->bindings;
+    const VkExtent2D r = f->resolution;
+    eng::frame::check_gbuffer_image(graph, io.depth, eng::frame::kDepthFormat, r, node);
+    eng::frame::check_gbuffer_image(graph, io.frame, eng::frame::kHdrFormat, r, node);
+    for (const std::string* name : {&f->names.accum[0], &f->names.sun}) {
+        if (!bb.has(*name)) {
+            eng::fail(
+                "{}: '{}' is not on the blackboard; add the GI (LpvModule::add) with the "
+                "fog on before the fog",
+                node, *name);
+        }
+    }
+    struct Data {
+        ImageHandle frame, depth, acc[3], sun, out;
+    };
+    const Data& data = graph.add_compute_node<Data>(
+        node,
+        [&](eng::rg::NodeBuilder& b, Data& d) {
+            d.frame = b.read(bb.image(io.frame));
+            d.depth = b.read(bb.image(io.depth));
+            for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
+            d.sun = b.read(bb.image(f->names.sun));
+            d.out = b.write(b.create_image(
+                node, eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, r.width, r.height)));
+        },
+        [this, f, r](const Data& d, eng::rg::NodeContext& ctx) {
+            const VkSampler point = point_.handle(), linear = linear_.handle();
+            ctx.bind(ctx.compute_pipeline("lpv/fog.comp"), {{0, ctx.uniform(f->uniforms)},
+                                                            {1, d.frame, point},
+                                                            {3, d.depth, point},
+                                                            {4, d.acc[0], linear},
+                                                            {5, d.acc[1], linear},
+                                                            {6, d.acc[2], linear},
+                                                            {7, d.sun, linear},
+                                                            {8, d.out}});
+            ctx.dispatch_threads(r.width, r.height);
+        });
+    bb.put(io.frame, data.out);
+}
+
+}  // namespace lpv
