@@ -35,13 +35,6 @@ float exit_distance(int c, vec3 p, vec3 d) {
     return max(0.0, min(far.x, min(far.y, far.z)));
 }
 
-// How far x is inside cascade c, in cells from its nearest face (negative: outside).
-float inside_cells(int c, vec3 x) {
-    vec3 q = (x - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
-    vec3 m = min(q, vec3(float(lpv_n())) - q);
-    return min(m.x, min(m.y, m.z));
-}
-
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
@@ -65,7 +58,7 @@ void main() {
     for (int i = 0; i < LPV_FOG_STEPS; ++i) {
         vec3 x = camera + dir * ((float(i) + 0.5) * dt);
         int c = 0;
-        while (c + 1 < count && inside_cells(c, x) < 1.0) ++c;
+        while (c + 1 < count && lpv_inside_cells(c, x) < 1.0) ++c;
         int n = lpv_n();
         vec3 q = (x - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
         vec3 uvw = vec3((float(c * n) + clamp(q.x, 0.5, float(n) - 0.5)) / float(n * count),

@@ -66,18 +66,11 @@ vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
     return e;
 }
 
-// How far p is inside cascade c, in cells from its nearest face (negative: outside).
-float inside_cells(int c, vec3 p) {
-    vec3 q = (p - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
-    vec3 d = min(q, vec3(float(lpv_n())) - q);
-    return min(d.x, min(d.y, d.z));
-}
-
 vec3 lpv_irradiance(vec3 p, vec3 n) {
     // The finest cascade that holds p a cell away from its border (the trilinear footprint).
     int count = lpv_cascades(), c = 0;
-    float inside = inside_cells(0, p);
-    while (inside < 1.0 && ++c < count) inside = inside_cells(c, p);
+    float inside = lpv_inside_cells(0, p);
+    while (inside < 1.0 && ++c < count) inside = lpv_inside_cells(c, p);
     if (c == count) return vec3(0.0);
     // Blend into the next cascade over the last 2 cells before the border.
     int last = (c + 1 < count && inside < 3.0) ? c + 1 : c;
@@ -116,7 +109,7 @@ void main() {
     // strong as at the surface; if it is weaker, part of what we see leaked from behind.
     float s = lpv.cascade[0].origin_cell.w;
     for (int c = 0; c < lpv_cascades(); ++c) {
-        if (inside_cells(c, p) >= 1.0) {
+        if (lpv_inside_cells(c, p) >= 1.0) {
             s = lpv.cascade[c].origin_cell.w;
             break;
         }

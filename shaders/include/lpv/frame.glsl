@@ -52,6 +52,12 @@ int lpv_index(int c, ivec3 cell) {
 // sums stay far below 2^31 / LPV_COVERAGE_SCALE.
 #define LPV_GV_FLOATS 4
 #define LPV_COVERAGE_SCALE 65536.0
+// How far world point p is inside cascade c, in cells from its nearest face (negative: outside).
+float lpv_inside_cells(int c, vec3 p) {
+    vec3 q = (p - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
+    vec3 d = min(q, vec3(float(lpv_n())) - q);
+    return min(d.x, min(d.y, d.z));
+}
 // Texel of the whole volume -> (cascade, cell).
 int lpv_cascade_of(ivec3 texel) { return texel.x / lpv_n(); }
 ivec3 lpv_cell_of(ivec3 texel) { return ivec3(texel.x % lpv_n(), texel.y, texel.z); }
