@@ -25,7 +25,8 @@ layout(binding = 8, rgba16f) uniform writeonly image2D frame_out;
 
 const int LPV_FOG_STEPS = 24;
 
-// Where the ray p + t d leaves cascade c (t >= 0), or 0 if it starts outside.
+// Where the ray p + t d leaves cascade c's box (t >= 0; for a ray that misses it, some t of no
+// use, where the march finds no cascade).
 float exit_distance(int c, vec3 p, vec3 d) {
     vec3 lo = lpv.cascade[c].origin_cell.xyz;
     vec3 hi = lo + float(lpv_n()) * lpv.cascade[c].origin_cell.w;
@@ -68,8 +69,10 @@ void main() {
                        max(vec3(texture(acc_r, uvw).x, texture(acc_g, uvw).x, texture(acc_b, uvw).x),
                            vec3(0.0));
         float visible = texture(sun_volume, uvw).x;
+        // Outside every cascade (a camera outside them: they stay over the scene) no light.
+        float held = lpv_inside_cells(c, x) >= 0.0 ? 1.0 : 0.0;
         float after = exp(-sigma * float(i + 1) * dt);
-        light += (sun * visible + fluence) * (0.25 * LPV_INV_PI) * (before - after);
+        light += held * (sun * visible + fluence) * (0.25 * LPV_INV_PI) * (before - after);
         before = after;
     }
     vec3 frame = texelFetch(frame_in, px, 0).rgb;
