@@ -101,7 +101,7 @@ TEST_F(Truth, TheKitIsThereAndLinesUpWithTheEngine) {
 
 TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
     // Goal: 0.8-1.25 of the truth. Measured: cornell 0.84, divided 0.85, courtyard 0.97,
-    // town 1.22, plaza 1.06.
+    // town 1.22, plaza 1.05.
     for (const char* name : kScenes) {
         const truth::Score s = score(name);
         EXPECT_GE(s.energy, 0.8) << name;
