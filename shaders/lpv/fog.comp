@@ -60,11 +60,9 @@ void main() {
         vec3 x = camera + dir * ((float(i) + 0.5) * dt);
         int c = 0;
         while (c + 1 < count && lpv_inside_cells(c, x) < 1.0) ++c;
-        int n = lpv_n();
+        float n = float(lpv_n());
         vec3 q = (x - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
-        vec3 uvw = vec3((float(c * n) + clamp(q.x, 0.5, float(n) - 0.5)) / float(n * count),
-                        clamp(q.y, 0.5, float(n) - 0.5) / float(n),
-                        clamp(q.z, 0.5, float(n) - 0.5) / float(n));
+        vec3 uvw = lpv_volume_uvw(c, clamp(q, vec3(0.5), vec3(n - 0.5)));
         vec3 fluence = LPV_DC_TO_FLUX * lpv.params.x *
                        max(vec3(texture(acc_r, uvw).x, texture(acc_g, uvw).x, texture(acc_b, uvw).x),
                            vec3(0.0));

@@ -50,8 +50,7 @@ vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
     int size = lpv_n();
     float s = lpv.cascade[c].origin_cell.w;
     vec3 q = resolve_cell_coordinate(p, n, lpv.cascade[c].origin_cell.xyz, s, size);
-    vec3 uvw = vec3((float(c * size) + q.x) / float(size * lpv_cascades()), q.y / float(size),
-                    q.z / float(size));
+    vec3 uvw = lpv_volume_uvw(c, q);
     LpvCell v;
     v.r = texture(acc_r, uvw);
     v.g = texture(acc_g, uvw);

@@ -5,7 +5,6 @@
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "frame.hpp"
-#include "volumes.hpp"
 
 namespace lpv {
 

@@ -58,6 +58,12 @@ float lpv_inside_cells(int c, vec3 p) {
     vec3 d = min(q, vec3(float(lpv_n())) - q);
     return min(d.x, min(d.y, d.z));
 }
+// The normalised texture coordinate of continuous cell coordinate q of cascade c (cell k's centre
+// at k + 0.5 along each axis), for sampling a volume.
+vec3 lpv_volume_uvw(int c, vec3 q) {
+    float n = float(lpv_n());
+    return vec3((float(c) * n + q.x) / (n * float(lpv_cascades())), q.y / n, q.z / n);
+}
 // Texel of the whole volume -> (cascade, cell).
 int lpv_cascade_of(ivec3 texel) { return texel.x / lpv_n(); }
 ivec3 lpv_cell_of(ivec3 texel) { return ivec3(texel.x % lpv_n(), texel.y, texel.z); }
