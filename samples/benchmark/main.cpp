@@ -490,7 +490,11 @@ int run(const Options& o) {
         {"fog (--fog 0.03)",
          [](samples::RenderSettings& r) { r.lpv.fog = 0.03f; },
          {"lpv.sun", "lpv.fog"},
-         "fog"}};
+         "fog"},
+        {"glossy reflections (--glossy on)",
+         [](samples::RenderSettings& r) { r.lpv.glossy = true; },
+         {"lpv.glossy"},
+         "glossy"}};
     for (const Extension& x : extension_list) {
         samples::Renderer off(context, scene), on(context, scene);
         off.settings = on.settings = bench.base;

@@ -57,7 +57,11 @@ truth::TruthScene load(const Options& o, const std::string& scene) {
 }
 
 nlohmann::json region_json(const truth::RegionScore& r) {
-    return {{"ours", r.ours}, {"truth", r.truth}, {"ratio", r.ratio()}, {"pixels", r.pixels}};
+    return {{"ours", r.ours},
+            {"truth", r.truth},
+            {"ratio", r.ratio()},
+            {"correlation", r.correlation},
+            {"pixels", r.pixels}};
 }
 
 }  // namespace
@@ -118,6 +122,7 @@ int main(int argc, char** argv) {
                 renderer.settings.lpv.sky_light = true;
                 renderer.settings.sky_radiance = *t.sky;
             }
+            if (t.glossy) renderer.settings.lpv.glossy = true;  // metals: scored with reflections
             renderer.render(scene.cameras[0], scene.lights[0], {"indirect", "direct"});
             const eng::img::Image ours =
                 o.images.empty() ? renderer.layer("indirect")
@@ -133,8 +138,10 @@ int main(int argc, char** argv) {
             fmt::print("{:<12} {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f} {:>8.3f}\n", t.name, s.energy,
                        s.correlation, s.sunlit.ratio(), s.shadowed.ratio(), d.energy);
             for (const auto& [region, r] : s.regions) {
-                fmt::print("    {:<16} ours {:10.5f}  truth {:10.5f}  ratio {:7.3f}  ({} px)\n",
-                           region, r.ours, r.truth, r.ratio(), r.pixels);
+                fmt::print(
+                    "    {:<16} ours {:10.5f}  truth {:10.5f}  ratio {:7.3f}  corr {:6.3f}  ({} "
+                    "px)\n",
+                    region, r.ours, r.truth, r.ratio(), r.correlation, r.pixels);
             }
             fs::create_directories(o.out);
             truth::write_side_by_side(o.out / (t.name + ".png"), ours, t);

@@ -3,6 +3,9 @@
 #include "lpv/frame.glsl"
 #include "lpv/gbuffer.glsl"
 #include "lpv/lpv_math.h"
+#ifdef LPV_UPSAMPLE_GLOSSY
+#include "lpv/glossy.glsl"
+#endif
 // The half-resolution resolve's second pass: the indirect light of every pixel from the
 // irradiance resolve.comp (LPV_RESOLVE_HALF) computed at the top-left pixel of every 2x2 block.
 // A pixel on such a sample takes it as it is; the others interpolate the 2 or 4 samples around
@@ -14,13 +17,22 @@
 // Where no sample lies on the pixel's surface (thin geometry), the best of the four stands in,
 // without the bilinear weights; where none was drawn at all, no indirect light. Then the
 // albedo, at full resolution, as resolve.comp applies it.
+//
+// With LPV_UPSAMPLE_GLOSSY the same for the half-resolution glossy reflections (glossy.comp,
+// LPV_GLOSSY_HALF), whose samples hold the light the lobe gathers and are "not drawn" where a
+// surface has no lobe: each pixel's own reflectance (lpv_glossy_reflectance) times it is added
+// to the indirect layer.
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 1) uniform sampler2D gbuffer_albedo;
 layout(binding = 2) uniform sampler2D gbuffer_normal;
 layout(binding = 3) uniform sampler2D gbuffer_depth;
 layout(binding = 4) uniform usampler2D half_samples;  // lpv_pack_sample
+#ifdef LPV_UPSAMPLE_GLOSSY
+layout(binding = 8, rgba16f) uniform image2D out_indirect;
+#else
 layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
+#endif
 
 struct Sample {
     vec3 irradiance;
@@ -40,6 +52,25 @@ Sample sample_at(ivec2 q, ivec2 size) {
     return s;
 }
 
+// Pixel px (at p, normal n) gets the interpolated value x: the resolve's irradiance through the
+// albedo, or the glossy light through the reflectance, added.
+void put(ivec2 px, vec3 p, vec3 n, vec3 x) {
+    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
+#ifdef LPV_UPSAMPLE_GLOSSY
+    vec3 glossy = lpv_glossy_reflectance(albedo, p, n, texelFetch(gbuffer_normal, px, 0).w) * x;
+    imageStore(out_indirect, px, imageLoad(out_indirect, px) + vec4(glossy, 0.0));
+#else
+    imageStore(out_indirect, px, vec4(albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * x, 1.0));
+#endif
+}
+
+// Nothing reaches pixel px.
+void put_nothing(ivec2 px) {
+#ifndef LPV_UPSAMPLE_GLOSSY
+    imageStore(out_indirect, px, vec4(0.0, 0.0, 0.0, 1.0));
+#endif
+}
+
 // One invocation per 2x2 block: its four pixels share the four samples around them (the block's
 // own, its right, lower and diagonal neighbours'), decoded once.
 void main() {
@@ -50,20 +81,16 @@ void main() {
     Sample samples[4];
     for (int j = 0; j < 4; ++j) samples[j] = sample_at(min(q + ivec2(j & 1, j >> 1), half_size - 1), size);
     // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
-    {
-        vec3 indirect = vec3(0.0);
-        if (samples[0].drawn > 0.0) {
-            vec4 albedo = texelFetch(gbuffer_albedo, 2 * q, 0);
-            indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * samples[0].irradiance;
-        }
-        imageStore(out_indirect, 2 * q, vec4(indirect, 1.0));
+    if (samples[0].drawn > 0.0) {
+        put(2 * q, samples[0].position, samples[0].normal, samples[0].irradiance);
+    } else {
+        put_nothing(2 * q);
     }
     for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
         ivec2 px = 2 * q + o;
         if (any(greaterThanEqual(px, size))) continue;
         float depth = texelFetch(gbuffer_depth, px, 0).r;
-        vec3 indirect = vec3(0.0);
         if (lpv_drawn(depth)) {
             vec3 p = lpv_world_position(px, depth);
             vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
@@ -89,10 +116,9 @@ void main() {
                     best_sum = s.irradiance;
                 }
             }
-            vec3 irradiance = weight > 1e-3 ? sum / weight : best_sum;
-            vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
-            indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * irradiance;
+            put(px, p, n, weight > 1e-3 ? sum / weight : best_sum);
+        } else {
+            put_nothing(px);
         }
-        imageStore(out_indirect, px, vec4(indirect, 1.0));
     }
 }

@@ -64,3 +64,7 @@ engine_add_shader(lpv/resolve.comp VARIANT half.sky.damping DEFINES LPV_RESOLVE_
 engine_add_shader(lpv/sun_visibility.comp VARIANT f16 DEFINES LPV_FORMAT=rgba16f)
 engine_add_shader(lpv/sun_visibility.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f)
 engine_add_shader(lpv/fog.comp)
+# Glossy reflections (Settings::glossy): the march along the reflected view ray.
+engine_add_shader(lpv/glossy.comp)
+engine_add_shader(lpv/glossy.comp VARIANT half DEFINES LPV_GLOSSY_HALF=1)
+engine_add_shader(lpv/resolve_upsample.comp VARIANT glossy DEFINES LPV_UPSAMPLE_GLOSSY=1)

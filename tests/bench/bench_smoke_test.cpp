@@ -56,7 +56,7 @@ TEST(Bench, QuickModeWritesTablesFiguresAndPlotsThatParse) {
                             "walking_cascades_built_per_frame"}) {
         EXPECT_TRUE(results["reuse"].contains(key)) << key;
     }
-    for (const char* x : {"sky_light", "fog"}) {
+    for (const char* x : {"sky_light", "fog", "glossy"}) {
         EXPECT_GT(results["extensions"][x]["own_nodes_ms"].get<double>(), 0.0) << x;
     }
     for (const char* file : {"table1.json", "table2.json", "table3.json"}) {

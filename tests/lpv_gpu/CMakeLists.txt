@@ -5,4 +5,5 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     gi_test.cpp
     host_contract_test.cpp
     sky_test.cpp
+    glossy_test.cpp
     LIBS lpv::gi lpv::direct sample_common)

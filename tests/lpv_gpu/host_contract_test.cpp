@@ -329,7 +329,7 @@ TEST_F(HostContract, ACameraOnlyFrameReusesTheVolumesAndIsBitIdenticalToARebuilt
     EXPECT_GT(mean_rgb(reused), 0.0);
 }
 
-TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWithSkyAndFog) {
+TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWithTheExtensions) {
     // Fixed-point atomics: a rebuild adds in whatever order, and integer adds do not care.
     gi_->settings.atomics = lpv::Atomics::FixedPoint;
     gi_->settings.propagations = 4;
@@ -348,6 +348,7 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         for (const std::string& name : gi_->names().accum) volumes.push_back(read(*graph, name));
         if (gi_->settings.sky_light) volumes.push_back(read(*graph, gi_->names().sky));
         if (gi_->settings.fog > 0.0f) volumes.push_back(read(*graph, gi_->names().sun));
+        if (gi_->settings.glossy) volumes.push_back(read(*graph, gi_->names().gv));
         run(*graph);
         Result r{indirect->image(), {}};
         for (const auto& v : volumes) {
@@ -356,16 +357,18 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         }
         return r;
     };
-    // Every propagator, and the default one with the sky light and the fog, whose volumes (the
-    // sky's, the sun's visibility) are kept too.
+    // Every propagator, and the default one with the sky light, the fog and the glossy
+    // reflections, whose volumes (the sky's, the sun's visibility, the geometry volume) are kept
+    // too.
     std::vector<std::pair<lpv::Propagator, bool>> runs;
     for (lpv::Propagator p : lpv::all_propagators()) runs.push_back({p, false});
     runs.push_back({lpv::Propagator::ComputeGather, true});
     for (const auto& [p, sky] : runs) {
-        SCOPED_TRACE(std::string(lpv::to_string(p)) + (sky ? " with the sky light and fog" : ""));
+        SCOPED_TRACE(std::string(lpv::to_string(p)) + (sky ? " with the extensions" : ""));
         gi_->settings.propagator = p;
         gi_->settings.sky_light = sky;
         gi_->settings.fog = sky ? 0.05f : 0.0f;
+        gi_->settings.glossy = sky;
         lpv::FrameInputs in = inputs(camera);
         in.sky_radiance = glm::vec3(0.5f);
         const Result first = frame(in);

@@ -52,6 +52,7 @@ class Kit:
         self.name = name
         self.description = description
         self.materials = {}
+        self.glossy = {}  # material -> roughness: metals whose light is all glossy
         self.faces = {}
         self.regions = {}
         self.groups = {}
@@ -59,8 +60,12 @@ class Kit:
         self.sun = None
         self.sky = None
 
-    def material(self, name, rgb):
+    def material(self, name, rgb, metal_roughness=None):
+        """A Lambert material, or with `metal_roughness` a metal of that (glTF) roughness: its
+        base colour is its specular colour, and it reflects nothing diffusely."""
         self.materials[name] = tuple(rgb)
+        if metal_roughness is not None:
+            self.glossy[name] = metal_roughness
         return name
 
     def region(self, name):
@@ -264,6 +269,30 @@ def courtyard_sky():
     return k
 
 
+def gallery():
+    k = Kit(
+        "gallery",
+        "A polished metal floor (roughness 0.3) in front of a sunlit wall, red on the left and "
+        "blue on the right, with a white block before it that shades the wall's foot; white "
+        "side walls, open above. The floor reflects only (metallic 1): its light is the glossy "
+        "reflection of the walls, what Settings::glossy computes. No sky.",
+    )
+    metal = k.material("polished_metal", (0.9, 0.9, 0.9), metal_roughness=0.3)
+    red = k.material("red_plaster", (0.7, 0.1, 0.08))
+    blue = k.material("blue_plaster", (0.08, 0.15, 0.7))
+    white = k.material("white_plaster", (0.75, 0.75, 0.72))
+    k.box((-6.0, -0.3, -5.0), (6.0, 0.0, 6.0), metal, "floor")
+    k.box((-6.0, 0.0, -5.5), (0.0, 4.0, -5.0), red, "back_wall")
+    k.box((0.0, 0.0, -5.5), (6.0, 4.0, -5.0), blue, "back_wall")
+    k.box((-6.5, 0.0, -5.5), (-6.0, 4.0, 6.0), white, "side_walls")
+    k.box((6.0, 0.0, -5.5), (6.5, 4.0, 6.0), white, "side_walls")
+    k.box((-0.6, 0.0, -3.2), (0.6, 2.2, -2.0), white, "block")
+    k.look((0.5, 1.7, 5.0), (0.0, 0.6, -5.0), 55.0)
+    # Travelling north, a little east: onto the back wall, the block's shadow on its foot.
+    k.set_sun(35.0, 15.0)
+    return k
+
+
 def town():
     k = Kit(
         "town",
@@ -319,14 +348,14 @@ def plaza():
 
 
 SCENES = {"cornell": cornell, "divided": divided, "courtyard": courtyard, "town": town,
-          "plaza": plaza, "courtyard_sky": courtyard_sky}
+          "plaza": plaza, "courtyard_sky": courtyard_sky, "gallery": gallery}
 
 # Samples per pixel, chosen so that two seeds' indirect light differs by under 3 % (relative
 # L1 over surface pixels, per pixel; --noise-check measures it). Measured at 1024 spp: cornell
 # 9.1 %, divided 14.9 % (its dark half sees the light only through the doorway), courtyard
 # 1.0 %, town 1.7 %, plaza 1.7 %; the noise falls as 1 / sqrt(samples).
 SAMPLES = {"cornell": 12288, "divided": 28672, "courtyard": 1024, "town": 1024, "plaza": 1024,
-           "courtyard_sky": 1024}
+           "courtyard_sky": 1024, "gallery": 1024}
 
 
 # ---- Blender scene ------------------------------------------------------------------------
@@ -336,14 +365,15 @@ def reset():
     bpy.ops.wm.read_factory_settings(use_empty=True)
 
 
-def principled(name, rgb):
+def principled(name, rgb, metal_roughness=None):
     m = bpy.data.materials.new(name)
     m.use_nodes = True
     bsdf = m.node_tree.nodes["Principled BSDF"]
     bsdf.inputs["Base Color"].default_value = (*rgb, 1.0)
-    bsdf.inputs["Roughness"].default_value = 1.0
+    metal = metal_roughness is not None
+    bsdf.inputs["Roughness"].default_value = metal_roughness if metal else 1.0
     bsdf.inputs["Specular"].default_value = 0.0
-    bsdf.inputs["Metallic"].default_value = 0.0
+    bsdf.inputs["Metallic"].default_value = 1.0 if metal else 0.0
     m.diffuse_color = (*rgb, 1.0)
     return m
 
@@ -361,10 +391,26 @@ def to_lambert(m):
     m.node_tree.links.new(diffuse.outputs["BSDF"], out.inputs["Surface"])
 
 
+def to_glossy(m, roughness):
+    """Replaces a metal's shader by a GGX Glossy BSDF of its base colour and roughness (alpha =
+    roughness^2 in Cycles as in glTF), without the Principled BSDF's Fresnel tint, which the
+    engine's metals do not model either at these angles."""
+    nodes = m.node_tree.nodes
+    bsdf = nodes["Principled BSDF"]
+    rgb = tuple(bsdf.inputs["Base Color"].default_value)
+    out = nodes["Material Output"]
+    glossy = nodes.new("ShaderNodeBsdfGlossy")
+    glossy.distribution = "GGX"
+    glossy.inputs["Color"].default_value = rgb
+    glossy.inputs["Roughness"].default_value = roughness
+    m.node_tree.links.new(glossy.outputs["BSDF"], out.inputs["Surface"])
+
+
 def build(kit):
     reset()
     scene = bpy.context.scene
-    mats = {name: principled(name, rgb) for name, rgb in kit.materials.items()}
+    mats = {name: principled(name, rgb, kit.glossy.get(name))
+            for name, rgb in kit.materials.items()}
     for (region, material), quads in kit.faces.items():
         verts, faces = [], []
         for q in quads:
@@ -431,7 +477,7 @@ def setup_render(samples, seed, folder):
     c.seed = seed
     c.max_bounces = 1
     c.diffuse_bounces = 1
-    c.glossy_bounces = 0
+    c.glossy_bounces = 1  # a metal floor's reflection of the walls' direct light
     c.transmission_bounces = 0
     c.volume_bounces = 0
     c.transparent_max_bounces = 0
@@ -449,6 +495,8 @@ def setup_render(samples, seed, folder):
     layer.use_pass_diffuse_direct = True
     layer.use_pass_diffuse_indirect = True
     layer.use_pass_diffuse_color = True
+    layer.use_pass_glossy_indirect = True
+    layer.use_pass_glossy_color = True
     layer.use_pass_normal = True
     layer.use_pass_object_index = True
 
@@ -480,7 +528,14 @@ def setup_render(samples, seed, folder):
 
     col = rl.outputs["DiffCol"]
     output("direct", multiply(rl.outputs["DiffDir"], col))
-    output("indirect", multiply(rl.outputs["DiffInd"], col))
+    glossy = multiply(rl.outputs["GlossInd"], rl.outputs["GlossCol"])
+    add = tree.nodes.new("CompositorNodeMixRGB")
+    add.blend_type = "ADD"
+    add.inputs[0].default_value = 1.0
+    tree.links.new(multiply(rl.outputs["DiffInd"], col), add.inputs[1])
+    tree.links.new(glossy, add.inputs[2])
+    output("indirect", add.outputs[0])
+    output("glossy", glossy)
     output("albedo", col)
     # Blender's world normal (Z up) into glTF axes: (x, y, z) -> (x, z, -y).
     sep = tree.nodes.new("CompositorNodeSepRGBA")
@@ -500,7 +555,7 @@ def setup_render(samples, seed, folder):
 def render(folder):
     bpy.context.scene.render.filepath = os.path.join(folder, "combined.png")
     bpy.ops.render.render(write_still=False)
-    for name in ("direct", "indirect", "albedo", "normal", "index"):
+    for name in ("direct", "indirect", "glossy", "albedo", "normal", "index"):
         produced = os.path.join(folder, f"{name}_0001.exr")
         if not os.path.exists(produced):
             produced = os.path.join(folder, f"{name}_0000.exr")
@@ -523,21 +578,27 @@ def info(kit, samples, seed):
         "resolution": [WIDTH, HEIGHT],
         "samples": samples,
         "seed": seed,
-        "renderer": f"Blender {bpy.app.version_string} Cycles (CPU), pure Lambert, "
-                    "exactly one diffuse bounce, " + ("a uniform sky" if kit.sky else "no sky") +
-                    ", box filter 1 px, no denoising",
+        "renderer": f"Blender {bpy.app.version_string} Cycles (CPU), pure Lambert" +
+                    (" and GGX metals" if kit.glossy else "") + ", exactly one bounce, " +
+                    ("a uniform sky" if kit.sky else "no sky") + ", box filter 1 px, no denoising",
         "camera": {"position": cam["position"], "target": cam["target"],
                    "vertical_fov_deg": cam["vfov_deg"], "aspect": WIDTH / HEIGHT},
         "sun": kit.sun,
         "sky": kit.sky,
-        "materials": {n: {"albedo": rgb} for n, rgb in kit.materials.items()},
+        "materials": {n: ({"albedo": rgb} if n not in kit.glossy else
+                          {"specular": rgb, "metallic": 1.0, "roughness": kit.glossy[n]})
+                      for n, rgb in kit.materials.items()},
+        "glossy": bool(kit.glossy),
         "regions": kit.regions,
         "groups": kit.groups,
         "files": {
             "gltf": f"{kit.name}.gltf",
             "direct": "direct.exr (direct light only: the sun's, or the sky's where there is "
                       "one; linear, half float)",
-            "indirect": "indirect.exr (exactly one diffuse bounce, direct excluded)",
+            "indirect": "indirect.exr (exactly one bounce, direct excluded: diffuse, and glossy "
+                        "off metals)",
+            "glossy": "glossy.exr (the glossy part of indirect.exr: metals' reflections of "
+                      "the directly lit scene)",
             "albedo": "albedo.exr (diffuse colour at the first hit)",
             "normal": "normal.exr (world normal at the first hit, glTF axes)",
             "index": "index.exr (region index in every channel, 0 = no surface; see regions)",
@@ -551,8 +612,11 @@ def make(name, out_root, samples, seed):
     os.makedirs(folder, exist_ok=True)
     mats = build(kit)
     export_gltf(os.path.join(folder, f"{name}.gltf"))
-    for m in mats.values():
-        to_lambert(m)
+    for material, m in mats.items():
+        if material in kit.glossy:
+            to_glossy(m, kit.glossy[material])
+        else:
+            to_lambert(m)
     setup_render(samples, seed, folder)
     render(folder)
     with open(os.path.join(folder, "scene.json"), "w") as f:

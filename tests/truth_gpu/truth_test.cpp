@@ -51,6 +51,7 @@ protected:
             r.settings.lpv.sky_light = true;
             r.settings.sky_radiance = *l.truth.sky;
         }
+        if (l.truth.glossy) r.settings.lpv.glossy = true;  // metals: scored with reflections
         if (change) change(r.settings);
         scene::DirectionalLight light = l.scene.lights.at(0);
         if (sun) sun(light);
@@ -121,6 +122,22 @@ TEST_F(Truth, TheSkyLightOfTheSkyLitCourtyardIsWithinTheGoal) {
     const auto& south = s.regions.at("south_wall");
     EXPECT_GT(south.ratio(), 0.8);
     EXPECT_LT(south.ratio(), 1.25);
+}
+
+TEST_F(Truth, TheGallerysPolishedFloorReflectsTheWallsAsCyclesDoes) {
+    // The glossy reflections' goal: a correlation of at least 0.7 with Cycles' glossy light
+    // inside the reflection (the gallery's metal floor, which reflects only). Measured: 0.74,
+    // and 1.02 of its energy.
+    const truth::Score s = score("gallery");
+    const auto& floor = s.regions.at("floor");
+    EXPECT_GE(floor.correlation, 0.7);
+    EXPECT_GT(floor.ratio(), 0.8);
+    EXPECT_LT(floor.ratio(), 1.25);
+    // Without them the metal floor gets no indirect light at all.
+    const truth::Score off = truth::score(
+        render(kit("gallery"), [](samples::RenderSettings& r) { r.lpv.glossy = false; }),
+        kit("gallery").truth);
+    EXPECT_EQ(off.regions.at("floor").ours, 0.0);
 }
 
 TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {

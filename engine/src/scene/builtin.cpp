@@ -51,12 +51,13 @@ class Builder {
 public:
     explicit Builder(Scene& scene) : scene_(scene) {}
 
-    uint32_t material(std::string name, glm::vec3 albedo) {
+    // Roughness 1 is Lambert (no specular lobe) in this engine.
+    uint32_t material(std::string name, glm::vec3 albedo, float roughness = 1.0f) {
         Material m;
         m.name = std::move(name);
         m.base_color = glm::vec4(albedo, 1.0f);
         m.metallic = 0.0f;
-        m.roughness = 1.0f;
+        m.roughness = roughness;
         scene_.materials.push_back(std::move(m));
         return static_cast<uint32_t>(scene_.materials.size() - 1);
     }
@@ -542,7 +543,8 @@ Scene atrium() {
     Materials m{};
     m.stone = b.material("stone", {0.62f, 0.57f, 0.48f});
     m.column = b.material("column_stone", {0.68f, 0.64f, 0.56f});
-    m.floor = b.material("floor", {0.45f, 0.43f, 0.40f});
+    // Polished stone: its glossy reflections of the arcades show with --glossy on.
+    m.floor = b.material("floor", {0.45f, 0.43f, 0.40f}, 0.2f);
     m.exterior = b.material("exterior", {0.0f, 0.0f, 0.0f});
     m.curtains = {b.material("curtain_red", {0.7f, 0.05f, 0.05f}),
                   b.material("curtain_green", {0.05f, 0.6f, 0.1f}),

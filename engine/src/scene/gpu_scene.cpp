@@ -116,7 +116,9 @@ frame::Geometry GpuScene::geometry() const {
             draw.mesh = mesh;
             draw.mesh.first_index = d.first_index;
             draw.mesh.index_count = d.index_count;
-            draw.base_color = m.base_color;
+            // What the surface reflects diffusely: a metal nothing (its light is specular).
+            draw.base_color =
+                glm::vec4(glm::vec3(m.base_color) * (1.0f - m.metallic), m.base_color.a);
             draw.base_color_texture = texture(m.base_color_texture);
             draw.sampler = sampler_.handle();
             pass.draw(draw);

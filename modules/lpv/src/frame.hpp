@@ -28,11 +28,12 @@ struct Frame {
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
     // The volumes a frame keeps for reuse: the accumulation's four, the sky light's and the fog's
-    // sun visibility where they are on.
+    // sun visibility and, for the glossy march, the geometry volume where they are on.
     std::vector<std::string> kept_volumes() const {
         std::vector<std::string> v(names.accum.begin(), names.accum.end());
         if (settings.sky_light) v.push_back(names.sky);
         if (settings.fog > 0.0f) v.push_back(names.sun);
+        if (settings.glossy) v.push_back(names.gv);
         return v;
     }
     eng::rg::ImageInfo volume_info() const {

@@ -181,6 +181,14 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
                           "light from a uniform sky (Settings::sky_light; build before the "
                           "resolve)"});
     registry.add_variant({instance_.stage + ".sky", "off", {}, "no sky light"});
+    node("glossy", {io.albedo, io.normal, io.depth, io.indirect, accum[0], n.gv}, {io.indirect},
+         &LpvModule::add_glossy,
+         "glossy reflections: the LPV's light along every glossy pixel's reflected view ray");
+    registry.add_variant({instance_.stage + ".glossy",
+                          "on",
+                          {n("glossy")},
+                          "glossy reflections (Settings::glossy; build after the resolve)"});
+    registry.add_variant({instance_.stage + ".glossy", "off", {}, "no glossy reflections"});
     registry.add_node({n("fog"),
                        {io.frame, io.depth},
                        {io.frame},
@@ -294,6 +302,7 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
     }
     if (f->settings.reuse) import_kept(graph, *f);
     add_resolve(graph, f);
+    if (f->settings.glossy) add_glossy(graph, f);
     return graph.blackboard().image(instance_.bindings.indirect);
 }
 

@@ -91,6 +91,10 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "homogeneous fog of this extinction per metre, lit by the sun and the LPV "
                "(0: none; 0.02 is a light haze over 50 m) [0]",
                [&](const std::string& v) { r.lpv.fog = Cli::to_float("--fog", v, 0.0f, 10.0f); });
+    cli.option("--glossy", "on|off",
+               "glossy reflections: the LPV's light along every glossy surface's reflected view "
+               "ray (roughness under 1) [off]",
+               [&](const std::string& v) { r.lpv.glossy = Cli::to_bool("--glossy", v); });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {

@@ -87,6 +87,7 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
                 eng::fail("truth kit: {}: sky radiance needs 3 channels", info_path.string());
             s.sky = glm::vec3(c[0], c[1], c[2]);
         }
+        s.glossy = info.value("glossy", false);
         s.gltf = s.folder / info.at("files").at("gltf").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
         eng::fail("truth kit: {} is not a valid scene description ({}); {}", info_path.string(),

@@ -30,16 +30,31 @@ double direct_scale(const TruthScene& t) {
 }
 
 struct Sums {
-    double ours = 0, truth = 0;
+    double ours = 0, truth = 0, oo = 0, tt = 0, ot = 0;
     size_t n = 0;
     void add(double a, double b) {
         ours += a;
         truth += b;
+        oo += a * a;
+        tt += b * b;
+        ot += a * b;
         ++n;
     }
+    void add(const Sums& o) {
+        ours += o.ours;
+        truth += o.truth;
+        oo += o.oo;
+        tt += o.tt;
+        ot += o.ot;
+        n += o.n;
+    }
+    double correlation() const {
+        const double m = double(n), a = ours / m, t = truth / m;
+        return (ot / m - a * t) / std::sqrt((oo / m - a * a) * (tt / m - t * t));
+    }
     RegionScore mean() const {
-        if (n == 0) return {kNan, kNan, 0};
-        return {ours / double(n), truth / double(n), n};
+        if (n == 0) return {kNan, kNan, 0, kNan};
+        return {ours / double(n), truth / double(n), n, correlation()};
     }
 };
 
@@ -60,7 +75,6 @@ Score score(const eng::img::Image& ours, const TruthScene& t) {
     Score s;
     Sums all, sunlit, shadowed;
     std::map<int, Sums> per_region;
-    double saa = 0, stt = 0, sat = 0;
     for (size_t i = 0; i < size_t(t.width()) * t.height(); ++i) {
         const int region = region_of(t, i);
         if (region <= 0) continue;
@@ -71,9 +85,6 @@ Score score(const eng::img::Image& ours, const TruthScene& t) {
             continue;
         }
         all.add(a, b);
-        saa += a * a;
-        stt += b * b;
-        sat += a * b;
         const double d = luminance(&t.direct.pixels[i * 4]);
         if (d > 0.0 && d >= 0.05 * scale) sunlit.add(a, b);
         if (d <= 1e-3 * scale) shadowed.add(a, b);
@@ -83,20 +94,12 @@ Score score(const eng::img::Image& ours, const TruthScene& t) {
     s.all = all.mean();
     s.sunlit = sunlit.mean();
     s.shadowed = shadowed.mean();
-    const double n = double(all.n);
     s.energy = all.ours / all.truth;
-    const double cov = sat / n - (all.ours / n) * (all.truth / n);
-    const double va = saa / n - (all.ours / n) * (all.ours / n);
-    const double vt = stt / n - (all.truth / n) * (all.truth / n);
-    s.correlation = cov / std::sqrt(va * vt);
+    s.correlation = all.correlation();
     auto region_score = [&](const std::vector<int>& ids) {
         Sums sum;
         for (int id : ids) {
-            if (auto it = per_region.find(id); it != per_region.end()) {
-                sum.ours += it->second.ours;
-                sum.truth += it->second.truth;
-                sum.n += it->second.n;
-            }
+            if (auto it = per_region.find(id); it != per_region.end()) sum.add(it->second);
         }
         return sum.mean();
     };
@@ -104,8 +107,8 @@ Score score(const eng::img::Image& ours, const TruthScene& t) {
     for (const auto& [name, list] : t.groups) s.regions[name] = region_score(t.region_ids(name));
     if (s.nonfinite > 0 || all.n == 0) {
         s.energy = s.correlation = kNan;
-        s.all = s.sunlit = s.shadowed = {kNan, kNan, 0};
-        for (auto& [name, r] : s.regions) r = {kNan, kNan, r.pixels};
+        s.all = s.sunlit = s.shadowed = {kNan, kNan, 0, kNan};
+        for (auto& [name, r] : s.regions) r = {kNan, kNan, r.pixels, kNan};
     }
     return s;
 }

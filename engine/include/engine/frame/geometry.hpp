@@ -43,8 +43,10 @@ struct MeshBuffers {
 
 struct MeshDraw {
     MeshBuffers mesh;
-    glm::mat4 model{1.0f};                            // model to world
-    glm::vec4 base_color{1.0f};                       // linear; multiplies the texture
+    glm::mat4 model{1.0f};  // model to world
+    // Linear diffuse albedo: the base colour times (1 - metallic), since the RSM reflects only
+    // the diffuse light; multiplies the texture.
+    glm::vec4 base_color{1.0f};
     VkImageView base_color_texture = VK_NULL_HANDLE;  // needs mesh.uv_offset and a sampler
     VkSampler sampler = VK_NULL_HANDLE;
 };

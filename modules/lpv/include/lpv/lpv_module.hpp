@@ -15,6 +15,8 @@
 //                                                              -> lpv.sky
 //   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.sky (with the sky light)
 //                                                              -> lighting.indirect
+//   lpv.glossy           (compute; Settings::glossy, after the resolve) gbuffer.*, lpv.accum.*,
+//                        lpv.gv, lighting.indirect             -> lighting.indirect (+ glossy)
 //   lpv.sun              (compute; Settings::fog) lpv.rsm.depth  -> lpv.sun
 //   lpv.fog              (compute; add_fog, after the host's compose) frame.hdr, gbuffer.depth,
 //                        lpv.accum.*, lpv.sun                  -> frame.hdr (fogged)
@@ -30,6 +32,7 @@
 //                    graphics-scatter;
 //   gi.sky           on (lpv.sky.depth and lpv.sky, before the resolve) | off (nothing): the
 //                    resolve reads lpv.sky when Settings::sky_light is on.
+//   gi.glossy        on (lpv.glossy, after the resolve) | off (nothing).
 // A host that does not use the registry calls LpvModule::add(graph, inputs) instead.
 //
 // Stateless frames: add() (and set_frame() before a registry build) captures the settings and the
@@ -204,6 +207,7 @@ private:
     void add_sky(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
     void require_features(const std::string& node,
                           std::initializer_list<eng::vk::Feature> features) const;

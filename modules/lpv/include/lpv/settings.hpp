@@ -95,6 +95,12 @@ struct Settings {
     // marches every pixel's view ray through the cascades and attenuates the composed frame
     // (LpvModule::add_fog, after the host's compose). Off by default.
     float fog = 0.0f;
+    // Glossy reflections: every pixel whose roughness is under 1 (the G-buffer's) reflects the
+    // LPV's light seen along its reflected view ray, marched through the cascades and stopped by
+    // the geometry volume (lpv.glossy, after the resolve; shaders/lpv/glossy.comp), weighted by
+    // Fresnel (metallic: the base colour). Off by default; on, the geometry volume is kept with
+    // the volumes for the march.
+    bool glossy = false;
 
     bool operator==(const Settings&) const = default;
 };

@@ -31,6 +31,9 @@ struct TruthScene {
     // sky light's one diffuse bounce (indirect.exr), which the sky light does not model.
     std::optional<glm::vec3> sky;
     eng::img::Image bounce;
+    // A scene with metals (scene.json "glossy"): `indirect` holds their glossy reflections too,
+    // so our indirect layer is rendered with Settings::glossy on.
+    bool glossy = false;
 
     uint32_t width() const { return indirect.width; }
     uint32_t height() const { return indirect.height; }

@@ -21,6 +21,7 @@ struct RegionScore {
     double ours = 0.0;   // mean luminance
     double truth = 0.0;  // mean luminance
     size_t pixels = 0;
+    double correlation = 0.0;  // Pearson's, per pixel, over the region
     double ratio() const { return ours / truth; }
 };
 
