@@ -494,7 +494,12 @@ int run(const Options& o) {
         {"glossy reflections (--glossy on)",
          [](samples::RenderSettings& r) { r.lpv.glossy = true; },
          {"lpv.glossy"},
-         "glossy"}};
+         "glossy"},
+        // No node of its own: a target more in lpv.rsm, a second VPL per texel in the injection.
+        {"translucency (--translucency on)",
+         [](samples::RenderSettings& r) { r.lpv.translucency = true; },
+         {},
+         "translucency"}};
     for (const Extension& x : extension_list) {
         samples::Renderer off(context, scene), on(context, scene);
         off.settings = on.settings = bench.base;
@@ -530,7 +535,9 @@ int run(const Options& o) {
         std::string names;
         for (const auto& n : x.nodes) names += (names.empty() ? "" : ", ") + n;
         extensions.rows.push_back({x.name, fmt::format("{:.1f}", a), fmt::format("{:.1f}", b),
-                                   fmt::format("{:.1f} ({})", own.frame().median, names),
+                                   names.empty()
+                                       ? std::string("none (in lpv.rsm and the injection)")
+                                       : fmt::format("{:.1f} ({})", own.frame().median, names),
                                    fmt::format("{:.2f}x", b / a)});
         results["extensions"][x.key] =
             json{{"gi_off_ms", a}, {"gi_on_ms", b}, {"own_nodes_ms", own.frame().median}};

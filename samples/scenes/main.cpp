@@ -437,15 +437,16 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
                               lpv::variant_name(gi), gi.cascades, gi.grid, gi.propagations,
                               gi.rsm_size)
                 : std::string("GI: off"));
-        target.panel.push_back(
-            fmt::format("    intensity {:.2f}, damping {}, occlusion {}, sky {}, glossy {}",
-                        gi.intensity, gi.damping ? "on" : "off", gi.occlusion ? "on" : "off",
-                        gi.sky_light ? "on" : "off", gi.glossy ? "on" : "off"));
+        target.panel.push_back(fmt::format(
+            "    intensity {:.2f}, damping {}, occlusion {}, sky {}, glossy {}, "
+            "translucency {}",
+            gi.intensity, gi.damping ? "on" : "off", gi.occlusion ? "on" : "off",
+            gi.sky_light ? "on" : "off", gi.glossy ? "on" : "off", gi.translucency ? "on" : "off"));
         target.panel.push_back(
             "WASD/QE move, right mouse look, arrows: sun, +/-: exposure, Esc: quit");
         target.panel.push_back(
             "G: GI on/off, V: variant, [ ]: propagations, I/K: GI intensity, B: damping, "
-            "O: occlusion, L: sky light, R: glossy");
+            "O: occlusion, L: sky light, R: glossy, T: translucency");
         if (window.key_pressed(GLFW_KEY_EQUAL)) renderer.settings.tonemap.exposure *= 1.25f;
         if (window.key_pressed(GLFW_KEY_MINUS)) renderer.settings.tonemap.exposure /= 1.25f;
         lpv::Settings& change = renderer.settings.lpv;
@@ -467,6 +468,7 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
         if (window.key_pressed(GLFW_KEY_O)) change.occlusion = !change.occlusion;
         if (window.key_pressed(GLFW_KEY_L)) change.sky_light = !change.sky_light;
         if (window.key_pressed(GLFW_KEY_R)) change.glossy = !change.glossy;
+        if (window.key_pressed(GLFW_KEY_T)) change.translucency = !change.translucency;
         const bool last_frame = o.frames_given && frames + 1 == o.frames;
         const bool shoot = !o.screenshot.empty() && last_frame;
         renderer.render(frame.camera, frame.sun,

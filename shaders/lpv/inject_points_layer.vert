@@ -10,6 +10,9 @@
 layout(binding = 1) uniform sampler2D rsm_flux;
 layout(binding = 2) uniform sampler2D rsm_normal;
 layout(binding = 3) uniform sampler2D rsm_depth;
+#ifdef LPV_TRANSLUCENCY
+layout(binding = 4) uniform sampler2D rsm_transmitted;
+#endif
 
 layout(location = 0) out flat vec4 g_r;
 layout(location = 1) out flat vec4 g_g;
@@ -17,6 +20,7 @@ layout(location = 2) out flat vec4 g_b;
 layout(location = 3) out flat vec4 g_m;
 
 #include "lpv/inject_point.glsl"
+#include "lpv/layered.glsl"
 
 void main() {
     gl_PointSize = 1.0;

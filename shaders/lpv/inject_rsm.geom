@@ -11,6 +11,9 @@ layout(points, max_vertices = 1) out;
 layout(binding = 1) uniform sampler2D rsm_flux;
 layout(binding = 2) uniform sampler2D rsm_normal;
 layout(binding = 3) uniform sampler2D rsm_depth;
+#ifdef LPV_TRANSLUCENCY
+layout(binding = 4) uniform sampler2D rsm_transmitted;
+#endif
 
 layout(location = 0) in flat int v_index[];
 layout(location = 0) out flat vec4 g_r;
@@ -19,6 +22,7 @@ layout(location = 2) out flat vec4 g_b;
 layout(location = 3) out flat vec4 g_m;
 
 #include "lpv/inject_point.glsl"
+#include "lpv/layered.glsl"
 
 void main() {
     InjectedPoint point;

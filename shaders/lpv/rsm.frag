@@ -2,19 +2,26 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
 // RSM texel = a VPL: the flux it reflects, albedo * E * (texel area perpendicular to the light),
-// so the total injected flux does not depend on the RSM resolution; and its world normal.
+// so the total injected flux does not depend on the RSM resolution; and its world normal. With
+// LPV_TRANSLUCENCY (Settings::translucency) also what a translucent sheet passes to its other
+// side, its diffuse transmittance times the same irradiance and area (the injection's back VPL).
 
 layout(location = 0) in vec3 v_normal;
 layout(location = 1) in vec2 v_uv;
 layout(location = 2) in flat int v_cascade;
 layout(location = 0) out vec4 out_flux;
 layout(location = 1) out vec4 out_normal;
+#ifdef LPV_TRANSLUCENCY
+// Settings::translucency: the flux a translucent sheet passes to its other side.
+layout(location = 2) out vec4 out_transmitted;
+#endif
 
 layout(binding = 1) uniform sampler2D base_color_texture;
 // The draw's model matrix (rsm.vert), its linear base colour.
 layout(push_constant) uniform Draw {
     mat4 model;
-    vec4 base_color;
+    vec4 base_color;   // what it reflects diffusely (engine/frame/geometry.hpp)
+    vec4 transmitted;  // rgb: what it passes
 } material;
 
 void main() {
@@ -26,4 +33,9 @@ void main() {
     vec3 albedo = (material.base_color * texture(base_color_texture, v_uv)).rgb;
     out_flux = vec4(albedo * lpv.sun_irradiance.rgb * lpv.cascade[v_cascade].rsm.x, 1.0);
     out_normal = vec4(n, 1.0);
+#ifdef LPV_TRANSLUCENCY
+    out_transmitted = vec4(material.transmitted.rgb * lpv.sun_irradiance.rgb *
+                               lpv.cascade[v_cascade].rsm.x,
+                           1.0);
+#endif
 }

@@ -14,6 +14,7 @@ layout(location = 2) out flat int v_cascade;
 layout(push_constant) uniform Draw {
     mat4 model;  // model to world (engine/frame/geometry.hpp)
     vec4 base_color;
+    vec4 transmitted;
 } draw;
 
 out gl_PerVertex {

@@ -10,6 +10,7 @@ layout(location = 0) in vec3 in_position;
 layout(push_constant) uniform Push {
     mat4 model;  // model to world (engine/frame/geometry.hpp)
     vec4 unused;
+    vec4 unused_transmitted;
 } push;
 
 out gl_PerVertex {

@@ -22,6 +22,7 @@ layout(binding = 1, std430) buffer Coverage { float coverage[]; };
 layout(push_constant) uniform Push {
     mat4 model;               // voxelize.vert
     vec4 fragment_coverage;  // x: (N / R)^2
+    vec4 unused;             // the diffuse transmittance (ModuleGeometryPass)
 } push;
 
 void main() {

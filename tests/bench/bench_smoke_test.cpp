@@ -59,6 +59,7 @@ TEST(Bench, QuickModeWritesTablesFiguresAndPlotsThatParse) {
     for (const char* x : {"sky_light", "fog", "glossy"}) {
         EXPECT_GT(results["extensions"][x]["own_nodes_ms"].get<double>(), 0.0) << x;
     }
+    EXPECT_GT(results["extensions"]["translucency"]["gi_on_ms"].get<double>(), 0.0);
     for (const char* file : {"table1.json", "table2.json", "table3.json"}) {
         EXPECT_NO_THROW(nlohmann::json::parse(slurp(out / file))) << file;
     }

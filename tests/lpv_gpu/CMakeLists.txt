@@ -6,4 +6,5 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     host_contract_test.cpp
     sky_test.cpp
     glossy_test.cpp
+    translucency_test.cpp
     LIBS lpv::gi lpv::direct sample_common)

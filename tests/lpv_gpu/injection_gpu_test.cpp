@@ -118,28 +118,51 @@ TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     EXPECT_EQ(graphics.gv, compute.gv);
 }
 
-TEST_F(Injection, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
+TEST_F(Injection, GraphicsInjectsTheAtriumsTranslucentCurtainLikeCompute) {
+    // With translucency the sheer curtain's far side is a second VPL per texel in both.
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context(), atrium);
+    small_frame(r, lpv::VolumeFormat::Float32);
+    r.settings.lpv.translucency = true;
+    const Frame compute = render(r, atrium, "compute-gather");
+    const Frame graphics = render(r, atrium, "graphics-gather");
+    r.settings.lpv.translucency = false;
+    const Frame opaque = render(r, atrium, "compute-gather");
+    const double sh_error = relative_error(graphics.sh, compute.sh, 4);
+    std::printf("translucent atrium, graphics vs compute injection: %.3g\n", sh_error);
+    EXPECT_LT(sh_error, 1e-4);
+    EXPECT_GT(relative_error(compute.sh, opaque.sh, 3), 1e-3) << "the curtain passes light";
+}
+
+class RsmReference : public Injection, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
     // The atrium's RSM read back and turned into VPLs on the CPU with the same maths as
     // inject_rsm.comp (the texel's depth through its cascade's inverse light view, its normal,
-    // its flux), injected by lpv::inject_vpls into each cascade's grid: the GPU's injected
-    // coefficients and masks must be the reference's, to float atomics' rounding.
+    // its flux; with translucency also its far side: the transmitted flux, the normal reversed),
+    // injected by lpv::inject_vpls into each cascade's grid: the GPU's injected coefficients
+    // and masks must be the reference's, to float atomics' rounding.
+    const bool translucency = GetParam();
     const scene::Scene atrium = scene::atrium();
     samples::Renderer r(context(), atrium);
     small_frame(r, lpv::VolumeFormat::Float32);
     lpv::apply_variant(r.settings.lpv, "compute-gather");
+    r.settings.lpv.translucency = translucency;
     std::vector<std::string> capture = kSh;
     for (const char* layer : {"lpv.rsm.flux", "lpv.rsm.normal", "lpv.rsm.depth"})
         capture.push_back(layer);
+    if (translucency) capture.push_back("lpv.rsm.transmitted");
     r.render(atrium.cameras[0], atrium.lights[0], capture);
     const img::Image flux = r.layer("lpv.rsm.flux"), normal = r.layer("lpv.rsm.normal"),
                      depth = r.layer("lpv.rsm.depth");
+    const img::Image transmitted = translucency ? r.layer("lpv.rsm.transmitted") : img::Image();
     const auto& cascades = r.lpv().cascades();
     const lpv::Uniforms& u = r.lpv().uniforms();
     const uint32_t size = r.settings.lpv.rsm_size;
     const int n = int(r.settings.lpv.grid);
     std::vector<lpv::ShGrid> cpu;
     for (const auto& c : cascades) cpu.emplace_back(n, c.cell_size, c.origin);
-    size_t vpls = 0;
+    size_t vpls = 0, far_sides = 0;
     for (uint32_t y = 0; y < depth.height; ++y) {
         for (uint32_t x = 0; x < depth.width; ++x) {
             const float d = depth.at(x, y)[0];
@@ -153,6 +176,14 @@ TEST_F(Injection, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
             const float* f = flux.at(x, y);
             const lpv::Vpl vpl{glm::vec3(w) / w.w, glm::normalize(glm::vec3(nn[0], nn[1], nn[2])),
                                glm::vec3(f[0], f[1], f[2])};
+            if (translucency) {
+                const float* t = transmitted.at(x, y);
+                const lpv::Vpl far{vpl.position, -vpl.normal, glm::vec3(t[0], t[1], t[2])};
+                if (far.flux != glm::vec3(0.0f)) {
+                    lpv::inject_vpls(cpu[c], std::span<const lpv::Vpl>(&far, 1));
+                    ++far_sides;
+                }
+            }
             if (vpl.flux == glm::vec3(0.0f)) continue;  // as the shader: nothing to inject
             lpv::inject_vpls(cpu[c], std::span<const lpv::Vpl>(&vpl, 1));
             ++vpls;
@@ -181,12 +212,21 @@ TEST_F(Injection, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
         }
     }
     std::printf(
-        "compute injection vs the CPU reference: %zu VPLs, worst difference %.3g of the "
-        "largest coefficient\n",
-        vpls, worst / largest);
+        "compute injection vs the CPU reference: %zu VPLs and %zu far sides, worst difference "
+        "%.3g of the largest coefficient\n",
+        vpls, far_sides, worst / largest);
     EXPECT_GT(vpls, 500u) << "the atrium's sun RSM should hold hundreds of lit texels";
+    if (translucency) {
+        // The sheer curtain covers a few texels of each cascade's 64^2 RSM (measured 8).
+        EXPECT_GT(far_sides, 4u) << "the sunlit sheer curtain passes light";
+    }
     EXPECT_LT(worst, 1e-5 * largest);
 }
+
+INSTANTIATE_TEST_SUITE_P(Translucency, RsmReference, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                             return p.param ? "translucent" : "opaque";
+                         });
 
 // A scene of one quad of `size` x `size` m centred at `centre` with normal `n`, lit from above,
 // seen from far away.

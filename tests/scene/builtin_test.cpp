@@ -333,8 +333,12 @@ TEST(BuiltinScenes, AtriumHasRedGreenAndBlueCurtains) {
     EXPECT_GT(saturated[1], 0) << "no green material in use";
     EXPECT_GT(saturated[2], 0) << "no blue material in use";
     for (const auto& m : s.materials) {
-        const float peak = std::max({m.base_color.r, m.base_color.g, m.base_color.b});
-        EXPECT_LE(peak, 0.75f) << m.name;
+        // What it reflects (a translucent sheet: what it does not pass), and with what it passes
+        // no more than what it receives.
+        const glm::vec3 reflected = glm::vec3(m.base_color) * (1.0f - m.transmission);
+        const glm::vec3 passed = m.transmission * m.transmission_color;
+        EXPECT_LE(std::max({reflected.r, reflected.g, reflected.b}), 0.75f) << m.name;
+        for (int k = 0; k < 3; ++k) EXPECT_LE(reflected[k] + passed[k], 1.0f) << m.name;
         if (m.name == "stone" || m.name == "column_stone") {
             EXPECT_GE(m.base_color.r, 0.5f);
             EXPECT_LE(m.base_color.r, 0.7f);
@@ -344,6 +348,31 @@ TEST(BuiltinScenes, AtriumHasRedGreenAndBlueCurtains) {
             EXPECT_LE(m.base_color.g, 0.5f);
         }
     }
+}
+
+TEST(BuiltinScenes, AtriumHasOneSheerCurtainOnItsSunlitSide) {
+    const Scene s = eng::scene::atrium();
+    int sheer = 0;
+    for (const auto& m : s.materials) {
+        if (m.transmission > 0.0f) {
+            ++sheer;
+            EXPECT_EQ(m.name, "curtain_sheer");
+            EXPECT_FLOAT_EQ(m.transmission, 0.6f);
+        }
+    }
+    EXPECT_EQ(sheer, 1);
+    // Its draw faces the sun on the north (+Z) arcade.
+    const glm::vec3 to_sun = -s.lights.at(0).direction;
+    bool lit = false;
+    for (const auto& d : s.draws) {
+        if (s.materials[d.material].name != "curtain_sheer") continue;
+        for (uint32_t i = 0; i < d.index_count; ++i) {
+            const auto& v = s.vertices[s.indices[d.first_index + i]];
+            EXPECT_GT(v.position.z, 0.0f);
+            lit |= glm::dot(v.normal, to_sun) > 0.3f;
+        }
+    }
+    EXPECT_TRUE(lit);
 }
 
 TEST(BuiltinScenes, AtriumGeometryIsConsistent) {

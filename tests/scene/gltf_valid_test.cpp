@@ -6,6 +6,7 @@
 #include "engine/image/image.hpp"
 #include "engine/image/image_files.hpp"
 #include "engine/scene/gltf.hpp"
+#include "engine/util/error.hpp"
 #include "gpu_fixture.hpp"
 #include "scene_test_util.hpp"
 
@@ -160,6 +161,51 @@ TEST(GltfValid, GlbWrittenByTheTest) {
     expect_vec3_near(m.emissive, {0.1f, 0.2f, 0.3f});
     for (const auto& v : s.vertices) expect_vec3_near(v.normal, {0, 0, 1});
     eng::test::expect_valid_geometry(s, true);
+}
+
+TEST(GltfValid, DiffuseTransmissionIsLoadedAndItsTexturesAreReportedNotLoaded) {
+    const auto load = [](const std::string& extension) {
+        GltfWriter w;
+        w.vec3({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}});
+        w.indices32({0, 1, 2});
+        const std::string rest =
+            std::string(
+                R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],)"
+                R"("materials":[{"name":"sheer","extensions":{"KHR_materials_diffuse_transmission":)") +
+            extension + "}}]," + kOneNode;
+        const std::vector<uint8_t> glb = w.glb(rest);
+        const fs::path path = temp_dir() / "sheer.glb";
+        eng::test::write_bytes(path, glb.data(), glb.size());
+        return eng::scene::load_gltf(path);
+    };
+    const Scene s =
+        load(R"({"diffuseTransmissionFactor":0.6,"diffuseTransmissionColorFactor":[1,0.5,0.25]})");
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_FLOAT_EQ(s.materials[0].transmission, 0.6f);
+    expect_vec3_near(s.materials[0].transmission_color, {1.0f, 0.5f, 0.25f});
+    EXPECT_TRUE(s.warnings.empty());
+    // The extension's defaults: nothing passes, white.
+    const Scene none = load("{}");
+    EXPECT_EQ(none.materials[0].transmission, 0.0f);
+    EXPECT_EQ(none.materials[0].transmission_color, glm::vec3(1.0f));
+    const Scene textured =
+        load(R"({"diffuseTransmissionFactor":0.5,"diffuseTransmissionTexture":{"index":0}})");
+    EXPECT_FLOAT_EQ(textured.materials[0].transmission, 0.5f);
+    ASSERT_EQ(textured.warnings.size(), 1u);
+    EXPECT_NE(textured.warnings[0].find("diffuseTransmissionTexture"), std::string::npos)
+        << textured.warnings[0];
+    for (const char* bad :
+         {R"({"diffuseTransmissionFactor":1.5})", R"({"diffuseTransmissionFactor":"half"})",
+          R"({"diffuseTransmissionColorFactor":[1,2,0]})",
+          R"({"diffuseTransmissionColorFactor":[1,0]})"}) {
+        try {
+            load(bad);
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const eng::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("diffuseTransmission"), std::string::npos)
+                << e.what();
+        }
+    }
 }
 
 TEST(GltfValid, StripsAndFansBecomeTriangleLists) {

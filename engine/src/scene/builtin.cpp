@@ -385,7 +385,8 @@ namespace {
 //     gallery.
 //   curtains: four per side in bays 1, 3, 5, 7, 2.2 m wide, hung 0.3 m in front of the facade
 //     from the upper gallery's parapet height (7 m) down to 1.2 m, with folds and their hem
-//     drifting out into the courtyard; colours cycle red, green, blue.
+//     drifting out into the courtyard; colours cycle red, green, blue, but the sunlit arcade's
+//     bay 3 has a sheer saffron cloth that passes 60 % of its light (translucency).
 // Sun: 60 degrees elevation, travelling towards +Z and 20 degrees towards +X, so the north
 // (+Z) arcade faces it and the south arcade is in shadow; the shadow of the south roofline
 // covers the courtyard floor for z < ~0. Irradiance 2 pi W/m^2: a white surface facing the sun
@@ -421,6 +422,7 @@ struct Storey {
 struct Materials {
     uint32_t stone, column, floor, exterior;
     std::array<uint32_t, 3> curtains;
+    uint32_t sheer;  // the translucent one
 };
 
 float bay_left(int bay) {
@@ -549,6 +551,10 @@ Scene atrium() {
     m.curtains = {b.material("curtain_red", {0.7f, 0.05f, 0.05f}),
                   b.material("curtain_green", {0.05f, 0.6f, 0.1f}),
                   b.material("curtain_blue", {0.05f, 0.1f, 0.7f})};
+    // A sheer saffron cloth that passes 60 % of the light on it, tinted (--translucency on).
+    m.sheer = b.material("curtain_sheer", {0.9f, 0.55f, 0.1f});
+    scene.materials[m.sheer].transmission = 0.6f;
+    scene.materials[m.sheer].transmission_color = {0.95f, 0.5f, 0.05f};
 
     const float gallery_back = kCourtHalfWidth + kFacadeDepth + kGalleryDepth;  // 11.5
     const float outer = gallery_back + kWall;                                   // 12
@@ -595,7 +601,10 @@ Scene atrium() {
     int colour = 0;
     for (float s : {1.0f, -1.0f}) {
         for (int bay = 1; bay < kBays; bay += 2) {
-            b.use(m.curtains[size_t(colour++ % 3)]);
+            // The sunlit arcade's third curtain is the sheer one.
+            const bool sheer = s > 0.0f && bay == 3;
+            b.use(sheer ? m.sheer : m.curtains[size_t(colour % 3)]);
+            ++colour;
             curtain(b, s, (bay_left(bay) + bay_left(bay + 1)) * 0.5f);
         }
     }

@@ -673,6 +673,40 @@ private:
                 }
                 out.emissive = glm::vec3(emission);
             }
+            if (auto it = m.extensions.find("KHR_materials_diffuse_transmission");
+                it != m.extensions.end() && it->second.IsObject()) {
+                const tinygltf::Value& x = it->second;
+                if (x.Has("diffuseTransmissionFactor")) {
+                    const double t = x.Get("diffuseTransmissionFactor").GetNumberAsDouble();
+                    if (!(t >= 0.0 && t <= 1.0)) {
+                        error("{}: diffuseTransmissionFactor {} is not in [0, 1]", where, t);
+                    }
+                    out.transmission = float(t);
+                }
+                if (x.Has("diffuseTransmissionColorFactor")) {
+                    const tinygltf::Value& c = x.Get("diffuseTransmissionColorFactor");
+                    std::vector<double> v;
+                    for (size_t k = 0; k < c.ArrayLen(); ++k) {
+                        v.push_back(c.Get(int(k)).GetNumberAsDouble());
+                    }
+                    out.transmission_color =
+                        factor3(v, glm::vec3(1.0f), where, "diffuseTransmissionColorFactor");
+                    const glm::vec3 tc = out.transmission_color;
+                    if (std::min({tc.r, tc.g, tc.b}) < 0.0f ||
+                        std::max({tc.r, tc.g, tc.b}) > 1.0f) {
+                        error("{}: diffuseTransmissionColorFactor is not in [0, 1]", where);
+                    }
+                }
+                for (const char* texture :
+                     {"diffuseTransmissionTexture", "diffuseTransmissionColorTexture"}) {
+                    if (x.Has(texture)) {
+                        warn(
+                            "{}: KHR_materials_diffuse_transmission's {} is not loaded; using "
+                            "the factors",
+                            where, texture);
+                    }
+                }
+            }
             if (pbr.baseColorTexture.index >= 0) {
                 if (pbr.baseColorTexture.texCoord != 0) {
                     warn(

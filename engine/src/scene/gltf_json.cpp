@@ -160,8 +160,8 @@ struct VectorRule {
     size_t size;
 };
 
-const std::array<VectorRule, 7>& vector_rules() {
-    static const std::array<VectorRule, 7> rules{{
+const std::array<VectorRule, 8>& vector_rules() {
+    static const std::array<VectorRule, 8> rules{{
         {{"materials", "*", "pbrMetallicRoughness", "baseColorFactor"}, 4},
         {{"materials", "*", "emissiveFactor"}, 3},
         {{"nodes", "*", "translation"}, 3},
@@ -169,17 +169,22 @@ const std::array<VectorRule, 7>& vector_rules() {
         {{"nodes", "*", "scale"}, 3},
         {{"nodes", "*", "matrix"}, 16},
         {{"extensions", "KHR_lights_punctual", "lights", "*", "color"}, 3},
+        {{"materials", "*", "extensions", "KHR_materials_diffuse_transmission",
+          "diffuseTransmissionColorFactor"},
+         3},
     }};
     return rules;
 }
 
 // Scalars the loader reads: a wrong type would silently become the default.
-const std::array<Pattern, 11>& number_rules() {
-    static const std::array<Pattern, 11> rules{{
+const std::array<Pattern, 12>& number_rules() {
+    static const std::array<Pattern, 12> rules{{
         {"materials", "*", "pbrMetallicRoughness", "metallicFactor"},
         {"materials", "*", "pbrMetallicRoughness", "roughnessFactor"},
         {"materials", "*", "alphaCutoff"},
         {"materials", "*", "extensions", "KHR_materials_emissive_strength", "emissiveStrength"},
+        {"materials", "*", "extensions", "KHR_materials_diffuse_transmission",
+         "diffuseTransmissionFactor"},
         {"materials", "*", "pbrMetallicRoughness", "baseColorTexture", "texCoord"},
         {"cameras", "*", "perspective", "yfov"},
         {"cameras", "*", "perspective", "znear"},

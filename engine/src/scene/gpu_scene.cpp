@@ -116,9 +116,12 @@ frame::Geometry GpuScene::geometry() const {
             draw.mesh = mesh;
             draw.mesh.first_index = d.first_index;
             draw.mesh.index_count = d.index_count;
-            // What the surface reflects diffusely: a metal nothing (its light is specular).
+            // What the surface reflects diffusely: a metal nothing (its light is specular), a
+            // translucent sheet what it does not pass.
             draw.base_color =
-                glm::vec4(glm::vec3(m.base_color) * (1.0f - m.metallic), m.base_color.a);
+                glm::vec4(glm::vec3(m.base_color) * (1.0f - m.metallic) * (1.0f - m.transmission),
+                          m.base_color.a);
+            draw.transmitted = m.transmission * m.transmission_color;
             draw.base_color_texture = texture(m.base_color_texture);
             draw.sampler = sampler_.handle();
             pass.draw(draw);

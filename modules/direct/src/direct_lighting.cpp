@@ -194,7 +194,9 @@ void DirectLightingModule::add_gbuffer(RenderGraph& graph) {
                 struct {
                     glm::vec4 base_color;
                     float roughness, metallic;
-                } push{m.base_color, m.roughness, m.metallic};
+                } push{glm::vec4(glm::vec3(m.base_color) * (1.0f - m.transmission), m.base_color.a),
+                       m.roughness,
+                       m.metallic};  // what passes a translucent sheet is not reflected
                 ctx.push(push);
             });
         });

@@ -63,10 +63,14 @@ void ModuleGeometryPass::draw(const eng::frame::MeshDraw& d) {
     const VkDeviceSize offset = m.vertex_offset;
     vkCmdBindVertexBuffers(ctx_.cmd(), 0, 1, &vb, &offset);
     vkCmdBindIndexBuffer(ctx_.cmd(), m.index_buffer, m.index_offset, m.index_type);
+    // Every shader drawn through this pass declares the whole block (rsm.*, voxelize.*,
+    // sky_depth.vert).
     struct Push {
         glm::mat4 model;
-        glm::vec4 value;  // the base colour, or x: the position-only pass's constant
-    } push{d.model, surface_ ? d.base_color : glm::vec4(position_constant_, 0.0f, 0.0f, 0.0f)};
+        glm::vec4 value;        // the base colour, or x: the position-only pass's constant
+        glm::vec4 transmitted;  // rgb: the diffuse transmittance (the RSM's translucency build)
+    } push{d.model, surface_ ? d.base_color : glm::vec4(position_constant_, 0.0f, 0.0f, 0.0f),
+           glm::vec4(d.transmitted, 0.0f)};
     ctx_.push(push);
     ctx_.draw_indexed(m.index_count, instances_, m.first_index, m.vertex_base);
     ++draws_;

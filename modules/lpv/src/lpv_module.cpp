@@ -30,6 +30,7 @@ eng::vk::SamplerDesc clamp_sampler(VkFilter filter, const char* name) {
 Names::Names(std::string_view name) : instance(name) {
     rsm_flux = (*this)("rsm.flux");
     rsm_normal = (*this)("rsm.normal");
+    rsm_transmitted = (*this)("rsm.transmitted");
     rsm_depth = (*this)("rsm.depth");
     gv = (*this)("gv");
     sky = (*this)("sky");

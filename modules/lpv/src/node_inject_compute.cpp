@@ -18,11 +18,14 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& 
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count;
     struct Data {
         ImageHandle flux, normal, depth;
+        ImageHandle transmitted;  // Settings::translucency
         BufferHandle sh;
         ImageHandle out[kVolumeImages];  // r, g, b, m
     };
     const std::string kind = f->atomics_kind();
-    const std::string inject_shader = "lpv/inject_rsm." + kind + "comp";
+    const bool translucency = f->settings.translucency;
+    const std::string inject_shader =
+        "lpv/inject_rsm." + kind + (translucency ? "translucency." : "") + "comp";
     const std::string pack_shader = "lpv/inject_pack." + kind + f->format_suffix() + ".comp";
     const Data& data = graph.add_multipass_node<Data>(
         f->names("inject.compute"), eng::rg::NodeKind::Compute, 3,
@@ -34,6 +37,7 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& 
             d.flux = rsm.read(bb.image(f->names.rsm_flux));
             d.normal = rsm.read(bb.image(f->names.rsm_normal));
             d.depth = rsm.read(bb.image(f->names.rsm_depth));
+            if (translucency) d.transmitted = rsm.read(bb.image(f->names.rsm_transmitted));
             sh = rsm.modify(sh, Usage::Atomic);
             eng::rg::NodeBuilder pack = node.pass(2);
             d.sh = pack.read(sh, Usage::StorageRead);
@@ -42,18 +46,21 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& 
                     pack.write(graph.create_image(f->names.injected[size_t(i)], f->volume_info()));
             }
         },
-        [this, f, n, count, inject_shader, pack_shader](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, n, count, inject_shader, pack_shader, translucency](const Data& d,
+                                                                      eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
             ctx.begin_pass(0);
             vkCmdFillBuffer(ctx.cmd(), ctx.buffer(d.sh), 0, VK_WHOLE_SIZE, 0);
             ctx.end_pass();
 
             ctx.begin_pass(1);
-            ctx.bind(ctx.compute_pipeline(inject_shader), {{0, uniforms},
-                                                           {1, d.flux, point_.handle()},
-                                                           {2, d.normal, point_.handle()},
-                                                           {3, d.depth, point_.handle()},
-                                                           {4, d.sh}});
+            std::vector<eng::rg::Binding> rsm{{0, uniforms},
+                                              {1, d.flux, point_.handle()},
+                                              {2, d.normal, point_.handle()},
+                                              {3, d.depth, point_.handle()},
+                                              {4, d.sh}};
+            if (translucency) rsm.push_back({5, d.transmitted, point_.handle()});
+            ctx.bind(ctx.compute_pipeline(inject_shader), rsm);
             ctx.dispatch_threads(f->settings.rsm_size * count, f->settings.rsm_size);
             ctx.end_pass();
 

@@ -27,14 +27,18 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
     const uint32_t count = f->settings.cascades, rsm = f->settings.rsm_size;
     struct Data {
         ImageHandle flux, normal, depth;
+        ImageHandle transmitted;         // Settings::translucency
         ImageHandle out[kVolumeImages];  // r, g, b, m
     };
+    const bool translucency = f->settings.translucency;
+    const std::string variant = translucency ? ".translucency" : "";
     const Data& data = graph.add_graphics_node<Data>(
         node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
             d.flux = b.read(bb.image(f->names.rsm_flux));
             d.normal = b.read(bb.image(f->names.rsm_normal));
             d.depth = b.read(bb.image(f->names.rsm_depth));
+            if (translucency) d.transmitted = b.read(bb.image(f->names.rsm_transmitted));
             // Declared cleared although the pipeline blends into them: a cleared target does
             // not read its previous contents (Attachment::blended would declare a read of a
             // version nobody wrote).
@@ -43,25 +47,29 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
                                    Attachment::cleared());
             }
         },
-        [this, f, count, rsm](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, count, rsm, translucency, variant](const Data& d, eng::rg::NodeContext& ctx) {
             const VkSampler point = point_.handle();
             eng::vk::GraphicsPipelineDesc desc;
             // A vertex shader that writes gl_Layer where the device allows it: llvmpipe runs a
             // geometry shader per point several times slower than the vertex shader alone.
             if (context_.has(eng::vk::Feature::ShaderOutputLayer)) {
-                desc.vertex = "lpv/inject_points_layer.vert";
+                desc.vertex = "lpv/inject_points_layer" + variant + ".vert";
             } else {
                 desc.vertex = "lpv/inject_points.vert";
-                desc.geometry = "lpv/inject_rsm.geom";
+                desc.geometry = "lpv/inject_rsm" + variant + ".geom";
             }
             desc.fragment = "lpv/inject_points.frag";
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             desc.blend.assign(kVolumeImages, eng::vk::blend_additive());  // VPLs of a cell add up
-            ctx.bind(ctx.graphics_pipeline(desc), {{0, ctx.uniform(f->uniforms)},
+            std::vector<eng::rg::Binding> bindings{{0, ctx.uniform(f->uniforms)},
                                                    {1, d.flux, point},
                                                    {2, d.normal, point},
-                                                   {3, d.depth, point}});
-            ctx.draw(rsm * count * rsm);  // one point per RSM texel
+                                                   {3, d.depth, point}};
+            if (translucency) bindings.push_back({4, d.transmitted, point});
+            ctx.bind(ctx.graphics_pipeline(desc), bindings);
+            // One point per RSM texel, and with translucency one more for its other side
+            // (lpv/inject_point.glsl).
+            ctx.draw(rsm * count * rsm * (translucency ? 2u : 1u));
         });
     for (int i = 0; i < kVolumeImages; ++i) bb.put(f->names.injected[size_t(i)], data.out[i]);
 }

@@ -39,7 +39,9 @@ void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
 
     struct Data {
         ImageHandle white, flux, normal, depth;
+        ImageHandle transmitted;  // Settings::translucency
     };
+    const bool translucency = f->settings.translucency;
     const Data& data = graph.add_graphics_node<Data>(
         node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
@@ -52,13 +54,18 @@ void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
             d.normal =
                 b.color(b.create_image(f->names.rsm_normal, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
                         Attachment::cleared());
+            if (translucency) {
+                d.transmitted = b.color(
+                    b.create_image(f->names.rsm_transmitted, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
+                    Attachment::cleared());
+            }
             d.depth = b.depth(b.create_image(f->names.rsm_depth, info(VK_FORMAT_D32_SFLOAT)),
                               Attachment::cleared_depth(1.0f));
         },
-        [this, f, count, node](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, count, node, translucency](const Data& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/rsm.vert";
-            desc.fragment = "lpv/rsm.frag";
+            desc.fragment = translucency ? "lpv/rsm.translucency.frag" : "lpv/rsm.frag";
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
             ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, count, true);
@@ -69,6 +76,7 @@ void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
     bb.put(f->names.rsm_flux, data.flux);
     bb.put(f->names.rsm_normal, data.normal);
     bb.put(f->names.rsm_depth, data.depth);
+    if (translucency) bb.put(f->names.rsm_transmitted, data.transmitted);
 }
 
 }  // namespace lpv

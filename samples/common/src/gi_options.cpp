@@ -95,6 +95,12 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "glossy reflections: the LPV's light along every glossy surface's reflected view "
                "ray (roughness under 1) [off]",
                [&](const std::string& v) { r.lpv.glossy = Cli::to_bool("--glossy", v); });
+    cli.option(
+        "--translucency", "on|off",
+        "sunlight through translucent sheets (glTF KHR_materials_diffuse_transmission): "
+        "a second VPL on their other side, in every injection (the paper's third "
+        "extension) [off]",
+        [&](const std::string& v) { r.lpv.translucency = Cli::to_bool("--translucency", v); });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {

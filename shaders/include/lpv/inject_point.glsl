@@ -1,23 +1,36 @@
-// Graphics injection of one RSM texel (point i = texel (i mod rsm * cascades, i / (rsm *
-// cascades))), with the position, cells and values of inject_rsm.comp: a VPL point into the cell
-// containing p + s/2 n, carrying sh_cos(n) F / pi to the SH targets and its emitter mask to the
-// mask target. Shared by the geometry-shader form (inject_rsm.geom) and the vertex-shader form
-// (inject_points_layer.vert, where the device can write gl_Layer from a vertex shader). Needs
-// lpv/frame.glsl, lpv/lpv_math.h and the samplers rsm_flux, rsm_normal, rsm_depth.
+// Injection of one VPL (compute: inject_rsm.comp; graphics: inject_rsm.geom and
+// inject_points_layer.vert). Point i < texels (texels = rsm * rsm * cascades) is RSM texel
+// (i mod rsm * cascades, i / (rsm * cascades)): its VPL goes into the cell containing p + s/2 n,
+// carrying sh_cos(n) F / pi and its emitter mask. With LPV_TRANSLUCENCY (Settings::translucency)
+// point texels + i is the same texel's other side: the flux its translucent sheet passes
+// (rsm_transmitted), facing away from the sun, into the cell containing p - s/2 n. Needs
+// lpv/frame.glsl, lpv/lpv_math.h and the samplers rsm_flux, rsm_normal, rsm_depth (and
+// rsm_transmitted).
 #ifndef LPV_INJECT_POINT_GLSL
 #define LPV_INJECT_POINT_GLSL
 
-#include "lpv/layered.glsl"
-
 struct InjectedPoint {
-    ivec3 texel;
+    ivec3 texel;  // of the whole volume
     vec4 r, g, b, m;
 };
 
-// False where the texel holds no VPL (nothing drawn, no flux, outside the cascade).
+// How many points the RSM's texels make: one per texel, two with translucency.
+int lpv_inject_points() {
+    int texels = int(lpv.dims.z) * int(lpv.dims.z) * lpv_cascades();
+#ifdef LPV_TRANSLUCENCY
+    return 2 * texels;
+#else
+    return texels;
+#endif
+}
+
+// False where the point holds no VPL (nothing drawn, no flux, outside the cascade).
 bool lpv_inject_point(int index, out InjectedPoint point) {
     int rsm = int(lpv.dims.z);
     int width = rsm * lpv_cascades();
+    int texels = width * rsm;
+    bool back = index >= texels;
+    index -= back ? texels : 0;
     ivec2 t = ivec2(index % width, index / width);
     float depth = texelFetch(rsm_depth, t, 0).r;
     if (depth >= 1.0) return false;  // nothing there
@@ -29,7 +42,13 @@ bool lpv_inject_point(int index, out InjectedPoint point) {
     vec3 origin = lpv.cascade[c].origin_cell.xyz;
     float s = lpv.cascade[c].origin_cell.w;
     // The volumes hold intensity per unit of the cell's cross-section (lpv_math.h, units).
+#ifdef LPV_TRANSLUCENCY
+    vec3 flux = (back ? texelFetch(rsm_transmitted, t, 0).rgb : texelFetch(rsm_flux, t, 0).rgb) /
+                (s * s);
+    if (back) n = -n;
+#else
     vec3 flux = texelFetch(rsm_flux, t, 0).rgb / (s * s);
+#endif
 
     ivec3 cell = ivec3(floor((p + 0.5 * s * n - origin) / s));
     if (!lpv_inside(cell) || !any(greaterThan(flux, vec3(0.0)))) return false;

@@ -45,8 +45,12 @@ struct MeshDraw {
     MeshBuffers mesh;
     glm::mat4 model{1.0f};  // model to world
     // Linear diffuse albedo: the base colour times (1 - metallic), since the RSM reflects only
-    // the diffuse light; multiplies the texture.
+    // the diffuse light, and times (1 - transmission) for a translucent sheet; multiplies the
+    // texture.
     glm::vec4 base_color{1.0f};
+    // A translucent sheet's diffuse transmittance per channel (transmission times its colour,
+    // scene::Material): the sunlight it passes to its other side (lpv::Settings::translucency).
+    glm::vec3 transmitted{0.0f};
     VkImageView base_color_texture = VK_NULL_HANDLE;  // needs mesh.uv_offset and a sampler
     VkSampler sampler = VK_NULL_HANDLE;
 };

@@ -9,7 +9,8 @@
 //    unsigned byte/short VEC2). Node transforms (TRS or matrix) are baked into world-space
 //    vertices; normals use the inverse-transpose and the winding is flipped under mirroring.
 //  - Materials: baseColorFactor, baseColorTexture (decoded to RGBA8 sRGB), metallic, roughness,
-//    emissive (times KHR_materials_emissive_strength). Primitives without a material get a
+//    emissive (times KHR_materials_emissive_strength), KHR_materials_diffuse_transmission's
+//    factors (its textures are reported and skipped). Primitives without a material get a
 //    white default material appended after the file's own.
 //  - KHR_lights_punctual directional lights (direction = the node's -Z in world space,
 //    irradiance = intensity in lux / 683) and perspective cameras.

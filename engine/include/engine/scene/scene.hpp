@@ -39,6 +39,11 @@ struct Material {
     float metallic = 0.0f;
     float roughness = 1.0f;
     glm::vec3 emissive{0.0f};
+    // Diffuse transmission (KHR_materials_diffuse_transmission): the share of the diffuse light
+    // that passes through (a thin sheet: cloth, paper), tinted by transmission_color; the rest,
+    // 1 - transmission, is reflected with the base colour.
+    float transmission = 0.0f;
+    glm::vec3 transmission_color{1.0f};
 };
 
 // One draw: a range of Scene::indices with one material.

@@ -3,7 +3,8 @@
 // default instance "lpv"; another instance's names start with its own name, see Names):
 //
 //   lpv.rsm              (graphics, instanced per cascade)     -> lpv.rsm.flux/normal/depth
-//                        the frame's geometry
+//                        the frame's geometry                  (+ lpv.rsm.transmitted with
+//                                                              Settings::translucency)
 //   lpv.voxelize         (transfer, graphics instanced per cascade and axis, compute)
 //                        the frame's geometry                  -> lpv.gv
 //   lpv.inject.compute   (compute, 3 passes: clear, RSM, pack)
@@ -66,6 +67,7 @@ struct Names {
     explicit Names(std::string_view instance = kDefaultInstance);
     std::string instance;
     std::string rsm_flux, rsm_normal, rsm_depth;
+    std::string rsm_transmitted;  // what translucent sheets pass (Settings::translucency)
     // The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
     std::array<std::string, 4> injected;
     std::string gv;

@@ -101,6 +101,14 @@ struct Settings {
     // Fresnel (metallic: the base colour). Off by default; on, the geometry volume is kept with
     // the volumes for the march.
     bool glossy = false;
+    // Translucency, the paper's third extension: a translucent sheet (scene::Material::
+    // transmission, glTF KHR_materials_diffuse_transmission) passes that share of the sunlight
+    // it receives, tinted by its transmission colour, to its other side: the RSM records it
+    // (lpv.rsm.transmitted) and the injection adds a second VPL per texel there, facing away
+    // from the sun, in every injection variant. The geometry volume still treats the sheet as
+    // opaque to the light propagating in the volumes. Off by default: the sheets reflect what
+    // they do not pass and the rest is lost.
+    bool translucency = false;
 
     bool operator==(const Settings&) const = default;
 };
