@@ -56,6 +56,8 @@ find_package(fmt REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)
+# Dear ImGui: the sample app's settings window only (samples/common, samples/scenes).
+pkg_check_modules(imgui REQUIRED IMPORTED_TARGET imgui)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 

@@ -1,8 +1,10 @@
 // lpv_scenes: renders a scene with direct light (and GI once enabled), headless or in a window,
 // printing per-node GPU timings. See --help.
 #include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +27,7 @@
 #include "samples/output.hpp"
 #include "samples/renderer.hpp"
 #include "samples/timing_stats.hpp"
+#include "samples/ui.hpp"
 
 namespace {
 
@@ -54,6 +57,7 @@ struct Options {
     bool out_given = false;
     bool layers_given = false;
     bool allow_external_uris = false;
+    bool text_panel = false;  // windowed: the text panel instead of the settings window
     Mode mode = Mode::Auto;
     samples::RenderSettings render;
 };
@@ -201,6 +205,15 @@ Cli make_cli(Options& o) {
              [&] { o.mode = Mode::Headless; });
     cli.flag("--window", "open a window (fly camera: WASD/QE + right mouse, sun: arrow keys)",
              [&] { o.mode = Mode::Window; });
+    cli.option("--panel", "imgui|text",
+               "windowed mode: the settings window (Dear ImGui: every setting, per-node GPU time "
+               "graphs) or a text panel of timings and keys [imgui]",
+               [&](const std::string& v) {
+                   if (v != "imgui" && v != "text") {
+                       eng::fail("--panel {}: choose imgui or text", v);
+                   }
+                   o.text_panel = v == "text";
+               });
     cli.option("--screenshot", "FILE.png",
                "windowed mode: save the last presented frame (with --frames, quit after them)",
                [&](const std::string& v) { o.screenshot = v; });
@@ -355,6 +368,47 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
     return 0;
 }
 
+// Dear ImGui for the window (--panel imgui): its context and GLFW backend (the window's input),
+// the font atlas and each frame's draw data for overlay.ui (samples/ui.hpp).
+class Ui {
+public:
+    Ui(eng::platform::Window& window, bool on) : on_(on) {
+        if (!on_) return;
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the app
+        ImGui::StyleColorsDark();
+        ImGui_ImplGlfw_InitForVulkan(window.glfw_window(), true);
+        font = samples::ui_font();
+    }
+    ~Ui() {
+        if (!on_) return;
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+    Ui(const Ui&) = delete;
+    Ui& operator=(const Ui&) = delete;
+
+    bool on() const { return on_; }
+    bool wants_keyboard() const { return on_ && ImGui::GetIO().WantCaptureKeyboard; }
+    bool wants_mouse() const { return on_ && ImGui::GetIO().WantCaptureMouse; }
+    void begin() {
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+    }
+    void end() {
+        ImGui::Render();
+        frame = samples::capture_ui(*ImGui::GetDrawData());
+    }
+
+    samples::TimingHistory history;
+    std::shared_ptr<const samples::UiFrame> frame;
+    std::shared_ptr<const samples::UiFont> font;
+
+private:
+    bool on_;
+};
+
 int run_window(const Options& o, eng::scene::Scene& scene) {
     eng::platform::Window window(
         {"lpv_scenes: " + scene.name, o.render.width, o.render.height, true});
@@ -377,29 +431,45 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
     float sun_azimuth = std::atan2(frame.sun.direction.x, -frame.sun.direction.z);
     auto last = std::chrono::steady_clock::now();
     uint64_t frames = 0;
+    // The settings window: ImGui reads the window's input through its GLFW backend.
+    Ui ui(window, !o.text_panel);
     while (!window.should_close() && !(o.frames_given && frames >= o.frames)) {
         window.poll_events();
         const auto now = std::chrono::steady_clock::now();
         const float dt = std::min(std::chrono::duration<float>(now - last).count(), 0.25f);
         last = now;
         if (window.key_pressed(GLFW_KEY_ESCAPE)) window.request_close();
+        // What the settings window takes, the scene does not.
+        const bool keys = !ui.wants_keyboard(), mouse = !ui.wants_mouse();
         glm::vec3 move{0.0f};
-        if (window.key_down(GLFW_KEY_W)) move.z += 1;
-        if (window.key_down(GLFW_KEY_S)) move.z -= 1;
-        if (window.key_down(GLFW_KEY_D)) move.x += 1;
-        if (window.key_down(GLFW_KEY_A)) move.x -= 1;
-        if (window.key_down(GLFW_KEY_E)) move.y += 1;
-        if (window.key_down(GLFW_KEY_Q)) move.y -= 1;
+        if (keys) {
+            if (window.key_down(GLFW_KEY_W)) move.z += 1;
+            if (window.key_down(GLFW_KEY_S)) move.z -= 1;
+            if (window.key_down(GLFW_KEY_D)) move.x += 1;
+            if (window.key_down(GLFW_KEY_A)) move.x -= 1;
+            if (window.key_down(GLFW_KEY_E)) move.y += 1;
+            if (window.key_down(GLFW_KEY_Q)) move.y -= 1;
+        }
         fly.move(move, dt);
         const glm::vec2 delta = window.take_cursor_delta();
-        if (window.mouse_down(GLFW_MOUSE_BUTTON_RIGHT)) fly.look(delta);
+        if (mouse && window.mouse_down(GLFW_MOUSE_BUTTON_RIGHT)) fly.look(delta);
         fly.apply_to(frame.camera);
-        if (window.key_down(GLFW_KEY_UP))
+        if (keys && window.key_down(GLFW_KEY_UP))
             sun_elevation = std::min(sun_elevation + dt * 0.5f, 1.55f);
-        if (window.key_down(GLFW_KEY_DOWN))
+        if (keys && window.key_down(GLFW_KEY_DOWN))
             sun_elevation = std::max(sun_elevation - dt * 0.5f, 0.05f);
-        if (window.key_down(GLFW_KEY_LEFT)) sun_azimuth -= dt * 0.5f;
-        if (window.key_down(GLFW_KEY_RIGHT)) sun_azimuth += dt * 0.5f;
+        if (keys && window.key_down(GLFW_KEY_LEFT)) sun_azimuth -= dt * 0.5f;
+        if (keys && window.key_down(GLFW_KEY_RIGHT)) sun_azimuth += dt * 0.5f;
+        if (ui.on()) {
+            // The settings window: built on the CPU here, drawn over the frame by the graph.
+            samples::UiControls controls{sun_elevation, sun_azimuth, frame.sun.irradiance};
+            ui.history.add(renderer.timings());
+            ui.begin();
+            samples::settings_window(renderer.settings, controls, ui.history);
+            ui.end();
+            sun_elevation = std::clamp(controls.sun_elevation, 0.02f, 1.57f);
+            sun_azimuth = controls.sun_azimuth;
+        }
         frame.sun.direction = eng::scene::sun_direction(sun_elevation, sun_azimuth);
         if (window.minimized()) continue;
 
@@ -417,58 +487,67 @@ int run_window(const Options& o, eng::scene::Scene& scene) {
         target.sync.signal.push_back({VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO, nullptr,
                                       image->presented, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                       0});
-        target.panel.push_back(fmt::format("{}  {}x{}  {}", scene.name, image->extent.width,
-                                           image->extent.height, context.info().name));
-        double total = 0;
-        for (const auto& t : renderer.timings()) {
-            target.panel.push_back(fmt::format("{:<28} {:8.2f} ms", t.name, t.ms));
-            total += t.ms;
+        if (ui.on()) {
+            target.ui = ui.frame;
+            target.ui_font = ui.font;
+        } else {
+            target.panel.push_back(fmt::format("{}  {}x{}  {}", scene.name, image->extent.width,
+                                               image->extent.height, context.info().name));
+            double total = 0;
+            for (const auto& t : renderer.timings()) {
+                target.panel.push_back(fmt::format("{:<28} {:8.2f} ms", t.name, t.ms));
+                total += t.ms;
+            }
+            target.panel.push_back(fmt::format("{:<28} {:8.2f} ms", "GPU total", total));
+            target.panel.push_back(fmt::format("sun: elevation {:.0f} deg, azimuth {:.0f} deg",
+                                               glm::degrees(sun_elevation),
+                                               glm::degrees(sun_azimuth)));
+            target.panel.push_back(fmt::format(
+                "shadows: {} cascades of {}^2, exposure {:.2f}", renderer.settings.shadows.cascades,
+                renderer.settings.shadows.resolution, renderer.settings.tonemap.exposure));
+            const lpv::Settings& gi = renderer.settings.lpv;
+            target.panel.push_back(
+                renderer.settings.gi
+                    ? fmt::format("GI: {}, {} cascades of {}^3, {} propagations, RSM {}^2",
+                                  lpv::variant_name(gi), gi.cascades, gi.grid, gi.propagations,
+                                  gi.rsm_size)
+                    : std::string("GI: off"));
+            target.panel.push_back(
+                fmt::format("    intensity {:.2f}, damping {}, occlusion {}, sky {}, glossy {}, "
+                            "translucency {}",
+                            gi.intensity, gi.damping ? "on" : "off", gi.occlusion ? "on" : "off",
+                            gi.sky_light ? "on" : "off", gi.glossy ? "on" : "off",
+                            gi.translucency ? "on" : "off"));
+            target.panel.push_back(
+                "WASD/QE move, right mouse look, arrows: sun, +/-: exposure, Esc: quit");
+            target.panel.push_back(
+                "G: GI on/off, V: variant, [ ]: propagations, I/K: GI intensity, B: damping, "
+                "O: occlusion, L: sky light, R: glossy, T: translucency");
         }
-        target.panel.push_back(fmt::format("{:<28} {:8.2f} ms", "GPU total", total));
-        target.panel.push_back(fmt::format("sun: elevation {:.0f} deg, azimuth {:.0f} deg",
-                                           glm::degrees(sun_elevation), glm::degrees(sun_azimuth)));
-        target.panel.push_back(fmt::format(
-            "shadows: {} cascades of {}^2, exposure {:.2f}", renderer.settings.shadows.cascades,
-            renderer.settings.shadows.resolution, renderer.settings.tonemap.exposure));
-        const lpv::Settings& gi = renderer.settings.lpv;
-        target.panel.push_back(
-            renderer.settings.gi
-                ? fmt::format("GI: {}, {} cascades of {}^3, {} propagations, RSM {}^2",
-                              lpv::variant_name(gi), gi.cascades, gi.grid, gi.propagations,
-                              gi.rsm_size)
-                : std::string("GI: off"));
-        target.panel.push_back(fmt::format(
-            "    intensity {:.2f}, damping {}, occlusion {}, sky {}, glossy {}, "
-            "translucency {}",
-            gi.intensity, gi.damping ? "on" : "off", gi.occlusion ? "on" : "off",
-            gi.sky_light ? "on" : "off", gi.glossy ? "on" : "off", gi.translucency ? "on" : "off"));
-        target.panel.push_back(
-            "WASD/QE move, right mouse look, arrows: sun, +/-: exposure, Esc: quit");
-        target.panel.push_back(
-            "G: GI on/off, V: variant, [ ]: propagations, I/K: GI intensity, B: damping, "
-            "O: occlusion, L: sky light, R: glossy, T: translucency");
-        if (window.key_pressed(GLFW_KEY_EQUAL)) renderer.settings.tonemap.exposure *= 1.25f;
-        if (window.key_pressed(GLFW_KEY_MINUS)) renderer.settings.tonemap.exposure /= 1.25f;
-        lpv::Settings& change = renderer.settings.lpv;
-        if (window.key_pressed(GLFW_KEY_G)) renderer.settings.gi = !renderer.settings.gi;
-        if (window.key_pressed(GLFW_KEY_V)) {
-            const auto& names = lpv::variant_names();
-            const auto it = std::find(names.begin(), names.end(), lpv::variant_name(change));
-            lpv::apply_variant(
-                change,
-                names[it == names.end() ? 0 : (size_t(it - names.begin()) + 1) % names.size()]);
+        if (keys) {
+            if (window.key_pressed(GLFW_KEY_EQUAL)) renderer.settings.tonemap.exposure *= 1.25f;
+            if (window.key_pressed(GLFW_KEY_MINUS)) renderer.settings.tonemap.exposure /= 1.25f;
+            lpv::Settings& change = renderer.settings.lpv;
+            if (window.key_pressed(GLFW_KEY_G)) renderer.settings.gi = !renderer.settings.gi;
+            if (window.key_pressed(GLFW_KEY_V)) {
+                const auto& names = lpv::variant_names();
+                const auto it = std::find(names.begin(), names.end(), lpv::variant_name(change));
+                lpv::apply_variant(
+                    change,
+                    names[it == names.end() ? 0 : (size_t(it - names.begin()) + 1) % names.size()]);
+            }
+            if (window.key_pressed(GLFW_KEY_RIGHT_BRACKET)) {
+                change.propagations = std::min(std::max(change.propagations * 2, 1u), 64u);
+            }
+            if (window.key_pressed(GLFW_KEY_LEFT_BRACKET)) change.propagations /= 2;
+            if (window.key_pressed(GLFW_KEY_I)) change.intensity *= 1.25f;
+            if (window.key_pressed(GLFW_KEY_K)) change.intensity /= 1.25f;
+            if (window.key_pressed(GLFW_KEY_B)) change.damping = !change.damping;
+            if (window.key_pressed(GLFW_KEY_O)) change.occlusion = !change.occlusion;
+            if (window.key_pressed(GLFW_KEY_L)) change.sky_light = !change.sky_light;
+            if (window.key_pressed(GLFW_KEY_R)) change.glossy = !change.glossy;
+            if (window.key_pressed(GLFW_KEY_T)) change.translucency = !change.translucency;
         }
-        if (window.key_pressed(GLFW_KEY_RIGHT_BRACKET)) {
-            change.propagations = std::min(std::max(change.propagations * 2, 1u), 64u);
-        }
-        if (window.key_pressed(GLFW_KEY_LEFT_BRACKET)) change.propagations /= 2;
-        if (window.key_pressed(GLFW_KEY_I)) change.intensity *= 1.25f;
-        if (window.key_pressed(GLFW_KEY_K)) change.intensity /= 1.25f;
-        if (window.key_pressed(GLFW_KEY_B)) change.damping = !change.damping;
-        if (window.key_pressed(GLFW_KEY_O)) change.occlusion = !change.occlusion;
-        if (window.key_pressed(GLFW_KEY_L)) change.sky_light = !change.sky_light;
-        if (window.key_pressed(GLFW_KEY_R)) change.glossy = !change.glossy;
-        if (window.key_pressed(GLFW_KEY_T)) change.translucency = !change.translucency;
         const bool last_frame = o.frames_given && frames + 1 == o.frames;
         const bool shoot = !o.screenshot.empty() && last_frame;
         renderer.render(frame.camera, frame.sun,

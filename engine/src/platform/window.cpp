@@ -104,6 +104,9 @@ bool Window::should_close() const {
 void Window::request_close() {
     glfwSetWindowShouldClose(impl_->window, GLFW_TRUE);
 }
+GLFWwindow* Window::glfw_window() const {
+    return impl_->window;
+}
 void Window::poll_events() {
     glfwPollEvents();
 }

@@ -8,6 +8,7 @@
 #include "engine/scene/gltf.hpp"
 #include "engine/util/error.hpp"
 #include "samples/overlay.hpp"
+#include "samples/ui.hpp"
 
 namespace samples {
 
@@ -129,6 +130,11 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
         const float scale = target->image.info.extent.width >= 1000 ? 2.0f : 1.0f;
         bb.put(names::kFrameLdr,
                add_text_panel(*graph, bb.image(names::kFrameLdr), target->panel, scale));
+    }
+    if (target && target->ui && target->ui_font) {
+        auto& bb = graph->blackboard();
+        bb.put(names::kFrameLdr,
+               add_ui(*graph, bb.image(names::kFrameLdr), target->ui, target->ui_font));
     }
 
     // The frame's result: without this, culling would rightly remove everything in headless

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+struct GLFWwindow;
+
 namespace eng::platform {
 
 struct WindowDesc {
@@ -45,6 +47,8 @@ public:
     bool mouse_down(int button) const;
     // Cursor movement since the last call, in pixels.
     glm::vec2 take_cursor_delta();
+    // The GLFW window, for a UI library's input backend (Dear ImGui's in the sample app).
+    GLFWwindow* glfw_window() const;
 
 private:
     struct Impl;

@@ -48,6 +48,9 @@ struct RenderSettings {
     std::vector<std::string> extra_nodes;
 };
 
+struct UiFrame;  // samples/ui.hpp
+struct UiFont;
+
 struct NodeTime {
     std::string name;
     double ms = 0.0;
@@ -76,6 +79,9 @@ public:
         eng::rg::ImportedImage image;
         eng::rg::SubmitSync sync;
         std::vector<std::string> panel;  // text drawn over the frame (timings, settings)
+        // The settings window's draw data and font (samples/ui.hpp), drawn over the frame.
+        std::shared_ptr<const UiFrame> ui;
+        std::shared_ptr<const UiFont> ui_font;
     };
 
     // Builds the frame's graph (direct lighting, the GI stage "gi" with settings.lpv.variant when
