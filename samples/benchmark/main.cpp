@@ -479,7 +479,7 @@ int run(const Options& o) {
     struct Extension {
         const char* name;
         std::function<void(samples::RenderSettings&)> on;
-        std::vector<std::string> nodes;  // its own
+        std::vector<std::string> nodes;  // its own (names, or the start of their names)
         const char* key;
     };
     const std::vector<Extension> extension_list{
@@ -496,6 +496,10 @@ int run(const Options& o) {
          {"lpv.glossy"},
          "glossy"},
         // No node of its own: a target more in lpv.rsm, a second VPL per texel in the injection.
+        {"two bounces (--bounces 2)",
+         [](samples::RenderSettings& r) { r.lpv.bounces = 2; },
+         {"lpv.bounce2"},
+         "bounces"},
         {"translucency (--translucency on)",
          [](samples::RenderSettings& r) { r.lpv.translucency = true; },
          {},
@@ -519,7 +523,10 @@ int run(const Options& o) {
         const auto own_ms = [&](const samples::Renderer& r) {
             double ms = 0;
             for (const auto& t : r.timings()) {
-                if (std::find(x.nodes.begin(), x.nodes.end(), t.name) != x.nodes.end()) ms += t.ms;
+                if (std::any_of(x.nodes.begin(), x.nodes.end(),
+                                [&](const std::string& n) { return t.name.starts_with(n); })) {
+                    ms += t.ms;
+                }
             }
             return ms;
         };

@@ -109,7 +109,21 @@ int main(int argc, char** argv) {
                    "shadow", "direct");
         nlohmann::json all = nlohmann::json::object();
         for (const std::string& name : o.scenes) {
-            const truth::TruthScene t = load(o, name);
+            truth::TruthScene t = load(o, name);
+            // More bounces are scored against the truth of as many, where the kit has it.
+            if (o.render.lpv.bounces == 2) {
+                if (t.indirect2.pixels.empty()) {
+                    fmt::print(
+                        "{:<12} skipped: no two-bounce truth (indirect2.exr: "
+                        "make_truth.py --two-bounces)\n",
+                        t.name);
+                    continue;
+                }
+                t.indirect = t.indirect2;
+            } else if (o.render.lpv.bounces > 2) {
+                eng::fail("lpv_score: the kit has truths of one and two bounces, not {}",
+                          o.render.lpv.bounces);
+            }
             const eng::scene::Scene scene = eng::scene::load_gltf(t.gltf);
             if (scene.cameras.empty() || scene.lights.empty()) {
                 eng::fail("lpv_score: {} needs a camera and a sun", t.gltf.string());
@@ -156,6 +170,7 @@ int main(int argc, char** argv) {
             for (const auto& [region, r] : s.regions) j["regions"][region] = region_json(r);
             all[t.name] = j;
         }
+        if (all.empty()) eng::fail("lpv_score: no scene was scored");
         fmt::print("images: {}\n", o.out.string());
         if (!o.json.empty()) {
             std::ofstream f(o.json);

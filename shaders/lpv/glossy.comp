@@ -39,6 +39,11 @@
 // metal's base colour), times lpv_specular_fade: roughness 1 is Lambert in this engine (the
 // direct shading's specular fades out there too), so the truth kit's Lambert scenes get nothing.
 //
+// At the resolve's resolution (Settings::resolve): with LPV_GLOSSY_HALF one pixel of every 2x2
+// block walks and stores the light its lobe gathers (lpv_pack_sample, "not drawn" without a
+// lobe), which resolve_upsample.comp (LPV_UPSAMPLE_GLOSSY) interpolates and multiplies by each
+// pixel's own reflectance.
+//
 // Written for lavapipe: the walk is one loop whose trips fetch one geometry-volume texel; the
 // light is read after it (four fetches), not at every step, and pixels without a glossy lobe
 // leave before the loop.
@@ -60,8 +65,9 @@ layout(binding = 8, rgba16f) uniform image2D indirect;
 #endif
 layout(binding = 9) uniform sampler3D acc_m;
 
-// Faces crossed: a diagonal through a cascade crosses 3 x 32, and the walk rarely crosses more
-// than two cascades before it meets geometry.
+// Faces crossed: a diagonal through a cascade of the default 32^3 crosses 3 x 32, and the walk
+// rarely crosses more than two cascades before it meets geometry (a longer walk ends there, as
+// if it saw the sky).
 const int LPV_GLOSSY_MAX_STEPS = 256;
 // The lobe's half-intensity angle above which two rays share a pixel (5 degrees: roughness
 // above about 0.25).

@@ -23,7 +23,10 @@
 // (lpv_pack_sample), which resolve_upsample.comp interpolates for every pixel.
 //
 // With the sky light (LPV_SKY, Settings::sky_light) it adds the sky's irradiance from the sky
-// volume, read at the same place and blended between cascades the same way.
+// volume, read at the same place and blended between cascades the same way; with more bounces
+// (LPV_BOUNCES, Settings::bounces) the later bounces' light, from their own volumes with their
+// own emitter mask (one mask for all would let the first bounce's sunlit floors light
+// themselves again wherever the later bounces' emitters, which face every way, dilute it).
 
 layout(local_size_x = 8, local_size_y = 8) in;
 #ifndef LPV_RESOLVE_HALF
@@ -38,6 +41,13 @@ layout(binding = 7) uniform sampler3D acc_m;
 #ifdef LPV_SKY
 // Settings::sky_light: the sky's light per unit of its radiance (sky_visibility.comp).
 layout(binding = 9) uniform sampler3D sky_volume;
+#endif
+#ifdef LPV_BOUNCES
+// Settings::bounces > 1: the later bounces' accumulated light, masked by their own emitters.
+layout(binding = 10) uniform sampler3D bounces_r;
+layout(binding = 11) uniform sampler3D bounces_g;
+layout(binding = 12) uniform sampler3D bounces_b;
+layout(binding = 13) uniform sampler3D bounces_m;
 #endif
 #ifdef LPV_RESOLVE_HALF
 layout(binding = 8, rgba32ui) uniform writeonly uimage2D out_samples;
@@ -58,6 +68,14 @@ vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
     v.m = texture(acc_m, uvw);
     bool mask = (lpv.dims.w & LPV_FLAG_EMITTER_MASK) != 0u;
     vec3 e = cell_irradiance(v, n, mask);
+#ifdef LPV_BOUNCES
+    LpvCell later;
+    later.r = texture(bounces_r, uvw);
+    later.g = texture(bounces_g, uvw);
+    later.b = texture(bounces_b, uvw);
+    later.m = texture(bounces_m, uvw);
+    e += cell_irradiance(later, n, mask);
+#endif
 #ifdef LPV_SKY
     // The sky's light arrives from the sky, not from emitters: the plain clamped cosine.
     e += lpv.sky.rgb * irradiance(texture(sky_volume, uvw), n);

@@ -21,9 +21,17 @@ layout(binding = 1, std430) buffer Coverage { float coverage[]; };
 #endif
 layout(push_constant) uniform Push {
     mat4 model;               // voxelize.vert
-    vec4 fragment_coverage;  // x: (N / R)^2
+    vec4 fragment_coverage;  // x: (N / R)^2, yzw: the draw's diffuse albedo
     vec4 unused;             // the diffuse transmittance (ModuleGeometryPass)
 } push;
+
+void add(int at, float value) {
+#ifdef INTEGER_ATOMICS
+    atomicAdd(coverage[at], int(round(value * LPV_COVERAGE_SCALE)));
+#else
+    atomicAdd(coverage[at], value);
+#endif
+}
 
 void main() {
     unused = vec4(0.0);
@@ -31,10 +39,11 @@ void main() {
     vec3 u = (v_position - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
     ivec3 t = face_texel(u, a);
     if (!lpv_inside(t)) return;
-    int at = lpv_index(c, t) * LPV_GV_FLOATS + a;
-#ifdef INTEGER_ATOMICS
-    atomicAdd(coverage[at], int(round(push.fragment_coverage.x * LPV_COVERAGE_SCALE)));
-#else
-    atomicAdd(coverage[at], push.fragment_coverage.x);
+    int at = lpv_index(c, t) * LPV_GV_FLOATS;
+    add(at + a, push.fragment_coverage.x);
+#ifdef LPV_ALBEDO
+    // Settings::bounces: the albedo of what covers the cell's faces, weighted by coverage.
+    for (int k = 0; k < 3; ++k) add(at + 4 + k, push.fragment_coverage.x * push.fragment_coverage[k + 1]);
+    add(at + 7, push.fragment_coverage.x);
 #endif
 }

@@ -13,8 +13,8 @@ layout(location = 1) out flat int v_instance;
 
 layout(push_constant) uniform Push {
     mat4 model;  // model to world (engine/frame/geometry.hpp)
-    vec4 fragment_coverage;
-    vec4 unused;  // the diffuse transmittance (ModuleGeometryPass)
+    vec4 fragment_coverage;  // voxelize.frag
+    vec4 unused;             // the diffuse transmittance (ModuleGeometryPass)
 } push;
 
 out gl_PerVertex {

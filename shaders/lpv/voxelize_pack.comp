@@ -11,6 +11,10 @@ layout(binding = 1, std430) readonly buffer Coverage { int coverage[]; };
 layout(binding = 1, std430) readonly buffer Coverage { float coverage[]; };
 #endif
 layout(binding = 2, LPV_FORMAT) uniform writeonly image3D gv;
+#ifdef LPV_ALBEDO
+// Settings::bounces: the mean albedo of what covers the cell's faces (rgb; 0 where nothing does).
+layout(binding = 3, LPV_FORMAT) uniform writeonly image3D albedo;
+#endif
 
 float sum(int at) {
 #ifdef INTEGER_ATOMICS
@@ -25,4 +29,9 @@ void main() {
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t)) * LPV_GV_FLOATS;
     imageStore(gv, t, vec4(min(vec3(1.0), vec3(sum(i), sum(i + 1), sum(i + 2))), 0.0));
+#ifdef LPV_ALBEDO
+    float weight = sum(i + 7);
+    vec3 mean = weight > 0.0 ? vec3(sum(i + 4), sum(i + 5), sum(i + 6)) / weight : vec3(0.0);
+    imageStore(albedo, t, vec4(mean, 0.0));
+#endif
 }

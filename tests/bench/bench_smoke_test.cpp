@@ -56,7 +56,7 @@ TEST(Bench, QuickModeWritesTablesFiguresAndPlotsThatParse) {
                             "walking_cascades_built_per_frame"}) {
         EXPECT_TRUE(results["reuse"].contains(key)) << key;
     }
-    for (const char* x : {"sky_light", "fog", "glossy"}) {
+    for (const char* x : {"sky_light", "fog", "glossy", "bounces"}) {
         EXPECT_GT(results["extensions"][x]["own_nodes_ms"].get<double>(), 0.0) << x;
     }
     EXPECT_GT(results["extensions"]["translucency"]["gi_on_ms"].get<double>(), 0.0);

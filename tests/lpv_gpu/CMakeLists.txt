@@ -7,4 +7,5 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     sky_test.cpp
     glossy_test.cpp
     translucency_test.cpp
+    bounce_test.cpp
     LIBS lpv::gi lpv::direct sample_common)

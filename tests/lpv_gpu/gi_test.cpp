@@ -328,35 +328,41 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     // keeps its iterations in f32 buffers; graphics scatter -1.6 %, which blends 6 small
     // contributions per cell and iteration into f16 targets, where adds below half an ulp of the
     // accumulation are lost, and loses more the more iterations it blends).
-    const scene::Scene atrium = scene::atrium();
-    samples::Renderer r(context(), atrium);
-    r.settings.width = 160;
-    r.settings.height = 90;
-    std::map<std::string, std::pair<img::Image, img::Image>> frames;
-    for (const char* v :
-         {"compute-gather", "compute-scatter", "graphics-gather", "graphics-scatter"}) {
-        lpv::apply_variant(r.settings.lpv, v);
-        r.render(atrium.cameras[0], atrium.lights[0], {"final", "indirect"});
-        frames[v] = {r.layer("final"), r.layer("indirect")};
-        img::write_png(output_dir() / (std::string(v) + ".png"), frames[v].first);
-    }
-    const auto& [ref_final, ref_indirect] = frames["compute-gather"];
-    float peak = 0;
-    for (size_t i = 0; i < ref_final.pixels.size(); ++i) {
-        if (i % 4 != 3) peak = std::max(peak, ref_final.pixels[i]);
-    }
-    const img::Mean ref_mean = img::mean(ref_indirect);
-    for (const auto& [name, images] : frames) {
-        if (name == "compute-gather") continue;  // the reference itself
-        const img::Difference d = img::compare(images.first, ref_final, 0.01f * peak);
-        const img::Mean m = img::mean(images.second);
-        std::printf(
-            "%-16s vs compute-gather: max difference %.2e (%.4f %% of peak), indirect mean %.6f vs "
-            "%.6f\n",
-            name.c_str(), d.max_abs, 100.0 * d.max_abs / peak, m.g, ref_mean.g);
-        EXPECT_TRUE(images_match(images.first, ref_final, 0.01f * peak, 0.0, "variant_" + name))
-            << name;
-        EXPECT_NEAR(m.g / ref_mean.g, 1.0, 0.025) << name;
+    // Also with two bounces (Settings::bounces): the second propagates with the same variant.
+    for (uint32_t bounces : {1u, 2u}) {
+        SCOPED_TRACE(bounces == 1 ? "one bounce" : "two bounces");
+        const scene::Scene atrium = scene::atrium();
+        samples::Renderer r(context(), atrium);
+        r.settings.width = 160;
+        r.settings.height = 90;
+        r.settings.lpv.bounces = bounces;
+        std::map<std::string, std::pair<img::Image, img::Image>> frames;
+        for (const char* v :
+             {"compute-gather", "compute-scatter", "graphics-gather", "graphics-scatter"}) {
+            lpv::apply_variant(r.settings.lpv, v);
+            r.render(atrium.cameras[0], atrium.lights[0], {"final", "indirect"});
+            frames[v] = {r.layer("final"), r.layer("indirect")};
+            img::write_png(output_dir() / (std::string(v) + ".png"), frames[v].first);
+        }
+        const auto& [ref_final, ref_indirect] = frames["compute-gather"];
+        float peak = 0;
+        for (size_t i = 0; i < ref_final.pixels.size(); ++i) {
+            if (i % 4 != 3) peak = std::max(peak, ref_final.pixels[i]);
+        }
+        const img::Mean ref_mean = img::mean(ref_indirect);
+        for (const auto& [name, images] : frames) {
+            if (name == "compute-gather") continue;  // the reference itself
+            const img::Difference d = img::compare(images.first, ref_final, 0.01f * peak);
+            const img::Mean m = img::mean(images.second);
+            std::printf(
+                "%-16s vs compute-gather: max difference %.2e (%.4f %% of peak), indirect mean "
+                "%.6f vs "
+                "%.6f\n",
+                name.c_str(), d.max_abs, 100.0 * d.max_abs / peak, m.g, ref_mean.g);
+            EXPECT_TRUE(images_match(images.first, ref_final, 0.01f * peak, 0.0, "variant_" + name))
+                << name;
+            EXPECT_NEAR(m.g / ref_mean.g, 1.0, 0.025) << name;
+        }
     }
 }
 

@@ -349,6 +349,11 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         if (gi_->settings.sky_light) volumes.push_back(read(*graph, gi_->names().sky));
         if (gi_->settings.fog > 0.0f) volumes.push_back(read(*graph, gi_->names().sun));
         if (gi_->settings.glossy) volumes.push_back(read(*graph, gi_->names().gv));
+        if (gi_->settings.bounces > 1) {
+            for (const std::string& name : gi_->names().bounces) {
+                volumes.push_back(read(*graph, name));
+            }
+        }
         run(*graph);
         Result r{indirect->image(), {}};
         for (const auto& v : volumes) {
@@ -357,9 +362,9 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         }
         return r;
     };
-    // Every propagator, and the default one with the sky light, the fog and the glossy
-    // reflections, whose volumes (the sky's, the sun's visibility, the geometry volume) are kept
-    // too.
+    // Every propagator, and the default one with the sky light, the fog, the glossy reflections
+    // and two bounces, whose volumes (the sky's, the sun's visibility, the geometry volume) are
+    // kept too.
     std::vector<std::pair<lpv::Propagator, bool>> runs;
     for (lpv::Propagator p : lpv::all_propagators()) runs.push_back({p, false});
     runs.push_back({lpv::Propagator::ComputeGather, true});
@@ -369,6 +374,7 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         gi_->settings.sky_light = sky;
         gi_->settings.fog = sky ? 0.05f : 0.0f;
         gi_->settings.glossy = sky;
+        gi_->settings.bounces = sky ? 2 : 1;
         lpv::FrameInputs in = inputs(camera);
         in.sky_radiance = glm::vec3(0.5f);
         const Result first = frame(in);

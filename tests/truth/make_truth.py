@@ -3,7 +3,10 @@
 # one diffuse bounce, plus albedo, world normal and a region index per pixel.
 #
 #   blender -b --factory-startup -P tests/truth/make_truth.py -- [--scenes a,b] [--samples N]
-#       [--seed S] [--out DIR] [--noise-check]
+#       [--seed S] [--out DIR] [--noise-check] [--two-bounces]
+#
+# --two-bounces renders only <scene>/indirect2.exr, two diffuse bounces (for the GI's --bounces),
+# and leaves the scene's other files as they are.
 #
 # Without --out it writes into tests/truth/<scene>/ (what the tests read). --noise-check renders
 # every chosen scene twice with seeds 1 and 2 into a scratch folder and prints how much their
@@ -466,7 +469,7 @@ def export_gltf(path):
                               export_lights=True, export_yup=True, export_apply=True)
 
 
-def setup_render(samples, seed, folder):
+def setup_render(samples, seed, folder, bounces=1):
     scene = bpy.context.scene
     scene.render.engine = "CYCLES"
     c = scene.cycles
@@ -475,8 +478,8 @@ def setup_render(samples, seed, folder):
     c.use_adaptive_sampling = False
     c.use_denoising = False
     c.seed = seed
-    c.max_bounces = 1
-    c.diffuse_bounces = 1
+    c.max_bounces = bounces
+    c.diffuse_bounces = bounces
     c.glossy_bounces = 1  # a metal floor's reflection of the walls' direct light
     c.transmission_bounces = 0
     c.volume_bounces = 0
@@ -606,6 +609,29 @@ def info(kit, samples, seed):
     }
 
 
+def make_two_bounces(name, out_root, samples, seed):
+    """Renders the scene's indirect light of exactly two diffuse bounces (the first and the
+    second: Cycles' diffuse indirect pass with max 2 bounces) into <scene>/indirect2.exr, beside
+    the kit's other files, which it leaves as they are. The second bounce alone is indirect2.exr
+    minus indirect.exr (the scorer subtracts)."""
+    kit = SCENES[name]()
+    folder = os.path.join(out_root, name)
+    os.makedirs(folder, exist_ok=True)
+    mats = build(kit)
+    for material, m in mats.items():
+        if material in kit.glossy:
+            to_glossy(m, kit.glossy[material])
+        else:
+            to_lambert(m)
+    scratch = tempfile.mkdtemp(prefix="truth-2b-")
+    setup_render(samples, seed, scratch, bounces=2)
+    render(scratch)
+    os.replace(os.path.join(scratch, "indirect.exr"), os.path.join(folder, "indirect2.exr"))
+    shutil.rmtree(scratch)
+    print(f"truth kit: {name} two bounces -> {folder}/indirect2.exr ({samples} spp, seed {seed})",
+          flush=True)
+
+
 def make(name, out_root, samples, seed):
     kit = SCENES[name]()
     folder = os.path.join(out_root, name)
@@ -650,7 +676,7 @@ def noise_check(names, samples_override):
 
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    names, samples, seed, out, check = list(SCENES), 0, 1, HERE, False
+    names, samples, seed, out, check, two = list(SCENES), 0, 1, HERE, False, False
     i = 0
     while i < len(argv):
         a = argv[i]
@@ -668,6 +694,8 @@ def main():
             i += 1
         elif a == "--noise-check":
             check = True
+        elif a == "--two-bounces":
+            two = True
         else:
             raise SystemExit(f"make_truth.py: unknown argument '{a}' (see the header)")
         i += 1
@@ -678,7 +706,10 @@ def main():
         noise_check(names, samples)
         return
     for name in names:
-        make(name, out, samples or SAMPLES[name], seed)
+        if two:
+            make_two_bounces(name, out, samples or SAMPLES[name], seed)
+        else:
+            make(name, out, samples or SAMPLES[name], seed)
 
 
 main()

@@ -140,6 +140,34 @@ TEST_F(Truth, TheGallerysPolishedFloorReflectsTheWallsAsCyclesDoes) {
     EXPECT_EQ(off.regions.at("floor").ours, 0.0);
 }
 
+TEST_F(Truth, TheSecondBounceCarriesTheEnergyCyclesGivesIt) {
+    // --bounces 2 against Cycles with exactly two diffuse bounces (indirect2.exr): the second
+    // bounce alone, ours (two bounces less one) against the truth's (indirect2 - indirect), in
+    // luminance over the surface pixels. Goal 0.7-1.4 on the Cornell box and the courtyard;
+    // measured 1.23 and 0.92 (Cycles' second bounce is 0.29 and 0.35 of its first there).
+    for (const char* name : {"courtyard", "cornell"}) {
+        const Loaded& l = kit(name);
+        ASSERT_FALSE(l.truth.indirect2.pixels.empty()) << name << ": no indirect2.exr";
+        const img::Image one = render(l);
+        const img::Image two = render(l, [](samples::RenderSettings& r) { r.lpv.bounces = 2; });
+        double ours = 0.0, truth = 0.0, first = 0.0;
+        for (size_t i = 0; i < size_t(l.truth.width()) * l.truth.height(); ++i) {
+            if (l.truth.index.pixels[i * 4] < 0.5f) continue;  // no surface
+            const double a =
+                truth::luminance(&two.pixels[i * 4]) - truth::luminance(&one.pixels[i * 4]);
+            ASSERT_TRUE(std::isfinite(a));
+            ours += a;
+            truth += truth::luminance(&l.truth.indirect2.pixels[i * 4]) -
+                     truth::luminance(&l.truth.indirect.pixels[i * 4]);
+            first += truth::luminance(&l.truth.indirect.pixels[i * 4]);
+        }
+        std::printf("%s: second bounce %.3f of Cycles' (which is %.2f of its first)\n", name,
+                    ours / truth, truth / first);
+        EXPECT_GT(ours / truth, 0.7) << name;
+        EXPECT_LT(ours / truth, 1.4) << name;
+    }
+}
+
 TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {
     const auto folder = shared_scene("blender-cornell-sun");  // fails where CI is set
     if (folder.empty()) GTEST_SKIP() << "../shared/scenes/blender-cornell-sun is not present";

@@ -28,12 +28,14 @@ struct Frame {
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
     // The volumes a frame keeps for reuse: the accumulation's four, the sky light's and the fog's
-    // sun visibility and, for the glossy march, the geometry volume where they are on.
+    // sun visibility, for the glossy march the geometry volume, and the later bounces' four,
+    // where they are on.
     std::vector<std::string> kept_volumes() const {
         std::vector<std::string> v(names.accum.begin(), names.accum.end());
         if (settings.sky_light) v.push_back(names.sky);
         if (settings.fog > 0.0f) v.push_back(names.sun);
         if (settings.glossy) v.push_back(names.gv);
+        if (settings.bounces > 1) v.insert(v.end(), names.bounces.begin(), names.bounces.end());
         return v;
     }
     eng::rg::ImageInfo volume_info() const {

@@ -39,6 +39,7 @@ Names::Names(std::string_view name) : instance(name) {
         const char c[2] = {"rgbm"[i], 0};
         injected[size_t(i)] = (*this)(std::string("injected.") + c);
         accum[size_t(i)] = (*this)(std::string("accum.") + c);
+        bounces[size_t(i)] = (*this)(std::string("bounces.") + c);
     }
 }
 
@@ -217,10 +218,13 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
             "compute: every cell writes its 6 contributions into slots, a pass sums them",
             "graphics: a layered full-screen pass per iteration, every cell gathers",
             "graphics: a point per cell per iteration, scattered with blending"};
-        registry.add_node(
-            {n(what), injected, accum,
-             [this, p, what](RenderGraph& g) { add_propagation(g, frame_for_setup(what), p); },
-             descriptions[int(p)]});
+        registry.add_node({n(what), injected, accum,
+                           [this, p, what](RenderGraph& g) {
+                               const FramePtr f = frame_for_setup(what);
+                               add_propagation(g, f, p);
+                               if (f->settings.bounces > 1) add_bounces(g, f);
+                           },
+                           descriptions[int(p)]});
         registry.add_variant(
             {stage + ".propagation", to_string(p), {n(what)}, descriptions[int(p)]});
     }
@@ -297,6 +301,7 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
         add_voxelize(graph, build);
         add_injection(graph, build, build->settings.injection);
         add_propagation(graph, build, build->settings.propagator);
+        if (f->settings.bounces > 1) add_bounces(graph, build);
         if (f->settings.sky_light) add_sky(graph, build);
         if (f->settings.fog > 0.0f) add_sun_visibility(graph, build);
         if (f->settings.reuse) keep_volumes(graph, *f, *build, last_built_, inputs);

@@ -44,10 +44,12 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     }
     struct Data {
         ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
-        ImageHandle half_samples;  // Resolve::Half: pass 0 writes, pass 1 reads
-        ImageHandle sky;           // Settings::sky_light
+        ImageHandle half_samples;            // Resolve::Half: pass 0 writes, pass 1 reads
+        ImageHandle sky;                     // Settings::sky_light
+        ImageHandle bounces[kVolumeImages];  // Settings::bounces > 1
     };
     const bool half = f->settings.resolve == Resolve::Half, sky = f->settings.sky_light;
+    const bool bounces = f->settings.bounces > 1;
     if (sky && !bb.has(f->names.sky)) {
         eng::fail(
             "{}: the sky light is on but '{}' is not on the blackboard; build the stage "
@@ -64,6 +66,11 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             }
             if (sky) d.sky = b.read(bb.image(f->names.sky));
+            if (bounces) {
+                for (int i = 0; i < kVolumeImages; ++i) {
+                    d.bounces[i] = b.read(bb.image(f->names.bounces[size_t(i)]));
+                }
+            }
             if (half) {
                 const uint32_t w = (r.width + 1) / 2, h = (r.height + 1) / 2;
                 d.half_samples = b.write(b.create_image(
@@ -80,11 +87,11 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                                      eng::frame::kHdrFormat,
                                                                      r.width, r.height)));
         },
-        [this, f, r, half, sky](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, r, half, sky, bounces](const Data& d, eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
             // Damping and the sky light are builds of their own (resolve.comp says why).
             const std::string shader = std::string("lpv/resolve") + (half ? ".half" : "") +
-                                       (sky ? ".sky" : "") +
+                                       (sky ? ".sky" : "") + (bounces ? ".bounces" : "") +
                                        (f->settings.damping ? ".damping" : "") + ".comp";
             const VkSampler point = point_.handle(), linear = linear_.handle();
             // The volumes' pass: at every pixel, or at one of every 2x2 block into the samples.
@@ -95,6 +102,11 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 {7, d.acc[3], linear}, {8, half ? d.half_samples : d.out}};
             if (!half) volumes.push_back({1, d.albedo, point});
             if (sky) volumes.push_back({9, d.sky, linear});
+            if (bounces) {
+                for (uint32_t i = 0; i < kVolumeImages; ++i) {
+                    volumes.push_back({10 + i, d.bounces[i], linear});
+                }
+            }
             ctx.begin_pass(0);
             ctx.bind(ctx.compute_pipeline(shader), volumes);
             if (half) {

@@ -35,6 +35,10 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const uint32_t n = f->settings.grid, count = f->settings.cascades, tile = n * kVoxelSamples;
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count;
     const std::string kind = f->float_atomics ? "float" : "int";
+    // Settings::bounces: the covering surfaces' albedo too, 8 floats per cell, and lpv.albedo.
+    const bool albedo = f->settings.bounces > 1;
+    const VkDeviceSize floats = albedo ? 2 * kGvFloats : kGvFloats;
+    const std::string variant = albedo ? ".albedo" : "";
 
     struct Clear {
         BufferHandle coverage;
@@ -43,7 +47,7 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
         node + ".clear",
         [&](eng::rg::NodeBuilder& b, Clear& d) {
             d.coverage =
-                b.write(b.create_buffer(node + ".coverage", {cells * kGvFloats * sizeof(float)}),
+                b.write(b.create_buffer(node + ".coverage", {cells * floats * sizeof(float)}),
                         Usage::TransferDst);
         },
         [](const Clear& d, eng::rg::NodeContext& ctx) {
@@ -64,10 +68,10 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                      VK_FORMAT_R8_UNORM, 3 * count * tile, tile)),
                 Attachment::cleared());
         },
-        [f, n, tile, kind, count, node](const Raster& d, eng::rg::NodeContext& ctx) {
+        [f, n, tile, kind, count, node, variant](const Raster& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/voxelize.vert";
-            desc.fragment = "lpv/voxelize." + kind + ".frag";
+            desc.fragment = "lpv/voxelize." + kind + variant + ".frag";
             // The coverage buffer is binding 1 of every pipeline the pass binds: give it with
             // the uniforms (ModuleGeometryPass binds both when the layout changes).
             ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, 3 * count,
@@ -80,21 +84,26 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
 
     struct Pack {
         BufferHandle coverage;
-        ImageHandle gv;
+        ImageHandle gv, albedo;
     };
     const Pack& pack = graph.add_compute_node<Pack>(
         node + ".pack",
         [&](eng::rg::NodeBuilder& b, Pack& d) {
             d.coverage = b.read(raster.coverage, Usage::StorageRead);
             d.gv = b.write(b.create_image(f->names.gv, f->volume_info()));
+            if (albedo) d.albedo = b.write(b.create_image(f->names("albedo"), f->volume_info()));
         },
-        [f, n, count, kind](const Pack& d, eng::rg::NodeContext& ctx) {
+        [f, n, count, kind, variant, albedo](const Pack& d, eng::rg::NodeContext& ctx) {
+            std::vector<eng::rg::Binding> bindings{
+                {0, ctx.uniform(f->uniforms)}, {1, d.coverage}, {2, d.gv}};
+            if (albedo) bindings.push_back({3, d.albedo});
             ctx.bind(ctx.compute_pipeline("lpv/voxelize_pack." + kind + "." + f->format_suffix() +
-                                          ".comp"),
-                     {{0, ctx.uniform(f->uniforms)}, {1, d.coverage}, {2, d.gv}});
+                                          variant + ".comp"),
+                     bindings);
             ctx.dispatch_threads(n * count, n, n);
         });
     graph.blackboard().put(f->names.gv, pack.gv);
+    if (albedo) graph.blackboard().put(f->names("albedo"), pack.albedo);
 }
 
 }  // namespace lpv

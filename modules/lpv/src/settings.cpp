@@ -155,6 +155,9 @@ void validate(const Settings& s) {
             "values",
             int(s.injection), int(s.propagator), int(s.atomics));
     }
+    if (s.bounces < 1 || s.bounces > 4) {
+        eng::fail("LPV bounces = {}: choose 1 (the method's one bounce) to 4", s.bounces);
+    }
     if (!(s.fog >= 0.0f && s.fog <= 10.0f)) {
         eng::fail("LPV fog {} (extinction per metre) is not in [0, 10]; 0 turns it off", s.fog);
     }

@@ -101,6 +101,10 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
         "a second VPL on their other side, in every injection (the paper's third "
         "extension) [off]",
         [&](const std::string& v) { r.lpv.translucency = Cli::to_bool("--translucency", v); });
+    cli.option("--bounces", "N",
+               "diffuse bounces of the sunlight, 1 to 4: each more re-injects the light the last "
+               "one brought to the geometry and propagates it again [1]",
+               [&](const std::string& v) { r.lpv.bounces = Cli::to_uint("--bounces", v, 1, 4); });
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {

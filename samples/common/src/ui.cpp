@@ -175,6 +175,7 @@ bool settings_window(RenderSettings& s, UiControls& c, const TimingHistory& hist
             }
         }
         ui.slider("fog (1/m)", gi.fog, 0.0f, 0.2f, "%.3f");
+        ui.slider("bounces", gi.bounces, 1, 4);
         ui.checkbox("glossy reflections", gi.glossy);
         ImGui::SameLine();
         ui.checkbox("translucency", gi.translucency);

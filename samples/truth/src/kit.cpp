@@ -101,6 +101,8 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
     s.albedo = read(s.folder, "albedo.exr");
     s.normal = read(s.folder, "normal.exr");
     s.index = read(s.folder, "index.exr");
+    if (fs::is_regular_file(s.folder / "indirect2.exr"))
+        s.indirect2 = read(s.folder, "indirect2.exr");
     if (s.sky) {
         s.bounce = std::move(s.indirect);
         s.indirect = s.direct;

@@ -50,7 +50,13 @@ int lpv_index(int c, ivec3 cell) {
 // The voxelization's coverage buffer: LPV_GV_FLOATS floats per cell, the summed coverage of the
 // cell's three lower faces (voxelize.frag). Fixed point for the integer-atomics path: coverage
 // sums stay far below 2^31 / LPV_COVERAGE_SCALE.
+// With LPV_ALBEDO (Settings::bounces) 8: then floats 4-6 sum the covering surfaces' albedo
+// times their coverage and 7 the coverage, on every face of the cell.
+#ifdef LPV_ALBEDO
+#define LPV_GV_FLOATS 8
+#else
 #define LPV_GV_FLOATS 4
+#endif
 #define LPV_COVERAGE_SCALE 65536.0
 // How far world point p is inside cascade c, in cells from its nearest face (negative: outside).
 float lpv_inside_cells(int c, vec3 p) {

@@ -317,6 +317,22 @@ LPV_FN vec4 vpl_coeffs(vec3 n, float flux) {
 }
 
 
+// ---- more bounces (Settings::bounces) -------------------------------------------------------
+// A cell's own face in axis direction d, seen from its centre: solid angle 4 pi / 6 and
+// projected solid angle (the integral of <w, d> over it) pi x 0.554124 (the form factor from a
+// point to the square a half side away, four quadrants of X = Y = 1).
+const float LPV_CELL_FACE_SOLID_ANGLE = 2.09439510f;
+const float LPV_CELL_FACE_PROJECTED = 1.74083967f;
+
+// The kernel whose product with a cell's coefficients is the flux (per unit of cross-section,
+// like the injection's) of its light that leaves through its own face in direction d: the
+// integral of I(w) over the face's solid angle. The six faces' kernels sum to the cell's total
+// flux (the linear band cancels), so a propagation step moves that much through each face.
+LPV_FN vec4 cell_face_kernel(vec3 d) {
+    float p = LPV_SH_C1 * LPV_CELL_FACE_PROJECTED;
+    return vec4(LPV_SH_C0 * LPV_CELL_FACE_SOLID_ANGLE, -p * d.y, p * d.z, -p * d.x);
+}
+
 // ---- resolve ---------------------------------------------------------------------------------
 // A surface point p with normal n reads the accumulated light at q = p + LPV_RESOLVE_OFFSET s n,
 // half a cell in front of it, where the light arriving at it has not yet been absorbed by the

@@ -12,9 +12,13 @@
 //                        lpv.rsm.*                             -> lpv.injected.r/g/b/m
 //   lpv.propagate.compute-gather | compute-scatter | compute-scatter-slots | graphics-gather |
 //   graphics-scatter     lpv.injected.*, lpv.gv                -> lpv.accum.r/g/b/m
+//   lpv.bounce<k>, lpv.bounce<k>.propagate.*, lpv.bounce<k>.sum (compute and the propagator's;
+//                        Settings::bounces > 1) lpv.accum.*, lpv.gv, lpv.albedo
+//                                                              -> lpv.bounces.* (bounces 2..N)
 //   lpv.sky.depth, lpv.sky (graphics, compute; Settings::sky_light) the frame's geometry
 //                                                              -> lpv.sky
-//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.sky (with the sky light)
+//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.sky (with the sky light),
+//                        lpv.bounces.* (with more bounces)
 //                                                              -> lighting.indirect
 //   lpv.glossy           (compute; Settings::glossy, after the resolve) gbuffer.*, lpv.accum.*,
 //                        lpv.gv, lighting.indirect             -> lighting.indirect (+ glossy)
@@ -72,6 +76,9 @@ struct Names {
     std::array<std::string, 4> injected;
     std::string gv;
     std::array<std::string, 4> accum;
+    // Settings::bounces > 1: the accumulated light of the bounces after the first, apart from
+    // it, so that the resolve masks each with its own emitters (lpv_math.h, masked_irradiance).
+    std::array<std::string, 4> bounces;
     std::string sky;  // the sky light's volume (Settings::sky_light)
     std::string sun;  // the sun's visibility from every cell (Settings::fog)
     // "<instance>.<what>": node names ("rsm", "inject.compute") and internal resources.
@@ -210,6 +217,7 @@ private:
     void add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f);
+    void add_bounces(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
     void require_features(const std::string& node,
                           std::initializer_list<eng::vk::Feature> features) const;

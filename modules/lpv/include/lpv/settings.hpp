@@ -109,6 +109,13 @@ struct Settings {
     // opaque to the light propagating in the volumes. Off by default: the sheets reflect what
     // they do not pass and the rest is lost.
     bool translucency = false;
+    // Diffuse bounces of the sunlight: 1 is the method's single bounce (the RSM's VPLs). Each
+    // more re-injects the light that the previous bounce's propagation brought to the geometry
+    // volume's covered faces, reflected with the covering surfaces' albedo (from the
+    // voxelization, lpv.albedo), as VPLs facing back from those faces (lpv.bounce<k>:
+    // shaders/lpv/bounce.comp), propagates it again with the frame's propagator and adds it to
+    // the accumulation. Costs a propagation per bounce when the volumes are built.
+    uint32_t bounces = 1;
 
     bool operator==(const Settings&) const = default;
 };

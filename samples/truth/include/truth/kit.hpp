@@ -34,6 +34,9 @@ struct TruthScene {
     // A scene with metals (scene.json "glossy"): `indirect` holds their glossy reflections too,
     // so our indirect layer is rendered with Settings::glossy on.
     bool glossy = false;
+    // Exactly two diffuse bounces (indirect2.exr, make_truth.py --two-bounces), where the kit has
+    // them: the second bounce is indirect2 - indirect. Empty elsewhere.
+    eng::img::Image indirect2;
 
     uint32_t width() const { return indirect.width; }
     uint32_t height() const { return indirect.height; }
