@@ -14,6 +14,7 @@
 #include "engine/scene/gpu_scene.hpp"
 #include "gpu_fixture.hpp"
 #include "lpv/lpv_module.hpp"
+#include "lpv_gpu_util.hpp"
 #include "samples/renderer.hpp"
 
 namespace eng::test {
@@ -33,12 +34,7 @@ scene::Scene mirror_room() {
     s.materials.push_back(mirror);
     s.materials.push_back({"white", glm::vec4(glm::vec3(kWallAlbedo), 1.0f)});
     const auto quad = [&](std::array<glm::vec3, 4> c, glm::vec3 n, uint32_t material) {
-        const uint32_t base = uint32_t(s.vertices.size());
-        for (const glm::vec3& p : c) s.vertices.push_back({p, n});
-        const uint32_t first = uint32_t(s.indices.size());
-        for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) s.indices.push_back(base + i);
-        s.draws.push_back({first, 6, material, uint32_t(s.meshes.size())});
-        s.meshes.push_back({"quad", 1});
+        add_quad(s, c, n, material);
     };
     quad({glm::vec3(-10, 0, 10), glm::vec3(10, 0, 10), glm::vec3(10, 0, kWallZ),
           glm::vec3(-10, 0, kWallZ)},
@@ -166,30 +162,13 @@ TEST_F(Glossy, OnItChangesNothingInALambertSceneAndOffItBuildsNoNode) {
 }
 
 TEST_F(Glossy, ARegistryBuildTakesItAsAStageAfterTheResolve) {
-    const scene::Scene cornell = scene::cornell_box();
-    scene::GpuScene gpu(context(), cornell);
-    mod::Registry registry(&context());
-    auto& direct = registry.add<direct::DirectLightingModule>(context());
-    auto& gi = registry.add<lpv::LpvModule>(context());
-    gi.settings.glossy = true;
-    const VkExtent2D size{32, 32};
-    const scene::CameraMatrices camera = scene::camera_matrices(cornell.cameras[0], 1.0f);
-    lpv::FrameInputs in;
-    in.scene = &gpu;
-    in.camera = camera;
-    in.sun = cornell.lights[0];
-    in.resolution = size;
+    CornellRegistry c(context());
+    c.gi.settings.glossy = true;
     const auto build = [&](bool resolve_first) {
-        rg::RenderGraph graph;
-        direct.set_frame({&gpu, camera, cornell.lights[0], size});
-        registry.build_node(graph, "direct.gbuffer");
-        gi.set_frame(in);
-        if (resolve_first) registry.build(graph, "gi", "compute-gather");
-        registry.build(graph, "gi.glossy", "on");
-        graph.mark_output(graph.blackboard().image(eng::frame::kIndirect));
-        rg::GraphExecutor executor(context(), pipelines());
-        executor.run(graph.compile());
-        executor.wait_idle();
+        c.run(pipelines(), [&](rg::RenderGraph& graph) {
+            if (resolve_first) c.registry.build(graph, "gi", "compute-gather");
+            c.registry.build(graph, "gi.glossy", "on");
+        });
     };
     EXPECT_NO_THROW(build(true));
     try {
@@ -198,7 +177,7 @@ TEST_F(Glossy, ARegistryBuildTakesItAsAStageAfterTheResolve) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("lighting.indirect"), std::string::npos) << e.what();
     }
-    gi.settings.glossy = false;
+    c.gi.settings.glossy = false;
     try {
         build(true);
         FAIL() << "the stage was built with Settings::glossy off";

@@ -4,7 +4,9 @@
 #include <cstring>
 #include <limits>
 
+#include "engine/frame/gbuffer.hpp"
 #include "engine/image/image.hpp"
+#include "engine/scene/builtin.hpp"
 #include "engine/vk/transfer.hpp"
 
 namespace eng::test {
@@ -227,6 +229,43 @@ double largest_coefficient(const lpv::ShGrid& g) {
         for (const glm::vec4& v : *ch)
             for (int k = 0; k < 4; ++k) m = std::max(m, double(std::abs(v[k])));
     return m;
+}
+
+void add_quad(scene::Scene& s, const std::array<glm::vec3, 4>& corners, glm::vec3 normal,
+              uint32_t material) {
+    const uint32_t base = uint32_t(s.vertices.size());
+    for (const glm::vec3& p : corners) s.vertices.push_back({p, normal});
+    const uint32_t first = uint32_t(s.indices.size());
+    for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) s.indices.push_back(base + i);
+    s.draws.push_back({first, 6, material, uint32_t(s.meshes.size())});
+    s.meshes.push_back({"quad", 1});
+}
+
+CornellRegistry::CornellRegistry(vk::Context& c)
+    : context(c)
+    , cornell(scene::cornell_box())
+    , gpu(c, cornell)
+    , registry(&c)
+    , direct(registry.add<direct::DirectLightingModule>(c))
+    , gi(registry.add<lpv::LpvModule>(c))
+    , camera(scene::camera_matrices(cornell.cameras.at(0), 1.0f)) {
+    inputs.scene = &gpu;
+    inputs.camera = camera;
+    inputs.sun = cornell.lights.at(0);
+    inputs.resolution = size;
+}
+
+void CornellRegistry::run(vk::PipelineCache& pipelines,
+                          const std::function<void(rg::RenderGraph&)>& stages) {
+    rg::RenderGraph graph;
+    direct.set_frame({&gpu, camera, cornell.lights.at(0), size});
+    registry.build_node(graph, "direct.gbuffer");
+    gi.set_frame(inputs);
+    stages(graph);
+    graph.mark_output(graph.blackboard().image(eng::frame::kIndirect));
+    rg::GraphExecutor executor(context, pipelines);
+    executor.run(graph.compile());
+    executor.wait_idle();
 }
 
 }  // namespace eng::test

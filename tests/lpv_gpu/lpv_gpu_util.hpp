@@ -6,9 +6,15 @@
 #include <string>
 #include <vector>
 
+#include <array>
+#include <functional>
+
+#include "direct/direct_lighting.hpp"
 #include "engine/graph/executor.hpp"
 #include "engine/graph/readback.hpp"
 #include "engine/module/registry.hpp"
+#include "engine/scene/gpu_scene.hpp"
+#include "engine/scene/scene.hpp"
 #include "lpv/cpu_reference.hpp"
 #include "lpv/lpv_module.hpp"
 
@@ -50,5 +56,26 @@ double relative_error(const lpv::ShGrid& a, const lpv::ShGrid& b);
 double coefficient_error(const lpv::ShGrid& a, const lpv::ShGrid& b, double atol, double rtol);
 
 double largest_coefficient(const lpv::ShGrid& g);
+
+// Appends a quad (its own mesh and draw; corners counter-clockwise seen from its normal's side).
+void add_quad(scene::Scene& s, const std::array<glm::vec3, 4>& corners, glm::vec3 normal,
+              uint32_t material);
+
+// The Cornell box at 32 x 32 through a registry: the direct module's G-buffer, then GI stages
+// that `stages` builds by name after set_frame(inputs), run once.
+struct CornellRegistry {
+    explicit CornellRegistry(vk::Context& context);
+    void run(vk::PipelineCache& pipelines, const std::function<void(rg::RenderGraph&)>& stages);
+
+    vk::Context& context;
+    scene::Scene cornell;
+    scene::GpuScene gpu;
+    mod::Registry registry;
+    direct::DirectLightingModule& direct;
+    lpv::LpvModule& gi;
+    scene::CameraMatrices camera;
+    lpv::FrameInputs inputs;
+    VkExtent2D size{32, 32};
+};
 
 }  // namespace eng::test

@@ -15,6 +15,7 @@
 #include "gpu_fixture.hpp"
 #include "lpv/lpv_math.hpp"
 #include "lpv/lpv_module.hpp"
+#include "lpv_gpu_util.hpp"
 #include "samples/renderer.hpp"
 
 namespace eng::test {
@@ -185,31 +186,14 @@ TEST_F(Sky, ANegativeNonFiniteOrTooBrightSkyIsANamedError) {
 }
 
 TEST_F(Sky, ARegistryBuildTakesTheSkyAsAStageAndTheResolveAsksForIt) {
-    const scene::Scene cornell = scene::cornell_box();
-    scene::GpuScene gpu(context(), cornell);
-    mod::Registry registry(&context());
-    auto& direct = registry.add<direct::DirectLightingModule>(context());
-    auto& gi = registry.add<lpv::LpvModule>(context());
-    gi.settings.sky_light = true;
-    const VkExtent2D size{32, 32};
-    const scene::CameraMatrices camera = scene::camera_matrices(cornell.cameras[0], 1.0f);
-    lpv::FrameInputs in;
-    in.scene = &gpu;
-    in.camera = camera;
-    in.sun = cornell.lights[0];
-    in.sky_radiance = glm::vec3(1.0f);
-    in.resolution = size;
+    CornellRegistry c(context());
+    c.gi.settings.sky_light = true;
+    c.inputs.sky_radiance = glm::vec3(1.0f);
     const auto build = [&](bool with_sky) {
-        rg::RenderGraph graph;
-        direct.set_frame({&gpu, camera, cornell.lights[0], size});
-        registry.build_node(graph, "direct.gbuffer");
-        gi.set_frame(in);
-        registry.build(graph, "gi.sky", with_sky ? "on" : "off");
-        registry.build(graph, "gi", "compute-gather");
-        graph.mark_output(graph.blackboard().image(eng::frame::kIndirect));
-        rg::GraphExecutor executor(context(), pipelines());
-        executor.run(graph.compile());
-        executor.wait_idle();
+        c.run(pipelines(), [&](rg::RenderGraph& graph) {
+            c.registry.build(graph, "gi.sky", with_sky ? "on" : "off");
+            c.registry.build(graph, "gi", "compute-gather");
+        });
     };
     EXPECT_NO_THROW(build(true));
     try {

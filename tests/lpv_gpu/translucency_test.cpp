@@ -9,6 +9,7 @@
 
 #include "gpu_fixture.hpp"
 #include "lpv/lpv_module.hpp"
+#include "lpv_gpu_util.hpp"
 #include "samples/renderer.hpp"
 
 namespace eng::test {
@@ -33,12 +34,7 @@ scene::Scene sheet_before_a_wall() {
     sheet.transmission_color = kTint;
     s.materials.push_back(sheet);
     const auto quad = [&](std::array<glm::vec3, 4> c, glm::vec3 n, uint32_t material) {
-        const uint32_t base = uint32_t(s.vertices.size());
-        for (const glm::vec3& p : c) s.vertices.push_back({p, n});
-        const uint32_t first = uint32_t(s.indices.size());
-        for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) s.indices.push_back(base + i);
-        s.draws.push_back({first, 6, material, uint32_t(s.meshes.size())});
-        s.meshes.push_back({"quad", 1});
+        add_quad(s, c, n, material);
     };
     quad({glm::vec3(-12, 0, 12), glm::vec3(12, 0, 12), glm::vec3(12, 0, -4), glm::vec3(-12, 0, -4)},
          glm::vec3(0, 1, 0), 0);

@@ -31,6 +31,17 @@ VkPipelineColorBlendAttachmentState blend_additive() {
     return s;
 }
 
+VkPipelineColorBlendAttachmentState blend_alpha() {
+    VkPipelineColorBlendAttachmentState s = blend_disabled();
+    s.blendEnable = VK_TRUE;
+    s.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+    s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    s.colorBlendOp = s.alphaBlendOp = VK_BLEND_OP_ADD;
+    return s;
+}
+
 PipelineCache::PipelineCache(Context& context, ShaderLibrary& shaders)
     : context_(context), shaders_(shaders) {}
 

@@ -75,24 +75,10 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                {9, d.acc[3], linear},
                                                {8, half ? d.half_samples : d.indirect}};
             if (!half) walk.push_back({1, d.albedo, point});
-            ctx.begin_pass(0);
-            ctx.bind(ctx.compute_pipeline(half ? "lpv/glossy.half.comp" : "lpv/glossy.comp"), walk);
-            if (half) {
-                ctx.dispatch_threads((r.width + 1) / 2, (r.height + 1) / 2);
-                ctx.end_pass();
-                ctx.begin_pass(1);
-                ctx.bind(ctx.compute_pipeline("lpv/resolve_upsample.glossy.comp"),
-                         {{0, uniforms},
-                          {1, d.albedo, point},
-                          {2, d.normal, point},
-                          {3, d.depth, point},
-                          {4, d.half_samples, point},
-                          {8, d.indirect}});
-            }
-            // The upsampling runs one invocation per 2x2 block too.
-            ctx.dispatch_threads(half ? (r.width + 1) / 2 : r.width,
-                                 half ? (r.height + 1) / 2 : r.height);
-            ctx.end_pass();
+            record_at_resolution(ctx, r, half, half ? "lpv/glossy.half.comp" : "lpv/glossy.comp",
+                                 walk, uniforms, point,
+                                 {"lpv/resolve_upsample.glossy.comp", d.albedo, d.normal, d.depth,
+                                  d.half_samples, d.indirect});
         });
     bb.put(io.indirect, data.indirect);
 }

@@ -107,24 +107,9 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                     volumes.push_back({10 + i, d.bounces[i], linear});
                 }
             }
-            ctx.begin_pass(0);
-            ctx.bind(ctx.compute_pipeline(shader), volumes);
-            if (half) {
-                ctx.dispatch_threads((r.width + 1) / 2, (r.height + 1) / 2);
-                ctx.end_pass();
-                ctx.begin_pass(1);
-                ctx.bind(ctx.compute_pipeline("lpv/resolve_upsample.comp"),
-                         {{0, uniforms},
-                          {1, d.albedo, point},
-                          {2, d.normal, point},
-                          {3, d.depth, point},
-                          {4, d.half_samples, point},
-                          {8, d.out}});
-            }
-            // The upsampling pass runs one invocation per 2x2 block too.
-            ctx.dispatch_threads(half ? (r.width + 1) / 2 : r.width,
-                                 half ? (r.height + 1) / 2 : r.height);
-            ctx.end_pass();
+            record_at_resolution(
+                ctx, r, half, shader, volumes, uniforms, point,
+                {"lpv/resolve_upsample.comp", d.albedo, d.normal, d.depth, d.half_samples, d.out});
         });
     bb.put(io.indirect, data.out);
 }

@@ -1,5 +1,10 @@
 #pragma once
-// Internal to the LPV module: the four volumes of one light volume on the blackboard.
+// Internal to the LPV module: the four volumes of one light volume on the blackboard, and the
+// passes of the nodes that run at the resolve's resolution.
+#include <span>
+#include <string>
+
+#include "engine/graph/node_context.hpp"
 #include "frame.hpp"
 
 namespace lpv {
@@ -35,6 +40,37 @@ inline bool nothing_to_propagate(eng::rg::Blackboard& bb, const Names& names,
     if (propagations > 0) return false;
     publish_accum(bb, names, blackboard_volume(bb, names.injected));
     return true;
+}
+
+// The resolve's and the glossy reflections' passes at Settings::resolve's resolution: `shader`
+// bound with `bindings` at every pixel of `size`, or at one of every 2x2 block and then
+// `upsample` (a build of resolve_upsample.comp) reading its samples into `out`, one invocation
+// per block too.
+struct HalfResolution {
+    std::string upsample;
+    eng::rg::ImageHandle albedo, normal, depth, samples, out;
+};
+inline void record_at_resolution(eng::rg::NodeContext& ctx, VkExtent2D size, bool half,
+                                 const std::string& shader,
+                                 std::span<const eng::rg::Binding> bindings,
+                                 const eng::rg::UniformSlice& uniforms, VkSampler point,
+                                 const HalfResolution& h) {
+    const uint32_t w = half ? (size.width + 1) / 2 : size.width;
+    const uint32_t ht = half ? (size.height + 1) / 2 : size.height;
+    ctx.begin_pass(0);
+    ctx.bind(ctx.compute_pipeline(shader), bindings);
+    ctx.dispatch_threads(w, ht);
+    ctx.end_pass();
+    if (!half) return;
+    ctx.begin_pass(1);
+    ctx.bind(ctx.compute_pipeline(h.upsample), {{0, uniforms},
+                                                {1, h.albedo, point},
+                                                {2, h.normal, point},
+                                                {3, h.depth, point},
+                                                {4, h.samples, point},
+                                                {8, h.out}});
+    ctx.dispatch_threads(w, ht);
+    ctx.end_pass();
 }
 
 }  // namespace lpv

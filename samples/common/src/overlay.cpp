@@ -42,13 +42,7 @@ eng::rg::ImageHandle add_text_panel(eng::rg::RenderGraph& graph, eng::rg::ImageH
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/overlay.vert";
             desc.fragment = "direct/overlay.frag";
-            VkPipelineColorBlendAttachmentState blend = eng::vk::blend_disabled();
-            blend.blendEnable = VK_TRUE;
-            blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-            blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-            blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-            blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-            desc.blend = {blend};
+            desc.blend = {eng::vk::blend_alpha()};
             const auto slice = ctx.uniform_bytes(bytes->data(), bytes->size() * sizeof(Vertex));
             ctx.bind(ctx.graphics_pipeline(desc), {{0, slice}});
             const auto& info = ctx.info(target);

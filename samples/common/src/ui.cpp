@@ -251,13 +251,7 @@ eng::rg::ImageHandle add_ui(eng::rg::RenderGraph& graph, eng::rg::ImageHandle ta
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/ui.vert";
             desc.fragment = "direct/ui.frag";
-            VkPipelineColorBlendAttachmentState blend = eng::vk::blend_disabled();
-            blend.blendEnable = VK_TRUE;
-            blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-            blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-            blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-            blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-            desc.blend = {blend};
+            desc.blend = {eng::vk::blend_alpha()};
             const auto vertices =
                 ctx.uniform_bytes(frame->vertices.data(), frame->vertices.size() * 4);
             const auto indices =

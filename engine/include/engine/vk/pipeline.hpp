@@ -36,6 +36,8 @@ struct VertexInput {
 
 VkPipelineColorBlendAttachmentState blend_disabled();
 VkPipelineColorBlendAttachmentState blend_additive();
+// "Over": source alpha for colour, and alpha accumulates coverage (overlays, UI).
+VkPipelineColorBlendAttachmentState blend_alpha();
 
 struct GraphicsPipelineDesc {
     std::string vertex;
