@@ -71,6 +71,16 @@ TEST(CascadePlacement, AbsurdSettingsAreRefusedByName) {
     s = {};
     s.cell_size = -1.0f;
     EXPECT_THROW(lpv::validate(s), eng::Error);
+    for (uint32_t bounces : {0u, 5u}) {
+        s = {};
+        s.bounces = bounces;
+        try {
+            lpv::validate(s);
+            FAIL() << "accepted " << bounces << " bounces";
+        } catch (const eng::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("bounces"), std::string::npos) << e.what();
+        }
+    }
     EXPECT_THROW(lpv::place_cascades(glm::vec3(0), 0.0f, 4, 32, kScene), eng::Error);
 }
 
@@ -89,6 +99,14 @@ TEST(CascadePlacement, OnlyWhatShapesTheVolumesRebuildsThem) {
     b.sky_light = true;
     EXPECT_FALSE(lpv::same_volumes(a, b)) << "the sky light's volume";
     b.sky_light = false;
+    // The extensions that shape or keep volumes rebuild them.
+    for (auto change : {+[](lpv::Settings& s) { s.glossy = true; },
+                        +[](lpv::Settings& s) { s.translucency = true; },
+                        +[](lpv::Settings& s) { s.bounces = 2; }}) {
+        lpv::Settings c = b;
+        change(c);
+        EXPECT_FALSE(lpv::same_volumes(b, c));
+    }
     b.propagations = 8;
     EXPECT_FALSE(lpv::same_volumes(a, b));
 }

@@ -113,8 +113,9 @@ struct Settings {
     // more re-injects the light that the previous bounce's propagation brought to the geometry
     // volume's covered faces, reflected with the covering surfaces' albedo (from the
     // voxelization, lpv.albedo), as VPLs facing back from those faces (lpv.bounce<k>:
-    // shaders/lpv/bounce.comp), propagates it again with the frame's propagator and adds it to
-    // the accumulation. Costs a propagation per bounce when the volumes are built.
+    // shaders/lpv/bounce.comp) and propagates it again with the frame's propagator; the later
+    // bounces' light adds up in volumes of their own (Names::bounces), which the resolve reads
+    // with their own emitter mask. Costs a propagation per bounce when the volumes are built.
     uint32_t bounces = 1;
 
     bool operator==(const Settings&) const = default;
