@@ -7,6 +7,8 @@ layout(push_constant) uniform Push {
     uint first_index;
     uint vertex_offset;
     uvec2 atlas_size;
+    vec2 origin;  // ImGui's display position and framebuffer scale (samples::UiFrame)
+    vec2 scale;
 } push;
 layout(location = 0) in vec4 v_color;
 layout(location = 1) in vec2 v_uv;

@@ -8,13 +8,15 @@ layout(push_constant) uniform Push {
     uint first_index;
     uint vertex_offset;
     uvec2 atlas_size;
+    vec2 origin;  // ImGui's display position and framebuffer scale (samples::UiFrame)
+    vec2 scale;
 } push;
 layout(location = 0) out vec4 v_color;
 layout(location = 1) out vec2 v_uv;
 
 void main() {
     uint i = (indices[push.first_index + uint(gl_VertexIndex)] + push.vertex_offset) * 5u;
-    vec2 pixel = uintBitsToFloat(uvec2(vertices[i], vertices[i + 1u]));
+    vec2 pixel = (uintBitsToFloat(uvec2(vertices[i], vertices[i + 1u])) - push.origin) * push.scale;
     v_uv = uintBitsToFloat(uvec2(vertices[i + 2u], vertices[i + 3u]));
     // ImGui's colours are sRGB; the target (the tone-mapped frame) is stored as sRGB too, so
     // blend in linear: decode them.

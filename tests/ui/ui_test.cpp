@@ -128,7 +128,15 @@ TEST_F(Ui, TheTimingHistoryKeepsTheLastFramesWithZeroWhereANodeDidNotRun) {
     EXPECT_TRUE(h.times("b").empty());
 }
 
-TEST_F(Ui, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
+class UiScale : public Ui, public ::testing::WithParamInterface<float> {};
+
+TEST_P(UiScale, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
+    // At a framebuffer scale of 2 (a HiDPI screen) ImGui lays out half the pixels and the
+    // window covers twice as many of the target's.
+    const float scale = GetParam();
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(kWidth / scale, kHeight / scale);
+    io.DisplayFramebufferScale = ImVec2(scale, scale);
     samples::RenderSettings s;
     frame(s);
     frame(s);  // a window that sizes itself to its contents shows from its second frame
@@ -150,9 +158,9 @@ TEST_F(Ui, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
     executor.run(graph.compile());
     executor.wait_idle();
     const img::Image image = rb.image();
-    img::write_png(output_dir() / "ui.png", image);
-    // Inside the window's rectangle against the rest.
-    const glm::vec4 box = layout_.at("Settings");
+    img::write_png(output_dir() / ("ui_scale" + std::to_string(int(scale)) + ".png"), image);
+    // Inside the window's rectangle (in the target's pixels) against the rest.
+    const glm::vec4 box = layout_.at("Settings") * scale;
     double inside = 0.0, outside = 0.0;
     size_t n_inside = 0, n_outside = 0;
     for (uint32_t y = 0; y < image.height; ++y) {
@@ -169,14 +177,25 @@ TEST_F(Ui, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
             }
         }
     }
-    std::printf("overlay.ui: %zu commands, window %.0fx%.0f px, mean %.4f inside, %.4f outside\n",
-                ui->commands.size(), double(box.z - box.x), double(box.w - box.y),
-                inside / double(n_inside), outside / double(n_outside));
+    std::printf(
+        "overlay.ui at scale %.0f: %zu commands, window %.0fx%.0f px, mean %.4f inside, %.4f "
+        "outside\n",
+        double(scale), ui->commands.size(), double(box.z - box.x), double(box.w - box.y),
+        inside / double(n_inside), n_outside ? outside / double(n_outside) : 0.0);
     ASSERT_GT(n_inside, 10000u);
-    ASSERT_GT(n_outside, 10000u);
     EXPECT_GT(inside / double(n_inside), 0.01) << "the window and its text are drawn";
     EXPECT_EQ(outside, 0.0) << "nothing is drawn outside the window";
+    if (scale > 1.0f) {
+        EXPECT_GT(box.z - box.x, 600.0f) << "the window covers twice the pixels";
+    } else {
+        ASSERT_GT(n_outside, 10000u);
+    }
 }
+
+INSTANTIATE_TEST_SUITE_P(FramebufferScale, UiScale, ::testing::Values(1.0f, 2.0f),
+                         [](const ::testing::TestParamInfo<float>& p) {
+                             return "x" + std::to_string(int(p.param));
+                         });
 
 }  // namespace
 }  // namespace eng::test

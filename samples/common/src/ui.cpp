@@ -206,6 +206,10 @@ bool settings_window(RenderSettings& s, UiControls& c, const TimingHistory& hist
 std::shared_ptr<const UiFrame> capture_ui(const ImDrawData& data) {
     auto f = std::make_shared<UiFrame>();
     f->display = {data.DisplaySize.x, data.DisplaySize.y};
+    f->origin = {data.DisplayPos.x, data.DisplayPos.y};
+    if (data.FramebufferScale.x > 0.0f && data.FramebufferScale.y > 0.0f) {
+        f->scale = {data.FramebufferScale.x, data.FramebufferScale.y};
+    }
     static_assert(sizeof(ImDrawVert) == 5 * sizeof(uint32_t), "ImDrawVert: pos, uv, col");
     for (int l = 0; l < data.CmdListsCount; ++l) {
         const ImDrawList& list = *data.CmdLists[l];
@@ -219,10 +223,9 @@ std::shared_ptr<const UiFrame> capture_ui(const ImDrawData& data) {
         for (int k = 0; k < list.CmdBuffer.Size; ++k) {
             const ImDrawCmd& cmd = list.CmdBuffer[k];
             if (cmd.UserCallback != nullptr || cmd.ElemCount == 0) continue;
-            const ImVec2 o = data.DisplayPos;
-            f->commands.push_back({glm::vec4(cmd.ClipRect.x - o.x, cmd.ClipRect.y - o.y,
-                                             cmd.ClipRect.z - o.x, cmd.ClipRect.w - o.y),
-                                   index_base + cmd.IdxOffset, cmd.ElemCount,
+            const glm::vec2 lo = (glm::vec2(cmd.ClipRect.x, cmd.ClipRect.y) - f->origin) * f->scale;
+            const glm::vec2 hi = (glm::vec2(cmd.ClipRect.z, cmd.ClipRect.w) - f->origin) * f->scale;
+            f->commands.push_back({glm::vec4(lo, hi), index_base + cmd.IdxOffset, cmd.ElemCount,
                                    vertex_base + cmd.VtxOffset});
         }
     }
@@ -273,8 +276,14 @@ eng::rg::ImageHandle add_ui(eng::rg::RenderGraph& graph, eng::rg::ImageHandle ta
                     glm::vec2 target;
                     uint32_t first_index, vertex_offset;
                     uint32_t atlas_width, atlas_height;
-                } push{glm::vec2(float(extent.width), float(extent.height)), c.first_index,
-                       c.vertex_offset, font->width, font->height};
+                    glm::vec2 origin, scale;
+                } push{glm::vec2(float(extent.width), float(extent.height)),
+                       c.first_index,
+                       c.vertex_offset,
+                       font->width,
+                       font->height,
+                       frame->origin,
+                       frame->scale};
                 ctx.push(push);
                 ctx.draw(c.count);
             }

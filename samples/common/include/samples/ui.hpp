@@ -65,8 +65,11 @@ struct UiFrame {
     };
     std::vector<uint32_t> vertices;  // ImDrawVert: position (2 floats), uv (2 floats), RGBA8
     std::vector<uint32_t> indices;
-    std::vector<Command> commands;
+    std::vector<Command> commands;  // clip rectangles already in the target's pixels
     glm::vec2 display{0.0f};
+    // Vertex positions to the target's pixels: (position - origin) x scale (ImGui's display
+    // position and framebuffer scale, 2 on a HiDPI screen).
+    glm::vec2 origin{0.0f}, scale{1.0f};
 };
 std::shared_ptr<const UiFrame> capture_ui(const ImDrawData& data);
 
