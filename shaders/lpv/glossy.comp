@@ -31,9 +31,9 @@
 // (s + 1) / (s + 2) scales the linear SH band of the read. Where the lobe is wider than 5
 // degrees (to half intensity), two rays, half that angle either side of R in the plane of R and
 // the normal, share the pixel: where the lobe straddles an edge (a wall's top seen in the floor)
-// part of it sees the wall and part the sky. Measured on the truth kit's gallery (tests/truth/README.md): one ray 0.71, two 0.74
-// of correlation; walking or reading in coarser cascades as the cone widens scored 0.55-0.70,
-// their hits half a coarse cell off the wall.
+// part of it sees the wall and part the sky. Measured on the truth kit's gallery (README.md,
+// Extensions): one ray 0.71, two 0.74 of correlation; walking or reading in coarser cascades as
+// the cone widens scored 0.55-0.70, their hits half a coarse cell off the wall.
 //
 // The reflectance is Schlick's Fresnel with the roughness-aware grazing term (f0: 0.04, a
 // metal's base colour), times lpv_specular_fade: roughness 1 is Lambert in this engine (the

@@ -101,6 +101,8 @@ engine_add_shader(lpv/sky_visibility.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f
 engine_add_shader(lpv/sun_visibility.comp VARIANT f16 DEFINES LPV_FORMAT=rgba16f)
 engine_add_shader(lpv/sun_visibility.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f)
 engine_add_shader(lpv/fog.comp)
+engine_add_shader(lpv/fog.comp VARIANT half DEFINES LPV_FOG_HALF=1)
+engine_add_shader(lpv/fog.comp VARIANT upsample DEFINES LPV_FOG_UPSAMPLE=1)
 # Glossy reflections (Settings::glossy): the march along the reflected view ray.
 engine_add_shader(lpv/glossy.comp)
 engine_add_shader(lpv/glossy.comp VARIANT half DEFINES LPV_GLOSSY_HALF=1)

@@ -219,8 +219,10 @@ TEST_F(Sky, FogAttenuatesTheFrameAndScattersTheSunAsTheAnalyticMediumDoes) {
     camera.vertical_fov = 0.9f;
     camera.zfar = 200.0f;
     const float sigma = 0.05f;
-    const auto render = [&](float fog, std::vector<std::string> layers) {
+    const auto render = [&](float fog, std::vector<std::string> layers,
+                            lpv::Resolve resolve = lpv::Resolve::Half) {
         samples::Renderer r(context(), s);
+        r.settings.lpv.resolve = resolve;  // the fog's march too
         r.settings.width = 96;
         r.settings.height = 64;
         r.settings.lpv.intensity = 0.0f;
@@ -235,36 +237,40 @@ TEST_F(Sky, FogAttenuatesTheFrameAndScattersTheSunAsTheAnalyticMediumDoes) {
         return out;
     };
     const auto clear = render(0.0f, {"final", "depth"});
-    const auto foggy = render(sigma, {"final"});
-    const scene::CameraMatrices m = scene::camera_matrices(camera, 96.0f / 64.0f);
-    const float e = s.lights[0].irradiance;
-    size_t pixels = 0;
-    double worst = 0.0;
-    for (uint32_t y = 0; y < 64; ++y) {
-        for (uint32_t x = 0; x < 96; ++x) {
-            const float depth = clear[1].at(x, y)[0];
-            if (depth >= 1.0f) continue;  // the background
-            const glm::vec2 ndc((float(x) + 0.5f) / 96.0f * 2.0f - 1.0f,
-                                (float(y) + 0.5f) / 64.0f * 2.0f - 1.0f);
-            const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, depth, 1.0f);
-            const float d = glm::distance(glm::vec3(w) / w.w, camera.position);
-            const float t = std::exp(-sigma * d);
-            for (int c = 0; c < 3; ++c) {
-                const float frame = clear[0].at(x, y)[c], fogged = foggy[0].at(x, y)[c];
-                ASSERT_TRUE(std::isfinite(fogged));
-                const double v = (fogged - frame * t) / (e / (4.0f * kPi) * (1.0f - t));
-                worst = std::max(worst, std::abs(v - 1.0));
-                EXPECT_GT(v, 0.85) << x << "," << y << " d " << d;
-                EXPECT_LT(v, 1.02) << x << "," << y << " d " << d;
+    // The march at every pixel, and at one of every 2x2 block with each pixel's own attenuation.
+    for (lpv::Resolve resolve : {lpv::Resolve::Full, lpv::Resolve::Half}) {
+        SCOPED_TRACE(resolve == lpv::Resolve::Half ? "half resolution" : "full resolution");
+        const auto foggy = render(sigma, {"final"}, resolve);
+        const scene::CameraMatrices m = scene::camera_matrices(camera, 96.0f / 64.0f);
+        const float e = s.lights[0].irradiance;
+        size_t pixels = 0;
+        double worst = 0.0;
+        for (uint32_t y = 0; y < 64; ++y) {
+            for (uint32_t x = 0; x < 96; ++x) {
+                const float depth = clear[1].at(x, y)[0];
+                if (depth >= 1.0f) continue;  // the background
+                const glm::vec2 ndc((float(x) + 0.5f) / 96.0f * 2.0f - 1.0f,
+                                    (float(y) + 0.5f) / 64.0f * 2.0f - 1.0f);
+                const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, depth, 1.0f);
+                const float d = glm::distance(glm::vec3(w) / w.w, camera.position);
+                const float t = std::exp(-sigma * d);
+                for (int c = 0; c < 3; ++c) {
+                    const float frame = clear[0].at(x, y)[c], fogged = foggy[0].at(x, y)[c];
+                    ASSERT_TRUE(std::isfinite(fogged));
+                    const double v = (fogged - frame * t) / (e / (4.0f * kPi) * (1.0f - t));
+                    worst = std::max(worst, std::abs(v - 1.0));
+                    EXPECT_GT(v, 0.85) << x << "," << y << " d " << d;
+                    EXPECT_LT(v, 1.02) << x << "," << y << " d " << d;
+                }
+                ++pixels;
             }
-            ++pixels;
         }
+        std::printf(
+            "fog over open ground: %zu pixels, in-scattered sun within %.1f %% of the "
+            "analytic medium's\n",
+            pixels, 100.0 * worst);
+        EXPECT_GT(pixels, 1000u);
     }
-    std::printf(
-        "fog over open ground: %zu pixels, in-scattered sun within %.1f %% of the "
-        "analytic medium's\n",
-        pixels, 100.0 * worst);
-    EXPECT_GT(pixels, 1000u);
 }
 
 TEST_F(Sky, FogOutsideItsRangeIsANamedError) {

@@ -50,28 +50,56 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
     }
     struct Data {
         ImageHandle frame, depth, acc[3], sun, out;
+        ImageHandle half_samples;  // Resolve::Half: the march's samples
     };
-    const Data& data = graph.add_compute_node<Data>(
-        node,
-        [&](eng::rg::NodeBuilder& b, Data& d) {
-            d.frame = b.read(bb.image(io.frame));
+    // At the resolve's resolution: at half, the march runs at one pixel of every 2x2 block and
+    // a second pass gives every pixel its own attenuation (shaders/lpv/fog.comp).
+    const bool half = f->settings.resolve == Resolve::Half;
+    const Data& data = graph.add_multipass_node<Data>(
+        node, eng::rg::NodeKind::Compute, half ? 2 : 1,
+        [&](eng::rg::NodeBuilder& node_builder, Data& d) {
+            eng::rg::NodeBuilder b = node_builder.pass(0);
             d.depth = b.read(bb.image(io.depth));
             for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             d.sun = b.read(bb.image(f->names.sun));
+            if (half) {
+                d.half_samples = b.write(b.create_image(
+                    node + ".half",
+                    eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, (r.width + 1) / 2,
+                                                 (r.height + 1) / 2)));
+                b = node_builder.pass(1);
+                b.read(d.depth);
+                b.read(d.half_samples);
+            }
+            d.frame = b.read(bb.image(io.frame));
             d.out = b.write(b.create_image(
                 node, eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, r.width, r.height)));
         },
-        [this, f, r](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, r, half](const Data& d, eng::rg::NodeContext& ctx) {
             const VkSampler point = point_.handle(), linear = linear_.handle();
-            ctx.bind(ctx.compute_pipeline("lpv/fog.comp"), {{0, ctx.uniform(f->uniforms)},
-                                                            {1, d.frame, point},
-                                                            {3, d.depth, point},
-                                                            {4, d.acc[0], linear},
-                                                            {5, d.acc[1], linear},
-                                                            {6, d.acc[2], linear},
-                                                            {7, d.sun, linear},
-                                                            {8, d.out}});
+            const auto uniforms = ctx.uniform(f->uniforms);
+            std::vector<eng::rg::Binding> march{{0, uniforms},
+                                                {3, d.depth, point},
+                                                {4, d.acc[0], linear},
+                                                {5, d.acc[1], linear},
+                                                {6, d.acc[2], linear},
+                                                {7, d.sun, linear},
+                                                {8, half ? d.half_samples : d.out}};
+            if (!half) march.push_back({1, d.frame, point});
+            ctx.begin_pass(0);
+            ctx.bind(ctx.compute_pipeline(half ? "lpv/fog.half.comp" : "lpv/fog.comp"), march);
+            ctx.dispatch_threads(half ? (r.width + 1) / 2 : r.width,
+                                 half ? (r.height + 1) / 2 : r.height);
+            ctx.end_pass();
+            if (!half) return;
+            ctx.begin_pass(1);
+            ctx.bind(ctx.compute_pipeline("lpv/fog.upsample.comp"), {{0, uniforms},
+                                                                     {1, d.frame, point},
+                                                                     {3, d.depth, point},
+                                                                     {4, d.half_samples, point},
+                                                                     {8, d.out}});
             ctx.dispatch_threads(r.width, r.height);
+            ctx.end_pass();
         });
     bb.put(io.frame, data.out);
 }

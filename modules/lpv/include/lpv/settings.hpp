@@ -32,9 +32,10 @@ enum class Propagator {
     GraphicsScatter
 };
 
-// The resolution lpv.resolve evaluates the volumes at: every pixel, or the top-left pixel of
-// every 2x2 block, with an upsampling pass that interpolates along surfaces (normal- and
-// depth-aware; shaders/lpv/resolve_upsample.comp) and applies the albedo at full resolution.
+// The resolution lpv.resolve (and lpv.glossy and lpv.fog with it) evaluates the volumes at:
+// every pixel, or the top-left pixel of every 2x2 block, with an upsampling pass that
+// interpolates along surfaces (normal- and depth-aware; shaders/lpv/resolve_upsample.comp) and
+// applies the albedo at full resolution.
 // Half is the default: the truth kit scores the same to 0.001 (tests/truth/README.md), the
 // image differs from Full by under 3 % of its bright values at 99 % of the pixels at 640x360
 // (at edges and creases), and the resolve costs 0.77x on lavapipe (more on a GPU, where the
@@ -92,8 +93,9 @@ struct Settings {
     // Fog: a homogeneous medium of this extinction coefficient (1/m; 0: none) that scatters
     // all it takes out (albedo 1), evenly in every direction, lit by the sun (through a
     // visibility volume made from the RSM's depth, lpv.sun) and by the LPV's light. lpv.fog
-    // marches every pixel's view ray through the cascades and attenuates the composed frame
-    // (LpvModule::add_fog, after the host's compose). Off by default.
+    // marches every pixel's view ray through the cascades (at the resolve's resolution: at half,
+    // one pixel of every 2x2 block, every pixel with its own attenuation) and attenuates the
+    // composed frame (LpvModule::add_fog, after the host's compose). Off by default.
     float fog = 0.0f;
     // Glossy reflections: every pixel whose roughness is under 1 (the G-buffer's) reflects the
     // LPV's light seen along its reflected view ray, marched through the cascades and stopped by
