@@ -5,6 +5,7 @@
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "frame.hpp"
+#include "volumes.hpp"
 
 namespace lpv {
 
@@ -86,20 +87,15 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
                                                 {7, d.sun, linear},
                                                 {8, half ? d.half_samples : d.out}};
             if (!half) march.push_back({1, d.frame, point});
-            ctx.begin_pass(0);
-            ctx.bind(ctx.compute_pipeline(half ? "lpv/fog.half.comp" : "lpv/fog.comp"), march);
-            ctx.dispatch_threads(half ? (r.width + 1) / 2 : r.width,
-                                 half ? (r.height + 1) / 2 : r.height);
-            ctx.end_pass();
-            if (!half) return;
-            ctx.begin_pass(1);
-            ctx.bind(ctx.compute_pipeline("lpv/fog.upsample.comp"), {{0, uniforms},
-                                                                     {1, d.frame, point},
-                                                                     {3, d.depth, point},
-                                                                     {4, d.half_samples, point},
-                                                                     {8, d.out}});
-            ctx.dispatch_threads(r.width, r.height);
-            ctx.end_pass();
+            // The second pass gives every pixel its own attenuation, so it runs at every pixel.
+            record_at_resolution(ctx, r, half, half ? "lpv/fog.half.comp" : "lpv/fog.comp", march,
+                                 {"lpv/fog.upsample.comp",
+                                  {{0, uniforms},
+                                   {1, d.frame, point},
+                                   {3, d.depth, point},
+                                   {4, d.half_samples, point},
+                                   {8, d.out}},
+                                  false});
         });
     bb.put(io.frame, data.out);
 }

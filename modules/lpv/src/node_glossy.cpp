@@ -76,9 +76,10 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                {8, half ? d.half_samples : d.indirect}};
             if (!half) walk.push_back({1, d.albedo, point});
             record_at_resolution(ctx, r, half, half ? "lpv/glossy.half.comp" : "lpv/glossy.comp",
-                                 walk, uniforms, point,
-                                 {"lpv/resolve_upsample.glossy.comp", d.albedo, d.normal, d.depth,
-                                  d.half_samples, d.indirect});
+                                 walk,
+                                 {"lpv/resolve_upsample.glossy.comp",
+                                  upsample_bindings(uniforms, point, d.albedo, d.normal, d.depth,
+                                                    d.half_samples, d.indirect)});
         });
     bb.put(io.indirect, data.indirect);
 }

@@ -108,8 +108,9 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 }
             }
             record_at_resolution(
-                ctx, r, half, shader, volumes, uniforms, point,
-                {"lpv/resolve_upsample.comp", d.albedo, d.normal, d.depth, d.half_samples, d.out});
+                ctx, r, half, shader, volumes,
+                {"lpv/resolve_upsample.comp", upsample_bindings(uniforms, point, d.albedo, d.normal,
+                                                                d.depth, d.half_samples, d.out)});
         });
     bb.put(io.indirect, data.out);
 }

@@ -3,6 +3,7 @@
 // passes of the nodes that run at the resolve's resolution.
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/graph/node_context.hpp"
 #include "frame.hpp"
@@ -42,35 +43,40 @@ inline bool nothing_to_propagate(eng::rg::Blackboard& bb, const Names& names,
     return true;
 }
 
-// The resolve's and the glossy reflections' passes at Settings::resolve's resolution: `shader`
-// bound with `bindings` at every pixel of `size`, or at one of every 2x2 block and then
-// `upsample` (a build of resolve_upsample.comp) reading its samples into `out`, one invocation
-// per block too.
-struct HalfResolution {
-    std::string upsample;
-    eng::rg::ImageHandle albedo, normal, depth, samples, out;
+// The passes of the nodes that run at Settings::resolve's resolution (lpv.resolve, lpv.glossy,
+// lpv.fog): `shader` bound with `bindings` at every pixel of `size`, or at one of every 2x2
+// block and then the second pass reading its samples, itself at every pixel or (per_block) one
+// invocation per block.
+struct SecondPass {
+    std::string shader;
+    std::vector<eng::rg::Binding> bindings;
+    bool per_block = true;
 };
 inline void record_at_resolution(eng::rg::NodeContext& ctx, VkExtent2D size, bool half,
                                  const std::string& shader,
                                  std::span<const eng::rg::Binding> bindings,
-                                 const eng::rg::UniformSlice& uniforms, VkSampler point,
-                                 const HalfResolution& h) {
-    const uint32_t w = half ? (size.width + 1) / 2 : size.width;
-    const uint32_t ht = half ? (size.height + 1) / 2 : size.height;
+                                 const SecondPass& second) {
+    const uint32_t bw = (size.width + 1) / 2, bh = (size.height + 1) / 2;
     ctx.begin_pass(0);
     ctx.bind(ctx.compute_pipeline(shader), bindings);
-    ctx.dispatch_threads(w, ht);
+    ctx.dispatch_threads(half ? bw : size.width, half ? bh : size.height);
     ctx.end_pass();
     if (!half) return;
     ctx.begin_pass(1);
-    ctx.bind(ctx.compute_pipeline(h.upsample), {{0, uniforms},
-                                                {1, h.albedo, point},
-                                                {2, h.normal, point},
-                                                {3, h.depth, point},
-                                                {4, h.samples, point},
-                                                {8, h.out}});
-    ctx.dispatch_threads(w, ht);
+    ctx.bind(ctx.compute_pipeline(second.shader), second.bindings);
+    ctx.dispatch_threads(second.per_block ? bw : size.width, second.per_block ? bh : size.height);
     ctx.end_pass();
+}
+
+// The bindings of resolve_upsample.comp's builds (the resolve's and the glossy reflections').
+inline std::vector<eng::rg::Binding> upsample_bindings(const eng::rg::UniformSlice& uniforms,
+                                                       VkSampler point, eng::rg::ImageHandle albedo,
+                                                       eng::rg::ImageHandle normal,
+                                                       eng::rg::ImageHandle depth,
+                                                       eng::rg::ImageHandle samples,
+                                                       eng::rg::ImageHandle out) {
+    return {{0, uniforms},     {1, albedo, point},  {2, normal, point},
+            {3, depth, point}, {4, samples, point}, {8, out}};
 }
 
 }  // namespace lpv
