@@ -503,7 +503,15 @@ int run(const Options& o) {
         {"translucency (--translucency on)",
          [](samples::RenderSettings& r) { r.lpv.translucency = true; },
          {},
-         "translucency"}};
+         "translucency"},
+        // No node of its own either: the propagation node's time with it (the default step's in
+        // the off column's GI).
+        {"direction-preserving propagation (--propagation direction-preserving)",
+         [](samples::RenderSettings& r) {
+             r.lpv.propagation = lpv::Propagation::DirectionPreserving;
+         },
+         {"lpv.propagate"},
+         "direction_preserving"}};
     for (const Extension& x : extension_list) {
         samples::Renderer off(context, scene), on(context, scene);
         off.settings = on.settings = bench.base;

@@ -118,16 +118,21 @@ TEST(Occlusion, AClosedBoxsAccumulatedLightConvergesAsPropagationsGrow) {
     // cells) the accumulation stops growing; with the uncompensated 2-band clamp and walls that
     // passed a quarter of the light it grew 1.44x from 16 to 32 propagations. (A box of 16
     // cells needs 32: measured 1.29x from 16 to 32, 1.04x from 32 to 64.)
+    // The direction-preserving step's bundles are absorbed by the walls alike.
     const ClosedBox box = closed_box();
-    std::map<int, double> total;
-    for (int iterations : {8, 16, 32, 64}) {
-        total[iterations] =
-            lpv::total_flux(lpv::propagate(box.injected, box.gv, iterations, true)).r;
-        std::printf("closed box, %2d propagations: accumulated flux %.4f\n", iterations,
-                    total[iterations]);
+    for (auto mode : {lpv::PropagationMode::pencil, lpv::PropagationMode::direction_preserving}) {
+        std::map<int, double> total;
+        for (int iterations : {8, 16, 32, 64}) {
+            total[iterations] =
+                lpv::total_flux(lpv::propagate(box.injected, box.gv, iterations, true,
+                                               lpv::PropagationForm::gather, mode))
+                    .r;
+            std::printf("closed box, mode %d, %2d propagations: accumulated flux %.4f\n", int(mode),
+                        iterations, total[iterations]);
+        }
+        EXPECT_NEAR(total[32] / total[16], 1.0, 0.10) << int(mode);
+        EXPECT_NEAR(total[64] / total[32], 1.0, 0.02) << int(mode);
     }
-    EXPECT_NEAR(total[32] / total[16], 1.0, 0.10);
-    EXPECT_NEAR(total[64] / total[32], 1.0, 0.02);
     // Nothing leaves: no light outside the box.
     const ShGrid acc = lpv::propagate(box.injected, box.gv, 32, true);
     double outside = 0;

@@ -73,7 +73,7 @@ constexpr double measured_max_ratio = 1.14091;
 
 // S(n) / F through the shared functions, with or without the clamp.
 // The paper's standard step evaluates the intensity at the face centres' directions, the
-// direction-preserving step over the faces (at their pencils).
+// pencil step over the faces (at their pencils).
 double quadrature_ratio(glm::vec3 n, bool clamp,
                         lpv::PropagationMode mode = lpv::PropagationMode::standard) {
     const glm::vec4 c = sh::vpl_coeffs(n, 1.0f);
@@ -97,7 +97,7 @@ ShGrid single_vpl(int n, glm::ivec3 cell, glm::vec3 normal, glm::vec3 flux) {
 
 TEST(Propagation, UnclampedFaceQuadratureConservesFluxExactly) {
     std::mt19937 rng(21);
-    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving})
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::pencil})
         for (int trial = 0; trial < 100; ++trial)
             EXPECT_NEAR(quadrature_ratio(lpv::test::random_unit(rng), false, mode), 1.0, 1e-6);
 }
@@ -151,12 +151,13 @@ TEST(Propagation, ClampCompensationIsTheInverseGainOfTheClampedIntegral) {
 TEST(Propagation, OneCompensatedStepKeepsAVplsFluxToTheQuadratureError) {
     // A VPL's lobe has g = 2, compensated by 8/9: one open step carries the clamped 30-face
     // quadrature of the lobe times 8/9. For the standard step that is [0.9899, 1.0142] of the
-    // flux (the derivation's measured bounds times 8/9); the direction-preserving step's face
-    // averages clamp a little less, compensated with the pencil's length (measured below over
-    // random normals: 0.989 .. 1.012).
+    // flux (the derivation's measured bounds times 8/9); the pencil step's face averages clamp
+    // a little less, compensated with the pencil's length (measured below over random normals:
+    // 0.989 .. 1.012). The direction-preserving step sends a third of a VPL's flux as a bundle
+    // (exactly: its shares sum to 1) and the rest with the pencil step.
     std::mt19937 rng(4);
     const GvGrid open(32, 1.0f, glm::vec3(0.0f));
-    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::pencil}) {
         for (int trial = 0; trial < 12; ++trial) {
             const glm::vec3 n = lpv::test::random_unit(rng);
             const glm::vec3 flux(1.0f, 2.5f, 0.25f);
@@ -178,9 +179,23 @@ TEST(Propagation, OneCompensatedStepKeepsAVplsFluxToTheQuadratureError) {
     double lo = 10.0, hi = 0.0;
     for (int trial = 0; trial < 20000; ++trial) {
         const glm::vec3 n = lpv::test::random_unit(rng);
-        const double r = quadrature_ratio(n, true, lpv::PropagationMode::direction_preserving) *
-                         sh::clamp_compensation(sh::vpl_coeffs(n, 1.0f),
-                                                sh::LPV_PROPAGATION_DIRECTION_PRESERVING);
+        const double r =
+            quadrature_ratio(n, true, lpv::PropagationMode::pencil) *
+            sh::clamp_compensation(sh::vpl_coeffs(n, 1.0f), sh::LPV_PROPAGATION_PENCIL);
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+    }
+    std::printf("pencil step of a VPL: %.4f .. %.4f of its flux\n", lo, hi);
+    EXPECT_GE(lo, 0.985);
+    EXPECT_LE(hi, 1.015);
+    lo = 10.0, hi = 0.0;
+    const GvGrid open_small(8, 1.0f, glm::vec3(0.0f));
+    for (int trial = 0; trial < 200; ++trial) {
+        const ShGrid injected =
+            single_vpl(8, glm::ivec3(4), lpv::test::random_unit(rng), glm::vec3(1.0f));
+        ShGrid step;
+        lpv::propagate_step(injected, open_small, step, lpv::PropagationMode::direction_preserving);
+        const double r = lpv::total_flux(step).r;
         lo = std::min(lo, r);
         hi = std::max(hi, r);
     }
@@ -196,7 +211,8 @@ TEST(Propagation, LaterOpenStepsChangeTheFluxByLessThanTheFixedPointBound) {
     std::mt19937 rng(8);
     const GvGrid open(40, 1.0f, glm::vec3(0.0f));
     double lo = 10.0, hi = 0.0;
-    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::pencil,
+                      lpv::PropagationMode::direction_preserving}) {
         for (int trial = 0; trial < 4; ++trial) {
             ShGrid current =
                 single_vpl(40, glm::ivec3(20), lpv::test::random_unit(rng), glm::vec3(1.0f));
@@ -231,14 +247,16 @@ double mean_distance(const ShGrid& grid, glm::ivec3 from) {
     return weighted / flux;
 }
 
-TEST(Propagation, DirectionPreservingLightTravelsOnWhereStandardLightDiffuses) {
+TEST(Propagation, PencilLightTravelsOnWhereStandardLightDiffuses) {
     // A VPL in the open, 16 steps: a ballistic beam would be 16 cells away. The standard step
     // turns 4/5 of a beam's light sideways every step, so its light random-walks (mean distance
-    // ~ sqrt(steps)); the direction-preserving step keeps the direction it crossed a face in.
+    // ~ sqrt(steps)); the pencil step keeps the direction it crossed a face in, and the
+    // direction-preserving step keeps its collimated part's direction exactly.
     const GvGrid open(48, 1.0f, glm::vec3(0.0f));
     const glm::ivec3 at(24, 24, 24);
     std::map<lpv::PropagationMode, double> distance;
-    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::pencil,
+                      lpv::PropagationMode::direction_preserving}) {
         ShGrid current = single_vpl(48, at, glm::normalize(glm::vec3(2, 1, 0)), glm::vec3(1.0f));
         for (int it = 0; it < 16; ++it) {
             ShGrid next;
@@ -249,23 +267,29 @@ TEST(Propagation, DirectionPreservingLightTravelsOnWhereStandardLightDiffuses) {
         EXPECT_NEAR(lpv::total_flux(current).r, 1.0, 0.05);
     }
     const double standard = distance[lpv::PropagationMode::standard];
+    const double pencil = distance[lpv::PropagationMode::pencil];
     const double preserving = distance[lpv::PropagationMode::direction_preserving];
-    std::printf("mean distance after 16 steps: standard %.2f cells, direction-preserving %.2f\n",
-                standard, preserving);
-    EXPECT_LT(standard, 5.0);    // measured 4.3
-    EXPECT_GT(preserving, 7.5);  // measured 8.1
+    std::printf(
+        "mean distance after 16 steps: standard %.2f cells, pencil %.2f, direction-preserving "
+        "%.2f\n",
+        standard, pencil, preserving);
+    EXPECT_LT(standard, 5.0);  // measured 4.3
+    EXPECT_GT(pencil, 7.5);    // measured 8.1
+    EXPECT_GT(preserving, pencil + 1.0);
 }
 
-TEST(Propagation, ABeamThroughADoorwayFallsShortOfWhereTheGeometrySaysToday) {
+TEST(Propagation, ABeamThroughADoorwayLandsWhereTheGeometrySays) {
     // A VPL aimed up through a doorway in a wall: behind the wall its light should go on along
-    // the lines from the VPL through the doorway (the goal of the paper's first extension). Today
-    // neither step does: both spread it around the doorway's height, the direction-preserving one
-    // a little higher. This test asserts what they do, so that a step that gets the beam there
-    // has to update it. The geometric answer: the cosine-weighted mean
-    // height at which those lines cross the plane x = kProbe (rays from the VPL's position
-    // through every point of the doorway). The propagated answer: the flux-weighted mean height
-    // of the accumulated light in the slab of cells at x = kProbe.
-    constexpr int n = 40, kWall = 12, kProbe = 22, iterations = 32;
+    // the lines from the VPL through the doorway (the goal of the paper's first extension). The
+    // geometric answer: the cosine-weighted mean height at which those lines cross the plane
+    // x = kProbe (rays from the VPL's position through every point of the doorway). The
+    // propagated answer: the flux-weighted mean height of the accumulated light in the slab of
+    // cells at x = kProbe. The standard and pencil steps spread the light around the doorway's
+    // height (10.9 and 12.3 cells against 19.4); the direction-preserving step keeps the
+    // collimated light's direction and lands it within a fifth of a cell. 64 iterations: the
+    // beam rises 36 degrees, so a step moves it 1 / (1 + tan 36) = 0.58 cells along x and it
+    // needs 31 steps to reach the probe; 64 let the light behind it arrive too.
+    constexpr int n = 40, kWall = 12, kProbe = 22, iterations = 64;
     const glm::ivec3 source(4, 6, 20);
     const int door_lo = 10, door_hi = 13;  // cells y in [10, 13] and z in [18, 21] are open
     GvGrid gv(n, 1.0f, glm::vec3(0.0f));
@@ -297,7 +321,8 @@ TEST(Propagation, ABeamThroughADoorwayFallsShortOfWhereTheGeometrySaysToday) {
     }
     const double geometric = height / weight - 0.5;  // in cell indices (centre at j + 0.5)
     std::map<lpv::PropagationMode, double> landed;
-    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::direction_preserving}) {
+    for (auto mode : {lpv::PropagationMode::standard, lpv::PropagationMode::pencil,
+                      lpv::PropagationMode::direction_preserving}) {
         const ShGrid acc = lpv::propagate(single_vpl(n, source, aim, glm::vec3(1.0f)), gv,
                                           iterations, true, lpv::PropagationForm::gather, mode);
         double flux = 0.0, weighted = 0.0;
@@ -311,15 +336,54 @@ TEST(Propagation, ABeamThroughADoorwayFallsShortOfWhereTheGeometrySaysToday) {
         landed[mode] = weighted / flux;
     }
     const double standard = landed[lpv::PropagationMode::standard];
+    const double pencil = landed[lpv::PropagationMode::pencil];
     const double preserving = landed[lpv::PropagationMode::direction_preserving];
     std::printf(
         "beam through a doorway, mean height 10 cells behind it: geometry %.2f, "
-        "direction-preserving %.2f, standard %.2f (cells)\n",
-        geometric, preserving, standard);
+        "direction-preserving %.2f, pencil %.2f, standard %.2f (cells)\n",
+        geometric, preserving, pencil, standard);
     EXPECT_NEAR(geometric, 19.38, 0.01);
-    EXPECT_NEAR(preserving, 10.85, 0.3);  // the goal: within a cell or two of the geometry
-    EXPECT_NEAR(standard, 10.38, 0.3);
-    EXPECT_GT(preserving, standard);
+    EXPECT_NEAR(preserving, geometric, 0.5);  // measured 19.24
+    EXPECT_NEAR(pencil, 12.33, 0.3);
+    EXPECT_NEAR(standard, 10.91, 0.3);
+}
+
+TEST(Propagation, ACollimatedBundleKeepsItsDirectionAndMovesAlongIt) {
+    // A single direction D (coefficients flux * sh_dir(D)): all of it is a bundle, whatever the
+    // threshold. Each step moves its light by D / |D|_1 on average (a cell along the axes, in
+    // the shares of D's components) and keeps it a single direction along D.
+    const GvGrid open(40, 1.0f, glm::vec3(0.0f));
+    const glm::ivec3 at(4, 4, 20);
+    const glm::vec3 d = glm::normalize(glm::vec3(3.0f, 2.0f, -1.0f));
+    ShGrid current(40, 1.0f, glm::vec3(0.0f));
+    current.r[current.index(at)] = sh::sh_dir(d);
+    current.g[current.index(at)] = sh::sh_dir(d);
+    current.b[current.index(at)] = sh::sh_dir(d);
+    constexpr int steps = 12;
+    for (int it = 0; it < steps; ++it) {
+        ShGrid next;
+        lpv::propagate_step(current, open, next, lpv::PropagationMode::direction_preserving);
+        current = std::move(next);
+    }
+    glm::dvec3 centroid(0.0);
+    double flux = 0.0;
+    glm::dvec4 sum(0.0);
+    for (int k = 0; k < 40; ++k)
+        for (int j = 0; j < 40; ++j)
+            for (int i = 0; i < 40; ++i) {
+                const glm::vec4 c = current.r[current.index(glm::ivec3(i, j, k))];
+                flux += c.x;
+                centroid += double(c.x) * glm::dvec3(i, j, k);
+                sum += glm::dvec4(c);
+            }
+    centroid = centroid / flux - glm::dvec3(at);
+    const glm::dvec3 expected =
+        double(steps) * glm::dvec3(d) / double(glm::dot(glm::abs(d), glm::vec3(1.0f)));
+    EXPECT_NEAR(flux, sh::LPV_SH_C0, 1e-5);  // the flux is kept
+    EXPECT_LT(glm::length(centroid - expected), 1e-3);
+    // The summed light is still the single direction D: sh_dir(D) times its flux.
+    const glm::dvec4 single = glm::dvec4(sh::sh_dir(d)) * (flux / sh::LPV_SH_C0);
+    EXPECT_LT(glm::length(sum - single), 1e-5);
 }
 
 TEST(Propagation, LightMovesOneCellPerStepAndNotBehindTheLobe) {

@@ -91,6 +91,58 @@ TEST_P(SparseLight, MatchesTheCpuReference) {
     EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(v.injected).r);
 }
 
+// The other propagation steps (Settings::propagation) in every variant, 8 iterations: the
+// standard step, and the direction-preserving one, whose bundles the gather forms may not
+// precompensate (propagate.glsl).
+class Modes : public GpuTest,
+              public ::testing::WithParamInterface<std::tuple<std::string, lpv::Propagation>> {};
+
+TEST_P(Modes, MatchTheCpuReference) {
+    const auto& [variant, propagation] = GetParam();
+    constexpr int iterations = 8;
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = uint32_t(iterations);
+    module.settings.propagation = propagation;
+    const RandomVolume v = random_volume(32, 5);
+    std::string node = variant;
+    if (variant == "compute-scatter-int") {
+        node = "compute-scatter";
+        module.settings.atomics = lpv::Atomics::FixedPoint;
+        const glm::vec3 f = lpv::total_flux(v.injected);
+        module.settings.max_flux = std::max({f.r, f.g, f.b});
+    }
+    module.settings.propagator = lpv::parse_propagator(node);
+    const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
+    const auto mode = propagation == lpv::Propagation::Standard
+                          ? lpv::PropagationMode::standard
+                          : lpv::PropagationMode::direction_preserving;
+    const lpv::ShGrid cpu =
+        lpv::propagate(v.injected, v.gv, iterations, true, lpv::PropagationForm::gather, mode);
+    const bool fixed = variant == "compute-scatter-int";
+    const double largest = largest_coefficient(cpu);
+    const double per_coefficient = fixed ? coefficient_error(gpu, cpu, 1e-3 * largest, 1e-3)
+                                         : coefficient_error(gpu, cpu, 1e-6 * largest, 1e-4);
+    EXPECT_LE(per_coefficient, 1.0) << variant;
+    // And the step is not the default's: the volumes differ from the pencil step's by far more.
+    const lpv::ShGrid pencil = lpv::propagate(v.injected, v.gv, iterations, true);
+    EXPECT_GT(relative_error(pencil, cpu), 1e-2);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, Modes,
+    ::testing::Combine(
+        ::testing::Values("compute-gather", "compute-scatter", "compute-scatter-int",
+                          "compute-scatter-slots", "graphics-gather", "graphics-scatter"),
+        ::testing::Values(lpv::Propagation::Standard, lpv::Propagation::DirectionPreserving)),
+    [](const ::testing::TestParamInfo<std::tuple<std::string, lpv::Propagation>>& param) {
+        std::string variant = std::get<0>(param.param);
+        std::replace(variant.begin(), variant.end(), '-', '_');
+        return variant + (std::get<1>(param.param) == lpv::Propagation::Standard
+                              ? "_standard"
+                              : "_direction_preserving");
+    });
+
 std::string name(const ::testing::TestParamInfo<std::tuple<std::string, int>>& info) {
     std::string variant = std::get<0>(info.param);
     std::replace(variant.begin(), variant.end(), '-', '_');

@@ -25,6 +25,10 @@ struct Frame {
     const char* format_suffix() const {
         return settings.format == VolumeFormat::Float32 ? "f32" : "f16";
     }
+    // "dp." for the direction-preserving step's builds of the propagation shaders, else "".
+    const char* propagation_prefix() const {
+        return settings.propagation == Propagation::DirectionPreserving ? "dp." : "";
+    }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
     // The volumes a frame keeps for reuse: the accumulation's four, the sky light's and the fog's

@@ -542,6 +542,7 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     }
     uint32_t flags = 0;
     if (settings.occlusion) flags |= kFlagOcclusion;
+    if (settings.propagation == Propagation::Pencil) flags |= kFlagPencil;
     if (settings.propagation == Propagation::DirectionPreserving) flags |= kFlagDirectionPreserving;
     if (settings.emitter_mask) flags |= kFlagEmitterMask;
     if (inputs.depth == DepthConvention::Reversed) flags |= kFlagReversedDepth;

@@ -156,10 +156,11 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
             }
             ctx.end_pass();
             const auto uniforms = ctx.uniform(f->uniforms);
-            const std::string format = f->format_suffix();
-            const auto& first =
-                ctx.compute_pipeline("lpv/propagate_gather.first." + format + ".comp");
-            const auto& later = ctx.compute_pipeline("lpv/propagate_gather." + format + ".comp");
+            const std::string build = f->propagation_prefix() + std::string(f->format_suffix());
+            const auto& first = ctx.compute_pipeline(std::string("lpv/propagate_gather.") +
+                                                     f->propagation_prefix() + "first." +
+                                                     f->format_suffix() + ".comp");
+            const auto& later = ctx.compute_pipeline("lpv/propagate_gather." + build + ".comp");
             for (uint32_t k = 0; k < k_count; ++k) {
                 ctx.begin_pass(1 + 2 * k);
                 d.tiles.record_list(ctx, uniforms, "lpv/propagate_tiles.comp", k);
@@ -286,7 +287,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                 ctx.begin_pass(1 + 2 * k);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline(std::string("lpv/scatter_slots.") +
-                                                  f->format_suffix() + ".comp"),
+                                                  f->propagation_prefix() + f->format_suffix() +
+                                                  ".comp"),
                              {{0, uniforms}, {1, d.gv}, {2, d.cur[k]}, {3, d.slots}, {4, d.acc}});
                     ctx.dispatch_threads(n * count, n, n);
                 } else {
@@ -300,7 +302,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                              {{0, uniforms}, {1, d.slots}, {2, d.next[k]}});
                     ctx.dispatch_threads(n * count, n, n);
                 } else {
-                    ctx.bind(ctx.compute_pipeline("lpv/propagate_scatter." + suffix),
+                    ctx.bind(ctx.compute_pipeline("lpv/propagate_scatter." +
+                                                  std::string(f->propagation_prefix()) + suffix),
                              {{0, uniforms},
                               {1, d.gv},
                               {2, d.cur[k]},

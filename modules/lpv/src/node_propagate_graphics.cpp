@@ -111,12 +111,13 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/layer.vert";
             desc.geometry = "lpv/layer.geom";
-            desc.fragment = "lpv/propagate_gather.frag";
+            desc.fragment = std::string("lpv/propagate_gather.") + f->propagation_prefix() + "frag";
             // Every fragment overwrites its cell of the next volume and adds to the accumulation.
             desc.blend.assign(kVolumeImages, eng::vk::blend_disabled());
             desc.blend.resize(2 * kVolumeImages, eng::vk::blend_additive());
             eng::vk::GraphicsPipelineDesc first = desc;
-            first.fragment = "lpv/propagate_gather.first.frag";
+            first.fragment =
+                std::string("lpv/propagate_gather.") + f->propagation_prefix() + "first.frag";
             record_passes(ctx, d, first, desc, point_.handle(), f->uniforms, 3,
                           n);  // a triangle per slice
         });
@@ -139,7 +140,8 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, cons
         [this, f, n, count](const GraphicsPropagation& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/propagate_scatter.vert";
-            desc.geometry = "lpv/propagate_scatter.geom";
+            desc.geometry =
+                std::string("lpv/propagate_scatter.") + f->propagation_prefix() + "geom";
             desc.fragment = "lpv/propagate_scatter.frag";
             desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             // Several sources write one destination: blending sums them (in primitive order).

@@ -1,5 +1,7 @@
 #include "samples/gi_options.hpp"
 
+#include <initializer_list>
+#include <string>
 #include <utility>
 
 #include "engine/util/error.hpp"
@@ -8,13 +10,16 @@ namespace samples {
 
 namespace {
 
-// The value of option `option` named `value` among two; an error naming both otherwise.
+// The value of option `option` named `value` among `choices`; an error naming them otherwise.
 template <typename E>
-E one_of(const char* option, const std::string& value, std::pair<const char*, E> a,
-         std::pair<const char*, E> b) {
-    if (value == a.first) return a.second;
-    if (value == b.first) return b.second;
-    eng::fail("{}: '{}' is not {} or {}", option, value, a.first, b.first);
+E one_of(const char* option, const std::string& value,
+         std::initializer_list<std::pair<const char*, E>> choices) {
+    std::string names;
+    for (const auto& [name, e] : choices) {
+        if (value == name) return e;
+        names += names.empty() ? name : std::string(", ") + name;
+    }
+    eng::fail("{}: '{}' is not one of {}", option, value, names);
 }
 
 }  // namespace
@@ -52,13 +57,16 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
     });
     cli.option("--damping", "on|off", "light-bleeding damping at resolve [off]",
                [&](const std::string& v) { r.lpv.damping = Cli::to_bool("--damping", v); });
-    cli.option("--propagation", "standard|direction-preserving",
-               "how a step reprojects the light crossing a face: onto the face's normal (the "
-               "paper's) or along the direction it crossed in [direction-preserving]",
+    cli.option("--propagation", "standard|pencil|direction-preserving",
+               "how a step moves the light crossing a face: onto the face's normal (the "
+               "paper's), as the pencil of directions that crossed it, or with its collimated "
+               "part kept in its exact direction (the paper's first extension) [pencil]",
                [&](const std::string& v) {
-                   r.lpv.propagation = one_of(
-                       "--propagation", v, std::pair{"standard", lpv::Propagation::Standard},
-                       std::pair{"direction-preserving", lpv::Propagation::DirectionPreserving});
+                   r.lpv.propagation = one_of<lpv::Propagation>(
+                       "--propagation", v,
+                       {{"standard", lpv::Propagation::Standard},
+                        {"pencil", lpv::Propagation::Pencil},
+                        {"direction-preserving", lpv::Propagation::DirectionPreserving}});
                });
     cli.option(
         "--emitter-mask", "on|off",
@@ -72,8 +80,9 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "resolution of the indirect light's resolve: every pixel, or every 2x2 block "
                "interpolated along surfaces [half]",
                [&](const std::string& v) {
-                   r.lpv.resolve = one_of("--resolve", v, std::pair{"full", lpv::Resolve::Full},
-                                          std::pair{"half", lpv::Resolve::Half});
+                   r.lpv.resolve = one_of<lpv::Resolve>(
+                       "--resolve", v,
+                       {{"full", lpv::Resolve::Full}, {"half", lpv::Resolve::Half}});
                });
     cli.option("--sky-light", "on|off",
                "light from a uniform sky: what every cell sees of it through the scene (the "
@@ -108,8 +117,9 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
     cli.option("--occlusion", "on|off", "geometry volume blocks propagation [on]",
                [&](const std::string& v) { r.lpv.occlusion = Cli::to_bool("--occlusion", v); });
     cli.option("--volume-format", "f16|f32", "LPV volume storage [f16]", [&](const std::string& v) {
-        r.lpv.format = one_of("--volume-format", v, std::pair{"f16", lpv::VolumeFormat::Float16},
-                              std::pair{"f32", lpv::VolumeFormat::Float32});
+        r.lpv.format = one_of<lpv::VolumeFormat>(
+            "--volume-format", v,
+            {{"f16", lpv::VolumeFormat::Float16}, {"f32", lpv::VolumeFormat::Float32}});
     });
     cli.option("--atomics", "auto|float|fixed-point",
                "adds of compute injection, voxelization and scatter: float atomics where the "

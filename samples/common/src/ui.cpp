@@ -136,7 +136,7 @@ bool settings_window(RenderSettings& s, UiControls& c, const TimingHistory& hist
             gi.propagator = lpv::all_propagators()[size_t(propagator)];
         }
         int mode = int(gi.propagation);
-        if (ui.combo("propagation", mode, {"standard", "direction-preserving"})) {
+        if (ui.combo("propagation", mode, {"standard", "pencil", "direction-preserving"})) {
             gi.propagation = lpv::Propagation(mode);
         }
         ui.slider("cascades", gi.cascades, 1, 8);

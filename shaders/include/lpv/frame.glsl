@@ -10,9 +10,10 @@
 #define LPV_MAX_CASCADES 8
 #define LPV_FLAG_OCCLUSION 1u
 // 2u: unused (damping is a build of the resolve shader, resolve.comp)
-#define LPV_FLAG_DIRECTION_PRESERVING 4u  // lpv_math.h: LPV_PROPAGATION_*
+#define LPV_FLAG_PENCIL 4u                // lpv_math.h: LPV_PROPAGATION_*
 #define LPV_FLAG_EMITTER_MASK 8u          // lpv_math.h: masked_irradiance
 #define LPV_FLAG_REVERSED_DEPTH 16u       // the G-buffer depth is reversed-Z (resolve)
+#define LPV_FLAG_DIRECTION_PRESERVING 32u // lpv_math.h: LPV_PROPAGATION_*
 
 struct LpvCascade {
     vec4 origin_cell;        // xyz: world min corner, w: cell size
@@ -37,7 +38,12 @@ layout(std140, binding = 0) uniform LpvFrame {
 
 int lpv_n() { return int(lpv.dims.x); }
 // The propagation mode of lpv_math.h (LPV_PROPAGATION_*).
-int lpv_propagation_mode() { return (lpv.dims.w & LPV_FLAG_DIRECTION_PRESERVING) != 0u ? 1 : 0; }
+// (0 standard, 1 pencil, 2 direction-preserving: this file comes before lpv_math.h, which names
+// them.)
+int lpv_propagation_mode() {
+    if ((lpv.dims.w & LPV_FLAG_DIRECTION_PRESERVING) != 0u) return 2;
+    return (lpv.dims.w & LPV_FLAG_PENCIL) != 0u ? 1 : 0;
+}
 int lpv_cascades() { return int(lpv.dims.y); }
 bool lpv_inside(ivec3 cell) { return all(greaterThanEqual(cell, ivec3(0))) && all(lessThan(cell, ivec3(lpv_n()))); }
 ivec3 lpv_texel(int c, ivec3 cell) { return ivec3(c * lpv_n() + cell.x, cell.y, cell.z); }

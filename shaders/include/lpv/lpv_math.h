@@ -181,19 +181,22 @@ LPV_FN float gv_visibility(float coverage) {
 //    the face's solid angle, reprojected into a VPL on the face's normal (the front face: d; a
 //    side face: its tangent t, 90 degrees from d), so that 4/5 of a beam's light turns sideways
 //    every step;
-//  - direction-preserving: the source's intensity integrated over the face (exact for a 2-band
+//  - pencil (the default): the source's intensity integrated over the face (exact for a 2-band
 //    function: <c, sh_dir(pencil)> W_f), kept as that pencil of light, the SH projection of what
 //    crosses the face (pi F (C0, C1 pencil)), instead of a cosine lobe around a normal: a beam
 //    keeps going where it went. Measured in the open (tests/lpv/propagation_test.cpp): after 16
 //    steps a beam's light is on average 8.1 cells from its source instead of 4.3 (a ballistic
 //    beam: 16), so light reaches receivers several cells away instead of diffusing around its
-//    emitter.
+//    emitter;
+//  - direction-preserving: the pencil step for the diffuse part of a cell's light, and its
+//    collimated part kept in its exact direction (beam_split, below).
 const int LPV_PROPAGATION_STANDARD = 0;
-const int LPV_PROPAGATION_DIRECTION_PRESERVING = 1;
+const int LPV_PROPAGATION_PENCIL = 1;
+const int LPV_PROPAGATION_DIRECTION_PRESERVING = 2;
 
 // The direction (or pencil vector) at which the source's intensity is evaluated for face f.
 LPV_FN vec3 face_sample_dir(int i, int f, int mode) {
-    return mode == LPV_PROPAGATION_DIRECTION_PRESERVING ? face_pencil(i, f) : face_dir(i, f);
+    return mode != LPV_PROPAGATION_STANDARD ? face_pencil(i, f) : face_dir(i, f);
 }
 
 // The vector whose lobe the light crossing face f becomes in the destination, and the band-1
@@ -201,11 +204,11 @@ LPV_FN vec3 face_sample_dir(int i, int f, int mode) {
 // reprojection, the pencil pi sh_dir(p) (C1 = pi |Y1|) for direction-preserving; their constant
 // terms are the same, sqrt(pi) / 2, so both carry the flux F they are given.
 LPV_FN vec3 reprojection_vector(int i, int f, int mode) {
-    return mode == LPV_PROPAGATION_DIRECTION_PRESERVING ? face_pencil(i, f) : face_normal(i, f);
+    return mode != LPV_PROPAGATION_STANDARD ? face_pencil(i, f) : face_normal(i, f);
 }
 
 LPV_FN float reprojection_band1(int mode) {
-    return mode == LPV_PROPAGATION_DIRECTION_PRESERVING ? LPV_PI * LPV_SH_C1 : LPV_SH_COS_C1;
+    return mode != LPV_PROPAGATION_STANDARD ? LPV_PI * LPV_SH_C1 : LPV_SH_COS_C1;
 }
 
 // The lobe, per unit flux, that the light crossing face f becomes.
@@ -230,7 +233,7 @@ LPV_FN float clamp_compensation(vec4 c, int mode) {
     float m = LPV_SH_C0 * c.x;
     if (!(m > 0.0f)) return 1.0f;
     float g = LPV_SH_C1 * length(vec3(c.y, c.z, c.w)) / m;
-    if (mode == LPV_PROPAGATION_DIRECTION_PRESERVING) g *= LPV_PENCIL_LENGTH;
+    if (mode != LPV_PROPAGATION_STANDARD) g *= LPV_PENCIL_LENGTH;
     return g > 1.0f ? 4.0f / (2.0f + g + 1.0f / g) : 1.0f;
 }
 
@@ -246,10 +249,75 @@ LPV_FN float face_flux(vec4 c, int i, int f, float compensation, int mode) {
            max(0.0f, dot(c, sh_dir(face_sample_dir(i, f, mode)))) * compensation;
 }
 
+// The direction-preserving step (the paper's first extension, Settings::propagation =
+// DirectionPreserving). The paper proposes carrying the injected cosine lobe beside the SH as a
+// mask; we carry nothing more, and instead stop the 2-band lobe from being rebuilt around the
+// faces' axes. The pencil step rebuilds one in every cell, so a beam spreads like a cosine lobe
+// at each step and turns towards the axes of the faces it crosses: a beam 36 degrees above the
+// floor through a doorway landed 7 cells short of where the geometry puts it
+// (tests/lpv/propagation_test.cpp). This step splits each source's light first. Its mean
+// cosine g (|first moment| / flux: 1 for a single direction, 2/3 for a VPL's cosine lobe, 1/2
+// for uniform radiance over a hemisphere) above LPV_BEAM_THRESHOLD = t says how much of it is
+// collimated: a fraction (g - t) / (1 - t) of the flux, along the mean direction D, leaves as a
+// bundle of parallel rays. Into neighbour i the bundle sends the share max(0, <D, d_i>) / |D|_1
+// (what crosses face i of a bundle filling the cell, per unit of Manhattan distance: its
+// centroid moves along D) and keeps its direction exactly (the destination receives a pencil
+// of length 1). The rest, whose mean cosine is then t, takes the pencil step. Light from a point
+// leaves as bundles that fan out radially, as rays from a point do; light arriving from many
+// directions stays diffuse. The threshold: light more collimated than a hemisphere of uniform
+// radiance; the doorway beam lands 0.1 cells from the geometry with it (2/3: 4 cells short).
+// The cost of the bundles: light from an emitter a cell wide leaves it too collimated, so that a
+// sunlit floor patch lights the ceiling above it as a spot (the truth kit's Cornell box,
+// tests/truth/README.md), which is why it is not the default.
+const float LPV_BEAM_THRESHOLD = 0.5f;
+
+// A source channel split into its collimated bundle and the diffuse rest.
+struct BeamSplit {
+    vec4 diffuse;  // the rest's coefficients
+    vec3 dir;      // the bundle's direction (unit, or 0)
+    float flux;    // the bundle's flux (per s^2, like cell_flux)
+};
+
+LPV_FN BeamSplit beam_split(vec4 c) {
+    BeamSplit s;
+    s.diffuse = c;
+    s.dir = vec3(0.0f);
+    s.flux = 0.0f;
+    vec3 moment = vec3(-c.w, -c.y, c.z);  // the basis' band 1 in (x, y, z) order
+    float length_b = length(moment);
+    if (!(c.x > 0.0f) || !(length_b > 0.0f)) return s;
+    float g = LPV_SH_C1 * length_b / (3.0f * LPV_SH_C0 * c.x);
+    float alpha = clamp((g - LPV_BEAM_THRESHOLD) / (1.0f - LPV_BEAM_THRESHOLD), 0.0f, 1.0f);
+    s.dir = moment / length_b;
+    s.flux = alpha * LPV_DC_TO_FLUX * c.x;
+    // A single direction's coefficients are flux * sh_dir(D); what is left has mean cosine t.
+    s.diffuse = alpha >= 1.0f ? vec4(0.0f) : c - s.flux * sh_dir(s.dir);
+    return s;
+}
+
+// The share of a bundle along unit D that enters neighbour i.
+LPV_FN float beam_share(vec3 dir, int i) {
+    float l1 = abs(dir.x) + abs(dir.y) + abs(dir.z);
+    return l1 > 0.0f ? max(0.0f, dot(dir, neighbour_dir(i))) / l1 : 0.0f;
+}
+
+// The flux (face_flux's units, 1/pi of the physical) a split source sends into neighbour i as a
+// bundle; it arrives as a lobe of vector s.dir (reprojected_lobe's form, band 1 factor pi C1).
+LPV_FN float beam_flux(BeamSplit s, int i, float visibility) {
+    return s.flux * beam_share(s.dir, i) * visibility * LPV_INV_PI;
+}
+
 // One channel's contribution of a source cell with coefficients c through neighbour i's 5 faces,
 // `visibility` the fraction that passes the face they share (gv_visibility).
 LPV_FN vec4 propagate_channel(vec4 c, float visibility, int i, int mode) {
     vec4 sum = vec4(0.0f);
+    if (mode == LPV_PROPAGATION_DIRECTION_PRESERVING) {
+        BeamSplit s = beam_split(c);
+        float k = reprojection_band1(mode);
+        sum += beam_flux(s, i, visibility) *
+               vec4(LPV_SH_COS_C0, -k * s.dir.y, k * s.dir.z, -k * s.dir.x);
+        c = s.diffuse;
+    }
     float compensation = clamp_compensation(c, mode) * visibility;
     for (int f = 0; f < LPV_FACE_COUNT; ++f) {
         sum += face_flux(c, i, f, compensation, mode) * reprojected_lobe(i, f, mode);

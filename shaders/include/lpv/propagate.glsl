@@ -64,11 +64,28 @@ Received nothing_received() {
 // `compensated`: the source's channels already hold clamp_compensation's factor (precompensated).
 vec3 add_neighbour(inout Received a, int i, vec4 r, vec4 g, vec4 b, float visibility, int mode,
                    bool compensated) {
+    vec3 sent = vec3(0.0);
+#ifdef LPV_DIRECTION_PRESERVING  // the "dp." builds (shaders.cmake), which the node picks for it
+    if (mode == LPV_PROPAGATION_DIRECTION_PRESERVING) {
+        // The collimated bundles first (beam_split); the diffuse rest takes the faces below.
+        BeamSplit sr = beam_split(r), sg = beam_split(g), sb = beam_split(b);
+        vec3 flux = vec3(beam_flux(sr, i, visibility), beam_flux(sg, i, visibility),
+                         beam_flux(sb, i, visibility));
+        a.total += flux;
+        a.x += flux * vec3(sr.dir.x, sg.dir.x, sb.dir.x);
+        a.y += flux * vec3(sr.dir.y, sg.dir.y, sb.dir.y);
+        a.z += flux * vec3(sr.dir.z, sg.dir.z, sb.dir.z);
+        sent += flux;
+        r = sr.diffuse;
+        g = sg.diffuse;
+        b = sb.diffuse;
+        compensated = false;  // never precompensated (precompensated): the split is not linear
+    }
+#endif
     vec3 compensation = compensated ? vec3(1.0)
                                     : vec3(clamp_compensation(r, mode), clamp_compensation(g, mode),
                                            clamp_compensation(b, mode));
     compensation *= visibility;
-    vec3 sent = vec3(0.0);
     for (int f = 0; f < LPV_FACE_COUNT; ++f) {
         vec4 basis = sh_dir(face_sample_dir(i, f, mode));
         float factor = face_solid_angle(f) * LPV_INV_PI;
@@ -114,6 +131,9 @@ LpvCell scatter_to(CellFaces faces, int i, LpvCell s) {
 // is computed once instead of once per destination. The factor depends only on a channel's
 // shape, not its scale, so the reader gets the same flux as from compensating the light itself.
 LpvCell precompensated(LpvCell o, int mode) {
+#ifdef LPV_DIRECTION_PRESERVING
+    if (mode == LPV_PROPAGATION_DIRECTION_PRESERVING) return o;
+#endif
     o.r *= clamp_compensation(o.r, mode);
     o.g *= clamp_compensation(o.g, mode);
     o.b *= clamp_compensation(o.b, mode);

@@ -17,6 +17,7 @@ using LpvCell = shared::LpvCell;
 // Propagation modes (Settings::propagation), as lpv_math.h numbers them.
 enum class PropagationMode : int {
     standard = shared::LPV_PROPAGATION_STANDARD,
+    pencil = shared::LPV_PROPAGATION_PENCIL,
     direction_preserving = shared::LPV_PROPAGATION_DIRECTION_PRESERVING,
 };
 
@@ -58,12 +59,12 @@ void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels);
 // the shared face. gv must have src's shape (pass an all-zero GV for no occlusion); dst must be
 // another grid than src.
 void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst,
-                    PropagationMode mode = PropagationMode::direction_preserving);
+                    PropagationMode mode = PropagationMode::pencil);
 
 // The same iteration in scatter form (every source adds into its in-grid neighbours): the order of
 // the GPU's atomics / additive blending. Equal to propagate_step up to float rounding.
 void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst,
-                            PropagationMode mode = PropagationMode::direction_preserving);
+                            PropagationMode mode = PropagationMode::pencil);
 
 enum class PropagationForm { gather, scatter };
 
@@ -72,7 +73,7 @@ enum class PropagationForm { gather, scatter };
 // With occlusion off the GV is ignored (visibility 1) and may be empty.
 [[nodiscard]] ShGrid propagate(const ShGrid& injected, const GvGrid& gv, int iterations,
                                bool occlusion, PropagationForm form = PropagationForm::gather,
-                               PropagationMode mode = PropagationMode::direction_preserving);
+                               PropagationMode mode = PropagationMode::pencil);
 
 // Total flux per channel (r, g, b, in W): sum over cells of the integral of I(w) = <c, sh_dir(w)>
 // over the sphere times the cell's cross-section, i.e. 2 sqrt(pi) s^2 (sum of DC coefficients).

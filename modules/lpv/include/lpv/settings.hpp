@@ -10,11 +10,16 @@ namespace lpv {
 
 enum class VolumeFormat { Float16, Float32 };
 
-// How a propagation step reprojects the light that crosses a face (lpv_math.h,
-// reprojection_normal): Standard is the paper's (onto the face's normal); DirectionPreserving
-// keeps the direction in which the light crossed, so that it travels on instead of diffusing
-// around its emitter (the default: measured against the truth kit, tests/truth/README.md).
-enum class Propagation { Standard, DirectionPreserving };
+// How a propagation step moves the light that crosses a face (lpv_math.h, LPV_PROPAGATION_*):
+//  - Standard, the paper's: reprojected onto the face's normal;
+//  - Pencil: kept as the pencil of directions that crossed the face, so that it travels on
+//    instead of diffusing around its emitter (the default: measured against the truth kit,
+//    tests/truth/README.md);
+//  - DirectionPreserving, the paper's first extension: the collimated part of each cell's light
+//    leaves as a bundle that keeps its exact direction (a beam through a doorway lands where the
+//    geometry says), the rest takes the pencil step. Off by default: it makes the light from
+//    cell-sized emitters too collimated (the kit's Cornell box: correlation 0.59 against 0.90).
+enum class Propagation { Standard, Pencil, DirectionPreserving };
 
 // How the RSM's VPLs get into the volumes: compute atomics, or points rendered with additive
 // blending (the paper's graphics injection, which needs a geometry shader).
@@ -61,7 +66,7 @@ struct Settings {
     // next to bright ones (measured on the truth kit: the plaza's correlation 0.85 with it,
     // 0.93 without).
     bool damping = false;
-    Propagation propagation = Propagation::DirectionPreserving;
+    Propagation propagation = Propagation::Pencil;
     // The resolve leaves out light from emitters that face the receiver's way (lpv_math.h,
     // masked_irradiance): no sunlit surface lights itself.
     bool emitter_mask = true;

@@ -8,9 +8,10 @@ namespace lpv {
 inline constexpr int kMaxCascades = 8;
 inline constexpr uint32_t kFlagOcclusion = 1u;
 // 2u: unused (damping is a build of the resolve shader)
-inline constexpr uint32_t kFlagDirectionPreserving = 4u;
+inline constexpr uint32_t kFlagPencil = 4u;
 inline constexpr uint32_t kFlagEmitterMask = 8u;
-inline constexpr uint32_t kFlagReversedDepth = 16u;  // the G-buffer depth is reversed-Z
+inline constexpr uint32_t kFlagReversedDepth = 16u;        // the G-buffer depth is reversed-Z
+inline constexpr uint32_t kFlagDirectionPreserving = 32u;  // lpv_math.h: LPV_PROPAGATION_*
 
 struct CascadeUniform {
     glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size
