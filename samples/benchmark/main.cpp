@@ -113,6 +113,10 @@ struct Bench {
     // configurations measured in interleaved frames (a, b, c, a, b, c, ...): a slowdown of the
     // machine while they run (lavapipe shares the CPU with everything else) then hits them all
     // alike instead of whichever happened to run at that moment.
+    // A configuration that this device cannot run (a volume past one of its limits: the engine's
+    // eng::Error, raised while the frame's graph is set up, before anything is recorded) is left
+    // out of the rest of the measurement, its reason in `unavailable` (indexed like `configs`,
+    // empty where it ran), and has no timings.
     std::vector<std::map<std::string, Summary>> measure(
         const std::vector<samples::RenderSettings>& configs) {
         const auto& camera =
@@ -120,10 +124,19 @@ struct Bench {
         const eng::scene::DirectionalLight sun =
             scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0];
         std::vector<samples::TimingStats> stats(configs.size());
+        unavailable.assign(configs.size(), std::string());
         for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
             for (size_t c = 0; c < configs.size(); ++c) {
+                if (!unavailable[c].empty()) continue;
                 renderer.settings = configs[c];
-                renderer.render(camera, sun);
+                try {
+                    renderer.render(camera, sun);
+                } catch (const eng::Error& e) {
+                    if (f > 0) throw;  // it ran before: not a limit of the configuration
+                    unavailable[c] = e.what();
+                    std::printf("not measured on this device: %s\n", e.what());
+                    continue;
+                }
                 if (f < o.warmup) continue;
                 for (const auto& t : renderer.timings()) stats[c].add(t.name, t.ms);
             }
@@ -134,6 +147,7 @@ struct Bench {
         }
         return out;
     }
+    std::vector<std::string> unavailable;  // of the last measure()'s configurations
     std::map<std::string, Summary> measure(const samples::RenderSettings& s) {
         return measure(std::vector{s})[0];
     }
@@ -274,6 +288,12 @@ int run(const Options& o) {
             const auto measured = bench.measure(configs);
             for (size_t vi = 0; vi < kColumns.size(); ++vi) {
                 const std::string& v = kColumns[vi];
+                if (!bench.unavailable[vi].empty()) {  // past a limit of this device
+                    row.push_back("n/a");
+                    entry[v] = json{{"unavailable", bench.unavailable[vi]}};
+                    line.push_back(NAN);
+                    continue;
+                }
                 auto m = measured[vi];
                 const Summary p = m[propagation_node(v)];
                 row.push_back(bench::fmt_ms(p.median, p.mad));
@@ -331,12 +351,12 @@ int run(const Options& o) {
                 double(o.lpv_sizes[k]) * o.lpv_sizes[k] * o.lpv_sizes[k] * cascades;
             const double ns = m3[k][vi + 1] * 1e6 / (cells * 8.0);
             per_cell[o.lpv_sizes[k]] = ns;
-            row.push_back(fmt::format("{:.1f}", ns));
+            row.push_back(std::isnan(ns) ? "n/a" : fmt::format("{:.1f}", ns));
             jd[v]["ns_per_cell_iteration"][std::to_string(o.lpv_sizes[k])] = ns;
         }
         const bool growth_known = per_cell.count(16) && per_cell.count(64);
         const double growth = growth_known ? per_cell[64] / per_cell[16] : NAN;
-        row.push_back(growth_known ? fmt::format("{:.2f}x", growth) : "-");
+        row.push_back(growth_known && !std::isnan(growth) ? fmt::format("{:.2f}x", growth) : "-");
         // Least squares t = a + b k over table 2.
         double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
         const double n = double(m2.size());

@@ -27,6 +27,21 @@
 namespace eng::test {
 namespace {
 
+// Sets the module's propagator to `variant` and returns its node's name: "compute-scatter-int"
+// is the fixed-point path of devices without float atomics (compute scatter, its scale from the
+// volume's flux).
+std::string use_variant(lpv::LpvModule& module, const std::string& variant, const RandomVolume& v) {
+    std::string node = variant;
+    if (variant == "compute-scatter-int") {
+        node = "compute-scatter";
+        module.settings.atomics = lpv::Atomics::FixedPoint;
+        const glm::vec3 f = lpv::total_flux(v.injected);
+        module.settings.max_flux = std::max({f.r, f.g, f.b});
+    }
+    module.settings.propagator = lpv::parse_propagator(node);
+    return node;
+}
+
 class Propagation : public GpuTest,
                     public ::testing::WithParamInterface<std::tuple<std::string, int>> {};
 
@@ -36,15 +51,7 @@ TEST_P(Propagation, MatchesTheCpuReference) {
     auto& module = registry.add<lpv::LpvModule>(context());
     module.settings.propagations = uint32_t(iterations);
     const RandomVolume v = random_volume(32, 7);
-    // "compute-scatter-int": the fixed-point path of devices without float atomics.
-    std::string node = variant;
-    if (variant == "compute-scatter-int") {
-        node = "compute-scatter";
-        module.settings.atomics = lpv::Atomics::FixedPoint;
-        const glm::vec3 f = lpv::total_flux(v.injected);
-        module.settings.max_flux = std::max({f.r, f.g, f.b});
-    }
-    module.settings.propagator = lpv::parse_propagator(node);
+    const std::string node = use_variant(module, variant, v);
     const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
     const lpv::ShGrid cpu = lpv::propagate(v.injected, v.gv, iterations, true);
     const double error = relative_error(gpu, cpu);
@@ -105,14 +112,7 @@ TEST_P(Modes, MatchTheCpuReference) {
     module.settings.propagations = uint32_t(iterations);
     module.settings.propagation = propagation;
     const RandomVolume v = random_volume(32, 5);
-    std::string node = variant;
-    if (variant == "compute-scatter-int") {
-        node = "compute-scatter";
-        module.settings.atomics = lpv::Atomics::FixedPoint;
-        const glm::vec3 f = lpv::total_flux(v.injected);
-        module.settings.max_flux = std::max({f.r, f.g, f.b});
-    }
-    module.settings.propagator = lpv::parse_propagator(node);
+    const std::string node = use_variant(module, variant, v);
     const lpv::ShGrid gpu = run_propagation(context(), pipelines(), module, registry, node, v);
     const auto mode = propagation == lpv::Propagation::Standard
                           ? lpv::PropagationMode::standard

@@ -201,8 +201,8 @@ LPV_FN vec3 face_sample_dir(int i, int f, int mode) {
 
 // The vector whose lobe the light crossing face f becomes in the destination, and the band-1
 // factor of that lobe per unit flux: a cosine lobe sh_cos(n) (C1 = sqrt(pi/3)) for standard
-// reprojection, the pencil pi sh_dir(p) (C1 = pi |Y1|) for direction-preserving; their constant
-// terms are the same, sqrt(pi) / 2, so both carry the flux F they are given.
+// reprojection, the pencil pi sh_dir(p) (C1 = pi |Y1|) for the pencil and direction-preserving
+// steps; their constant terms are the same, sqrt(pi) / 2, so both carry the flux F they are given.
 LPV_FN vec3 reprojection_vector(int i, int f, int mode) {
     return mode != LPV_PROPAGATION_STANDARD ? face_pencil(i, f) : face_normal(i, f);
 }
