@@ -71,6 +71,14 @@ TEST(CascadePlacement, AbsurdSettingsAreRefusedByName) {
     s = {};
     s.cell_size = -1.0f;
     EXPECT_THROW(lpv::validate(s), eng::Error);
+    s = {};
+    s.propagation = lpv::Propagation(3);
+    try {
+        lpv::validate(s);
+        FAIL() << "accepted propagation 3";
+    } catch (const eng::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("DirectionPreserving"), std::string::npos) << e.what();
+    }
     for (uint32_t bounces : {0u, 5u}) {
         s = {};
         s.bounces = bounces;

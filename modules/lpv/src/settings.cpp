@@ -161,6 +161,11 @@ void validate(const Settings& s) {
     if (!(s.fog >= 0.0f && s.fog <= 10.0f)) {
         eng::fail("LPV fog {} (extinction per metre) is not in [0, 10]; 0 turns it off", s.fog);
     }
+    if (s.propagation != Propagation::Standard && s.propagation != Propagation::Pencil &&
+        s.propagation != Propagation::DirectionPreserving) {
+        eng::fail("LPV propagation {} is none of Standard, Pencil and DirectionPreserving",
+                  int(s.propagation));
+    }
     if (s.format != VolumeFormat::Float16 && s.format != VolumeFormat::Float32) {
         eng::fail("LPV volume format {} is neither Float16 nor Float32", int(s.format));
     }
