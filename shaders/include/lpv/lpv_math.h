@@ -225,8 +225,9 @@ LPV_FN vec4 reprojected_lobe(int i, int f, int mode) {
 // of a source is multiplied by the inverse, so that a step conserves flux (within the 30-face
 // quadrature's error, tests/lpv/propagation_test.cpp) instead of growing it by up to 14 % per
 // step, which made the accumulated light depend on the number of iterations even more.
-// The direction-preserving step clamps the intensity averaged over a face, whose band 1 is
-// shortened by the pencil's length (0.95-0.97): its g is that much smaller.
+// The pencil step (and the direction-preserving one's rest) clamps the intensity averaged over
+// a face, whose band 1 is shortened by the pencil's length (0.95-0.97): its g is that much
+// smaller.
 const float LPV_PENCIL_LENGTH = 0.955f;
 
 LPV_FN float clamp_compensation(vec4 c, int mode) {
