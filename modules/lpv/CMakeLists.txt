@@ -23,6 +23,7 @@ engine_add_library(lpv_gi EXPORT gi SOURCES
     src/node_inject_graphics.cpp
     src/node_propagate_compute.cpp
     src/node_propagate_graphics.cpp
+    src/tiles.cpp
     src/node_resolve.cpp
     src/node_rsm.cpp
     src/node_voxelize.cpp

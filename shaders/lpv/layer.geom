@@ -1,5 +1,5 @@
 #version 460
-// Routes each triangle of layer.vert to the layer of its instance.
+// Routes each triangle of propagate_tile.vert to the layer of its tile.
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 layout(location = 0) in flat int v_layer[];

@@ -13,9 +13,9 @@
 layout(points) in;
 layout(points, max_vertices = 7) out;
 
-layout(binding = 5) uniform sampler3D gv;
+layout(binding = 5, LPV_FORMAT) uniform readonly image3D gv;
 layout(push_constant) uniform Push {
-    uint first;  // the first iteration puts the injected volume into the accumulation
+    uint iteration;  // the first puts the injected volume into the accumulation
 } push;
 
 layout(location = 0) in flat ivec3 v_texel[];
@@ -28,8 +28,9 @@ layout(location = 1) out flat vec4 g_g;
 layout(location = 2) out flat vec4 g_b;
 layout(location = 3) out flat vec4 g_m;
 layout(location = 4) out flat float g_to_next;  // 0: accumulation only
+layout(location = 5) out flat ivec3 g_texel;    // the target cell
 
-vec4 gv_load(ivec3 texel) { return texelFetch(gv, texel, 0); }
+vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
 #include "lpv/layered.glsl"
 #include "lpv/propagate.glsl"
 
@@ -41,6 +42,7 @@ void emit(ivec3 texel, LpvCell v, float to_next) {
     g_b = v.b;
     g_m = v.m;
     g_to_next = to_next;
+    g_texel = texel;
     EmitVertex();
     EndPrimitive();
 }
@@ -53,7 +55,7 @@ void main() {
     s.m = v_m[0];
     if (cell_is_dark(s)) return;
     ivec3 t = v_texel[0];
-    if (push.first != 0u) emit(t, s, 0.0);
+    if (push.iteration == 0u) emit(t, s, 0.0);
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;

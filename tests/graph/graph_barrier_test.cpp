@@ -1,6 +1,9 @@
 // The barriers and layout transitions the graph derives from the usage table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "engine/graph/node_context.hpp"
 #include "graph_test_util.hpp"
 
 namespace eng::test {
@@ -93,6 +96,56 @@ TEST(GraphBarriers, ComputeGraphicsComputeChain) {
                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT}},
                     "final");
+}
+
+// A multi-pass graphics node whose passes alternate between preparing a draw (a pass without
+// attachments: a compute dispatch writing indirect arguments, after a copy that resets them) and
+// the draw: the preparing passes are recorded outside rendering with compute stages, the draws
+// inside rendering, and the arguments cross from one to the other with a barrier to the
+// indirect stage (the graphics propagators' tile lists, tiles.hpp).
+TEST(GraphBarriers, AGraphicsNodesPassWithoutAttachmentsIsAComputePass) {
+    RenderGraph g;
+    ImageHandle color = g.create_image("color", small_image(VK_FORMAT_R8G8B8A8_UNORM));
+    struct D {};
+    g.add_multipass_node<D>(
+        "draws", rg::NodeKind::Graphics, 3,
+        [&](NodeBuilder& node, D&) {
+            auto args = node.pass(0).write(g.create_buffer("args", {16}), Usage::TransferDst);
+            args = node.pass(1).modify(args, Usage::Atomic);
+            NodeBuilder draw = node.pass(2);
+            draw.read(args, Usage::IndirectBuffer);
+            g.mark_output(draw.color(color, Attachment::cleared()));
+        },
+        [](const D&, rg::NodeContext& ctx) {
+            for (uint32_t i = 0; i < ctx.pass_count(); ++i) {
+                ctx.begin_pass(i);
+                EXPECT_EQ(ctx.rendering() != nullptr, i == 2) << "pass " << i;
+                ctx.end_pass();
+            }
+        });
+    const auto c = g.compile();
+    const uint32_t node = g.find_node("draws");
+    EXPECT_EQ(g.node(node).pass_kind(0), rg::NodeKind::Compute);
+    EXPECT_EQ(g.node(node).pass_kind(2), rg::NodeKind::Graphics);
+    expect_barriers(g, c.step(node, 1).barriers,
+                    {{"args", VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_UNDEFINED,
+                      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT}},
+                    "the dispatch");
+    const auto& draw = c.step(node, 2).barriers;
+    ASSERT_EQ(draw.size(), 2u);
+    EXPECT_EQ(g.resource(draw[0].resource).name, "args");
+    EXPECT_EQ(draw[0].src_stages, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    EXPECT_EQ(draw[0].dst_stages, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT);
+    EXPECT_EQ(draw[0].dst_access, VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+    rg::NullBackend backend;
+    rg::execute(c, backend);
+    const auto& t = backend.trace();
+    EXPECT_EQ(
+        std::count_if(t.begin(), t.end(),
+                      [](const std::string& l) { return l.rfind("begin rendering", 0) == 0; }),
+        1);
 }
 
 TEST(GraphBarriers, ReadsOfOneWriteShareOneBarrierPerStage) {

@@ -103,6 +103,16 @@ TEST(GraphMisuse, AGraphicsNodeWithoutTargets) {
     expect_error([&] { g.compile(); }, {"'draw'", "no attachment"});
 }
 
+// A copy inside a pass that renders is still refused.
+TEST(GraphMisuse, ACopyInAGraphicsPassThatRenders) {
+    RenderGraph g;
+    ImageHandle color = g.create_image("color", small_image(VK_FORMAT_R8G8B8A8_UNORM));
+    NodeBuilder draw = g.add_node("draw", rg::NodeKind::Graphics, noop());
+    (void)draw.write(g.create_buffer("args", {16}), Usage::TransferDst);
+    g.mark_output(draw.color(color, rg::Attachment::cleared()));
+    expect_error([&] { g.compile(); }, {"'draw'", "'args'", "renders", "without attachments"});
+}
+
 TEST(GraphMisuse, TwoLayoutsInOnePass) {
     RenderGraph g;
     ImageHandle x = g.create_image("x", small_image());

@@ -35,7 +35,7 @@ std::vector<Merged> merge_pass(const RenderGraph& graph, const NodeDecl& node, u
     std::vector<Merged> merged;
     for (const Access& a : node.accesses) {
         if (a.pass != pass) continue;
-        const UsageInfo info = usage_info(a.usage, node.kind, a.stages);
+        const UsageInfo info = usage_info(a.usage, node.pass_kind(a.pass), a.stages);
         auto it = std::find_if(merged.begin(), merged.end(),
                                [&](const Merged& m) { return m.resource == a.resource; });
         if (it == merged.end()) {
@@ -74,7 +74,7 @@ void validate(const RenderGraph& graph) {
         if (!node.execute) fail("node '{}' has no execute function", node.name);
         for (const Access& a : node.accesses) {
             const ResourceDecl& res = graph.resource(a.resource);
-            const UsageInfo info = usage_info(a.usage, node.kind, a.stages);
+            const UsageInfo info = usage_info(a.usage, node.pass_kind(a.pass), a.stages);
             const bool image = res.kind == ResourceKind::Image;
             if (image && !info.images) {
                 fail("node '{}' declares image '{}' with usage {}, which applies to buffers only",
@@ -90,10 +90,11 @@ void validate(const RenderGraph& graph) {
                     "attachments",
                     node.name, node_kind_name(node.kind), res.name, info.name);
             }
-            if (is_transfer(a.usage) && node.kind == NodeKind::Graphics) {
+            if (is_transfer(a.usage) && node.pass_kind(a.pass) == NodeKind::Graphics) {
                 fail(
-                    "node '{}' declares '{}' as {}, but copies cannot run inside rendering; "
-                    "use a transfer or compute node",
+                    "node '{}' declares '{}' as {} in a pass that renders, but copies cannot run "
+                    "inside rendering; copy in a pass without attachments, or in a transfer or "
+                    "compute node",
                     node.name, res.name, info.name);
             }
             if (image && (a.usage == Usage::DepthAttachment || a.usage == Usage::DepthRead) &&
@@ -164,9 +165,13 @@ void validate(const RenderGraph& graph) {
             }
         }
         // Per pass: consistent layouts, and graphics passes render into agreeing attachments.
+        // A graphics node renders in at least one pass; its others are compute passes
+        // (NodeDecl::pass_kind).
+        bool renders = false;
         for (uint32_t p = 0; p < node.pass_count; ++p) {
             merge_pass(graph, node, p);
-            if (node.kind != NodeKind::Graphics) continue;
+            if (node.pass_kind(p) != NodeKind::Graphics) continue;
+            renders = true;
             std::optional<std::pair<VkExtent2D, uint32_t>> size;
             for (const Access& a : node.accesses) {
                 if (a.pass != p || !a.attachment) continue;
@@ -187,12 +192,12 @@ void validate(const RenderGraph& graph) {
                 }
                 size = s;
             }
-            if (!size) {
-                fail(
-                    "graphics node '{}' pass {} has no attachment; declare colour or depth "
-                    "targets with color()/depth(), or make it a compute node",
-                    node.name, p);
-            }
+        }
+        if (node.kind == NodeKind::Graphics && !renders) {
+            fail(
+                "graphics node '{}' has no attachment in any pass; declare colour or depth "
+                "targets with color()/depth(), or make it a compute node",
+                node.name);
         }
     }
     for (uint32_t r = 0; r < graph.resource_count(); ++r) {
@@ -352,7 +357,7 @@ ResourcePlan allocate(const RenderGraph& graph, const std::vector<uint32_t>& ord
             const uint32_t s = step + a.pass;
             plan.first_step[a.resource] = std::min(plan.first_step[a.resource], s);
             plan.last_step[a.resource] = std::max(plan.last_step[a.resource], s);
-            const UsageInfo info = usage_info(a.usage, node.kind, a.stages);
+            const UsageInfo info = usage_info(a.usage, node.pass_kind(a.pass), a.stages);
             image_usage[a.resource] |= info.image_usage;
             buffer_usage[a.resource] |= info.buffer_usage;
         }
@@ -524,7 +529,7 @@ void barriers(const RenderGraph& graph, CompiledGraph& compiled) {
                 }
                 if (emit) step.barriers.push_back(b);
             }
-            if (node.kind == NodeKind::Graphics) {
+            if (node.pass_kind(pass) == NodeKind::Graphics) {
                 Rendering rendering;
                 for (const Access& a : node.accesses) {
                     if (a.pass != pass || !a.attachment) continue;
@@ -534,7 +539,7 @@ void barriers(const RenderGraph& graph, CompiledGraph& compiled) {
                     target.physical = plan.physical_of[a.resource];
                     target.attachment = *a.attachment;
                     target.format = info.format;
-                    target.layout = usage_info(a.usage, node.kind).layout;
+                    target.layout = usage_info(a.usage, NodeKind::Graphics).layout;
                     rendering.extent = {info.extent.width, info.extent.height};
                     rendering.layer_count = a.attachment->layer_count
                                                 ? a.attachment->layer_count

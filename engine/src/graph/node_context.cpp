@@ -95,7 +95,7 @@ const BufferInfo& NodeContext::info(BufferHandle h) const {
 
 VkImageLayout NodeContext::layout(ImageHandle h) const {
     const Access* a = declared(h.index, "layout");
-    return usage_info(a->usage, graph_.graph->node(node_).kind, a->stages).layout;
+    return usage_info(a->usage, graph_.graph->node(node_).pass_kind(a->pass), a->stages).layout;
 }
 
 const Rendering* NodeContext::rendering() const {
@@ -335,25 +335,30 @@ void NodeContext::dispatch(uint32_t x, uint32_t y, uint32_t z) {
     vkCmdDispatch(cmd(), x, y, z);
 }
 
+void NodeContext::check_indirect(BufferHandle args, VkDeviceSize offset, VkDeviceSize bytes,
+                                 const char* verb) const {
+    const Access* access =
+        declared(args.index, "buffer", [](Usage u) { return u == Usage::IndirectBuffer; });
+    if (access->usage != Usage::IndirectBuffer) {
+        fail(
+            "node '{}' {} from '{}', declared as {} in this pass; declare it with "
+            "Usage::IndirectBuffer",
+            name(), verb, graph_.graph->resource(args.index).name, usage_name(access->usage));
+    }
+    if (offset % 4 != 0 || offset + bytes > info(args).size) {
+        fail(
+            "node '{}' {} from byte {} of '{}' ({} bytes): the offset must be a multiple of 4 "
+            "with {} bytes after it",
+            name(), verb, offset, graph_.graph->resource(args.index).name, info(args).size, bytes);
+    }
+}
+
 void NodeContext::dispatch_indirect(BufferHandle args, VkDeviceSize offset) {
     gpu();
     if (!bound_ || bound_->bind_point != VK_PIPELINE_BIND_POINT_COMPUTE) {
         fail("node '{}' dispatches without a compute pipeline bound", name());
     }
-    const Access* access =
-        declared(args.index, "buffer", [](Usage u) { return u == Usage::IndirectBuffer; });
-    if (access->usage != Usage::IndirectBuffer) {
-        fail(
-            "node '{}' dispatches from '{}', declared as {} in this pass; declare it with "
-            "Usage::IndirectBuffer",
-            name(), graph_.graph->resource(args.index).name, usage_name(access->usage));
-    }
-    if (offset % 4 != 0 || offset + sizeof(VkDispatchIndirectCommand) > info(args).size) {
-        fail(
-            "node '{}' dispatches from byte {} of '{}' ({} bytes): the offset must be a multiple "
-            "of 4 with 12 bytes after it",
-            name(), offset, graph_.graph->resource(args.index).name, info(args).size);
-    }
+    check_indirect(args, offset, sizeof(VkDispatchIndirectCommand), "dispatches");
     vkCmdDispatchIndirect(cmd(), buffer(args), offset);
 }
 
@@ -370,6 +375,15 @@ void NodeContext::draw(uint32_t vertices, uint32_t instances, uint32_t first_ver
         fail("node '{}' draws without a graphics pipeline bound", name());
     }
     vkCmdDraw(cmd(), vertices, instances, first_vertex, first_instance);
+}
+
+void NodeContext::draw_indirect(BufferHandle args, VkDeviceSize offset) {
+    gpu();
+    if (!bound_ || bound_->bind_point != VK_PIPELINE_BIND_POINT_GRAPHICS) {
+        fail("node '{}' draws without a graphics pipeline bound", name());
+    }
+    check_indirect(args, offset, sizeof(VkDrawIndirectCommand), "draws");
+    vkCmdDrawIndirect(cmd(), buffer(args), offset, 1, sizeof(VkDrawIndirectCommand));
 }
 
 void NodeContext::draw_indexed(uint32_t indices, uint32_t instances, uint32_t first_index,

@@ -1,5 +1,7 @@
 #include "engine/graph/render_graph.hpp"
 
+#include <algorithm>
+
 #include "engine/graph/compiler.hpp"
 #include "engine/util/error.hpp"
 
@@ -277,6 +279,14 @@ void RenderGraph::mark_output(ImageHandle h) {
 }
 void RenderGraph::mark_output(BufferHandle h) {
     resources_.at(h.index).output = true;
+}
+
+NodeKind NodeDecl::pass_kind(uint32_t pass) const {
+    if (kind != NodeKind::Graphics) return kind;
+    const bool renders = std::any_of(accesses.begin(), accesses.end(), [&](const Access& a) {
+        return a.pass == pass && a.attachment.has_value();
+    });
+    return renders ? NodeKind::Graphics : NodeKind::Compute;
 }
 
 NodeBuilder RenderGraph::add_node(std::string name, NodeKind kind, ExecuteFn execute,

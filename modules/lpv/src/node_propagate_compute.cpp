@@ -6,6 +6,7 @@
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "lpv/lpv_module.hpp"
+#include "tiles.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
@@ -13,76 +14,6 @@ namespace lpv {
 using eng::rg::BufferHandle;
 using eng::rg::ImageHandle;
 using eng::rg::Usage;
-
-namespace {
-
-// Workgroups per row of an iteration's indirect dispatch (LPV_TILE_ROW in tiles.glsl).
-constexpr uint32_t kTileRow = 8;
-
-// The active tiles of one compute propagation node: the flags (one per 8x8x1 tile and layer,
-// layer 0 the injected volume's, all lit), the per-iteration dispatch arguments and the list, as
-// each pass declared them.
-struct TileList {
-    uint32_t tiles = 0, iterations = 0;
-    BufferHandle reset_lit, reset_args;                     // pass 0
-    std::vector<BufferHandle> list_lit, list_args, list;    // per iteration: its tile pass
-    std::vector<BufferHandle> run_lit, run_args, run_list;  // per iteration: its propagation pass
-
-    TileList() = default;
-    TileList(uint32_t n, uint32_t cascades, uint32_t k_count)
-        : tiles(((n * cascades + 7) / 8) * ((n + 7) / 8) * n), iterations(k_count) {}
-    VkDeviceSize layer_bytes() const { return VkDeviceSize(tiles) * sizeof(uint32_t); }
-    VkDeviceSize args_bytes() const { return VkDeviceSize(iterations) * 4 * sizeof(uint32_t); }
-
-    void declare_reset(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& pass, const Frame& f,
-                       const std::string& prefix) {
-        lit_ = reset_lit = pass.write(
-            graph.create_buffer(f.names(prefix + ".lit"), {layer_bytes() * (iterations + 1)}),
-            Usage::TransferDst);
-        args_ = reset_args = pass.write(
-            graph.create_buffer(f.names(prefix + ".dispatch"), {args_bytes()}), Usage::TransferDst);
-        // Room for the last row's spare workgroups (LPV_TILE_ROW in tiles.glsl).
-        list_ = graph.create_buffer(f.names(prefix + ".tiles"),
-                                    {layer_bytes() + kTileRow * sizeof(uint32_t)});
-    }
-    // Iteration k's tile pass, then its propagation pass (which sets the flags of layer k + 1).
-    void declare_list(eng::rg::NodeBuilder& pass) {
-        list_lit.push_back(pass.read(lit_, Usage::StorageRead));
-        list_args.push_back(args_ = pass.modify(args_, Usage::Atomic));
-        list.push_back(list_ = pass.write(list_, Usage::StorageWrite));
-    }
-    void declare_run(eng::rg::NodeBuilder& pass) {
-        run_lit.push_back(lit_ = pass.modify(lit_, Usage::StorageReadWrite));
-        run_args.push_back(pass.read(args_, Usage::IndirectBuffer));
-        pass.read(args_, Usage::StorageRead);  // the list's length
-        run_list.push_back(pass.read(list_, Usage::StorageRead));
-    }
-
-    void record_reset(eng::rg::NodeContext& ctx) const {
-        const VkBuffer lit = ctx.buffer(reset_lit);
-        vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes(), 1u);
-        vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes(), layer_bytes() * iterations, 0u);
-        // Per iteration (LPV_TILE_ROW, rows, 1, list length): no rows, an empty list.
-        std::vector<uint32_t> words;
-        for (uint32_t k = 0; k < iterations; ++k) words.insert(words.end(), {kTileRow, 0, 1, 0});
-        vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(reset_args), 0, args_bytes(), words.data());
-    }
-    void record_list(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,
-                     const std::string& shader, uint32_t k) const {
-        ctx.bind(ctx.compute_pipeline(shader),
-                 {{0, uniforms}, {1, list_lit[k]}, {2, list_args[k]}, {3, list[k]}});
-        ctx.push(k);
-        ctx.dispatch_threads(tiles);
-    }
-    void dispatch_run(eng::rg::NodeContext& ctx, uint32_t k) const {
-        ctx.dispatch_indirect(run_args[k], VkDeviceSize(k) * 4 * sizeof(uint32_t));
-    }
-
-private:
-    BufferHandle lit_, args_, list_;
-};
-
-}  // namespace
 
 void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
@@ -182,14 +113,14 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
                                                   {11, a.c[1]},
                                                   {12, a.c[2]},
                                                   {13, a.c[3]},
-                                                  {14, d.tiles.run_lit[k]},
-                                                  {15, d.tiles.run_list[k]},
-                                                  {16, d.tiles.run_args[k]}});
+                                                  {14, d.tiles.flags(k)},
+                                                  {15, d.tiles.list(k)},
+                                                  {16, d.tiles.args(k)}});
                 struct {
                     uint32_t iteration, last;
                 } push{k, k + 1 == k_count ? 1u : 0u};
                 ctx.push(push);
-                d.tiles.dispatch_run(ctx, k);
+                d.tiles.run(ctx, k);
                 ctx.end_pass();
             }
         });
@@ -309,11 +240,11 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                               {2, d.cur[k]},
                               {3, d.next[k]},
                               {4, d.acc},
-                              {5, d.tiles.run_lit[k]},
-                              {6, d.tiles.run_list[k]},
-                              {7, d.tiles.run_args[k]}});
+                              {5, d.tiles.flags(k)},
+                              {6, d.tiles.list(k)},
+                              {7, d.tiles.args(k)}});
                     ctx.push(k);
-                    d.tiles.dispatch_run(ctx, k);
+                    d.tiles.run(ctx, k);
                 }
                 ctx.end_pass();
             }

@@ -1,12 +1,13 @@
-// The compute propagators' active tiles (propagate_tiles.comp, propagate_gather.comp,
-// propagate_scatter.comp). Include after lpv/frame.glsl and lpv/lpv_math.h, with the flags bound
-// as
+// The propagators' active tiles (propagate_tiles.comp; propagate_gather.comp and .frag,
+// propagate_scatter.comp and .frag, propagate_tile.vert, propagate_scatter.vert). Include after
+// lpv/frame.glsl and lpv/lpv_math.h; where LPV_TILE_FLAGS is defined (the tile pass) with the
+// flags bound as
 //     buffer ... { uint lit[]; };
-// and, where LPV_TILE_LIST is defined (the propagators), the iteration's list as
+// and where LPV_TILE_LIST is defined (the compute propagators) with the iteration's list as
 //     buffer ... { uint tiles[]; };
 //
-// A tile is 8x8x1 cells of the whole volume (a propagator's workgroup), indexed x-fastest over
-// lpv_tile_grid(). Flag layer L says whether some cell of the tile sent light out of iteration
+// A tile is 8x8x1 cells of the whole volume (a compute propagator's workgroup, a graphics
+// propagator's instance), indexed x-fastest over lpv_tile_grid(). Flag layer L says whether some cell of the tile sent light out of iteration
 // L - 1 (layer 0, the injected volume: every tile). Iteration k reads layer k and writes layer
 // k + 1.
 //
@@ -41,6 +42,12 @@ uvec3 lpv_tile_of_index(uint i) {
     return uvec3(i % g.x, (i / g.x) % g.y, i / (g.x * g.y));
 }
 
+// The tile that holds texel t of the whole volume.
+uvec3 lpv_tile_of_texel(ivec3 t) { return uvec3(t) / uvec3(LPV_TILE_X, LPV_TILE_Y, 1); }
+
+// Where tile `tile`'s flag of layer `layer` is.
+uint lit_slot(uint layer, uvec3 tile) { return layer * lpv_tile_count() + lpv_tile_index(tile); }
+
 #ifdef LPV_TILE_LIST
 // The tile this workgroup of an iteration's dispatch works on, and the texel of this invocation
 // in it; false for the last row's spare workgroups, past the list's end (`count`, its length).
@@ -51,14 +58,9 @@ bool lpv_listed_texel(uint count, out uvec3 tile, out ivec3 texel) {
     return slot < count;
 }
 
-// The tile that holds texel t of the whole volume.
-uvec3 lpv_tile_of_texel(ivec3 t) { return uvec3(t) / uvec3(LPV_TILE_X, LPV_TILE_Y, 1); }
-
 #endif
 
-// Where tile `tile`'s flag of layer `layer` is.
-uint lit_slot(uint layer, uvec3 tile) { return layer * lpv_tile_count() + lpv_tile_index(tile); }
-
+#ifdef LPV_TILE_FLAGS
 // Whether the tile (outside the volume: never) has light in layer `layer`.
 bool tile_lit(uint layer, ivec3 tile) {
     if (any(lessThan(tile, ivec3(0))) || any(greaterThanEqual(tile, ivec3(lpv_tile_grid()))))
@@ -74,5 +76,7 @@ bool sources_lit(uint layer, ivec3 tile) {
         any_lit = any_lit || tile_lit(layer, tile + neighbour_offset(i));
     return any_lit;
 }
+
+#endif
 
 #endif

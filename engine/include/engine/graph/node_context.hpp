@@ -100,6 +100,9 @@ public:
     void dispatch_indirect(BufferHandle args, VkDeviceSize offset = 0);
     void draw(uint32_t vertices, uint32_t instances = 1, uint32_t first_vertex = 0,
               uint32_t first_instance = 0);
+    // One draw whose counts are a VkDrawIndirectCommand at `offset` in `args` (declared as
+    // Usage::IndirectBuffer).
+    void draw_indirect(BufferHandle args, VkDeviceSize offset = 0);
     void draw_indexed(uint32_t indices, uint32_t instances = 1, uint32_t first_index = 0,
                       int32_t vertex_offset = 0, uint32_t first_instance = 0);
     void set_viewport(float x, float y, float width, float height);
@@ -112,6 +115,9 @@ private:
     // indirect arguments and as storage), the first with a usage `accept` takes, else the first.
     const Access* declared(uint32_t resource, const char* what,
                            bool (*accept)(Usage) = nullptr) const;
+    // Checks that `args` is declared as indirect arguments and holds `bytes` at `offset`.
+    void check_indirect(BufferHandle args, VkDeviceSize offset, VkDeviceSize bytes,
+                        const char* verb) const;
     void write_descriptors(const vk::Pipeline& pipeline, std::span<const Binding> bindings,
                            bool require_all);
     GpuServices& gpu() const;

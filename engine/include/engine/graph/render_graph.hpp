@@ -61,6 +61,14 @@ struct NodeDecl {
     std::vector<Access> accesses;
     ExecuteFn execute;
     std::shared_ptr<void> data;
+
+    // The kind pass `pass` records as. A graphics node's pass that declares no attachment renders
+    // nothing: it is recorded outside rendering as a compute pass (its shader accesses default to
+    // the compute stage, and it may copy), so that a multi-pass graphics node can prepare its
+    // draws, e.g. their indirect arguments, between its render passes. (Falcor and Granite put
+    // such work in a node of its own; inside the node it stays beside the draws it feeds, and
+    // the CPU loop of the multi-pass node keeps one node per method in the timings.)
+    NodeKind pass_kind(uint32_t pass) const;
 };
 
 struct ResourceDecl {
