@@ -24,14 +24,16 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
     const eng::rg::ImageInfo info = f->volume_info();
     struct Data {
         std::vector<Volume> src, dst, acc;  // per iteration
-        Volume cleared;                     // iteration 1's next volume, cleared in pass 0
+        std::vector<ImageHandle> cleared;   // cleared in pass 0
         ImageHandle gv;
         TileList tiles;
     };
-    // Pass 0 resets the tile flags and dispatch arguments and clears iteration 1's next volume;
-    // then per iteration k a tile pass (1 + 2k) and the gather (2 + 2k).
+    // Pass 0 resets the tile flags and dispatch arguments and clears the accumulation and the
+    // next volumes (only the listed tiles are written, from the first iteration on); pass 1 seeds
+    // the first iteration's flags; then per iteration k a tile pass (2 + 2k) and the gather
+    // (3 + 2k).
     const Data& data = graph.add_multipass_node<Data>(
-        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, 1 + 2 * k_count,
+        f->names("propagate.compute-gather"), eng::rg::NodeKind::Compute, 2 + 2 * k_count,
         [&](eng::rg::NodeBuilder& node, Data& d) {
             Volume ping, pong, acc;
             for (int i = 0; i < kVolumeImages; ++i) {
@@ -45,24 +47,31 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
             d.tiles = TileList(n, count, k_count);
             eng::rg::NodeBuilder reset = node.pass(0);
             d.tiles.declare_reset(graph, reset, *f, "gather");
-            if (k_count > 1) {
-                for (int i = 0; i < kVolumeImages; ++i)
-                    pong.c[i] = d.cleared.c[i] = reset.write(pong.c[i], Usage::TransferDst);
+            const auto clear = [&](ImageHandle& h) {
+                d.cleared.push_back(h = reset.write(h, Usage::TransferDst));
+            };
+            for (int i = 0; i < kVolumeImages; ++i) {
+                clear(acc.c[i]);
+                if (k_count > 1) {  // the next volumes that an iteration reads
+                    clear(ping.c[i]);
+                    clear(pong.c[i]);
+                }
             }
+            eng::rg::NodeBuilder seed = node.pass(1);
+            d.tiles.declare_seed(seed, injected);
             Volume src = injected;
             for (uint32_t k = 0; k < k_count; ++k) {
-                eng::rg::NodeBuilder list = node.pass(1 + 2 * k);
+                eng::rg::NodeBuilder list = node.pass(2 + 2 * k);
                 d.tiles.declare_list(list);
-                eng::rg::NodeBuilder p = node.pass(2 + 2 * k);
+                eng::rg::NodeBuilder p = node.pass(3 + 2 * k);
                 Volume& dst = (k % 2 == 0) ? ping : pong;
                 Volume s, w, a;
                 for (int i = 0; i < kVolumeImages; ++i) {
                     s.c[i] = p.read(src.c[i], Usage::StorageRead);
-                    // Tiles left out of the dispatch keep what the next volume held.
-                    w.c[i] = k == 0 ? p.write(dst.c[i], Usage::StorageWrite)
-                                    : p.modify(dst.c[i], Usage::StorageReadWrite);
-                    a.c[i] = k == 0 ? p.write(acc.c[i], Usage::StorageWrite)
-                                    : p.modify(acc.c[i], Usage::StorageReadWrite);
+                    // Tiles left out of the dispatch keep what the volumes held.
+                    w.c[i] = k_count > 1 ? p.modify(dst.c[i], Usage::StorageReadWrite)
+                                         : p.write(dst.c[i], Usage::StorageWrite);
+                    a.c[i] = p.modify(acc.c[i], Usage::StorageReadWrite);
                 }
                 p.read(d.gv, Usage::StorageRead);
                 d.tiles.declare_run(p);
@@ -77,27 +86,27 @@ void LpvModule::add_propagate_compute_gather(eng::rg::RenderGraph& graph, const 
         [f, k_count](const Data& d, eng::rg::NodeContext& ctx) {
             ctx.begin_pass(0);
             d.tiles.record_reset(ctx);
-            if (k_count > 1) {
-                const VkClearColorValue zero{};
-                const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-                for (int i = 0; i < kVolumeImages; ++i) {
-                    vkCmdClearColorImage(ctx.cmd(), ctx.image(d.cleared.c[i]),
-                                         ctx.layout(d.cleared.c[i]), &zero, 1, &all);
-                }
+            const VkClearColorValue zero{};
+            const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+            for (ImageHandle h : d.cleared) {
+                vkCmdClearColorImage(ctx.cmd(), ctx.image(h), ctx.layout(h), &zero, 1, &all);
             }
             ctx.end_pass();
             const auto uniforms = ctx.uniform(f->uniforms);
+            ctx.begin_pass(1);
+            d.tiles.record_seed(ctx, uniforms, *f);
+            ctx.end_pass();
             const std::string build = f->propagation_prefix() + std::string(f->format_suffix());
             const auto& first = ctx.compute_pipeline(std::string("lpv/propagate_gather.") +
                                                      f->propagation_prefix() + "first." +
                                                      f->format_suffix() + ".comp");
             const auto& later = ctx.compute_pipeline("lpv/propagate_gather." + build + ".comp");
             for (uint32_t k = 0; k < k_count; ++k) {
-                ctx.begin_pass(1 + 2 * k);
+                ctx.begin_pass(2 + 2 * k);
                 d.tiles.record_list(ctx, uniforms, "lpv/propagate_tiles.comp", k);
                 ctx.end_pass();
 
-                ctx.begin_pass(2 + 2 * k);
+                ctx.begin_pass(3 + 2 * k);
                 const Volume &s = d.src[k], &t = d.dst[k], &a = d.acc[k];
                 ctx.bind(k == 0 ? first : later, {{0, uniforms},
                                                   {1, s.c[0]},
@@ -136,9 +145,10 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count,
                        bytes = cells * kCellFloats * sizeof(float);
-    // Passes: load, then per iteration two (atomics: clear the next volume, scatter into it;
-    // slots: scatter into per-source slots, sum them per destination), then pack.
-    const uint32_t passes = 2 * k_count + 2;
+    // Passes: load (and the atomic form's tile reset), the atomic form's tile seed, then per
+    // iteration two from `iterations` on (atomics: clear the next volume and list the tiles,
+    // scatter into it; slots: scatter into per-source slots, sum them per destination), then pack.
+    const uint32_t iterations = slots ? 1 : 2, passes = iterations + 2 * k_count + 1;
     struct Data {
         Volume injected, out;
         ImageHandle gv;
@@ -165,13 +175,17 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                 d.injected.c[i] = load.read(injected.c[i], Usage::StorageRead);
             a = load.write(a, Usage::StorageWrite);
             acc = load.write(acc, Usage::StorageWrite);
-            if (!slots) d.tiles.declare_reset(graph, load, *f, "scatter");
+            if (!slots) {
+                d.tiles.declare_reset(graph, load, *f, "scatter");
+                eng::rg::NodeBuilder seed = node.pass(1);
+                d.tiles.declare_seed(seed, injected);
+            }
             d.load_cur = a;
             for (uint32_t k = 0; k < k_count; ++k) {
                 BufferHandle& cur = (k % 2 == 0) ? a : b;
                 BufferHandle& next = (k % 2 == 0) ? b : a;
-                eng::rg::NodeBuilder first = node.pass(1 + 2 * k);
-                eng::rg::NodeBuilder second = node.pass(2 + 2 * k);
+                eng::rg::NodeBuilder first = node.pass(iterations + 2 * k);
+                eng::rg::NodeBuilder second = node.pass(iterations + 2 * k + 1);
                 if (slots) {
                     first.read(cur, Usage::StorageRead);
                     first.read(d.gv, Usage::StorageRead);
@@ -201,7 +215,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                                Usage::StorageWrite);
             }
         },
-        [f, n, count, k_count, suffix, slots](const Data& d, eng::rg::NodeContext& ctx) {
+        [f, n, count, k_count, suffix, slots, iterations](const Data& d,
+                                                          eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
             ctx.begin_pass(0);
             ctx.bind(ctx.compute_pipeline("lpv/scatter_load." + suffix), {{0, uniforms},
@@ -214,8 +229,13 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
             ctx.dispatch_threads(n * count, n, n);
             if (!slots) d.tiles.record_reset(ctx);
             ctx.end_pass();
+            if (!slots) {
+                ctx.begin_pass(1);
+                d.tiles.record_seed(ctx, uniforms, *f);
+                ctx.end_pass();
+            }
             for (uint32_t k = 0; k < k_count; ++k) {
-                ctx.begin_pass(1 + 2 * k);
+                ctx.begin_pass(iterations + 2 * k);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline(std::string("lpv/scatter_slots.") +
                                                   f->propagation_prefix() + f->format_suffix() +
@@ -227,7 +247,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                     d.tiles.record_list(ctx, uniforms, "lpv/propagate_tiles.scatter.comp", k);
                 }
                 ctx.end_pass();
-                ctx.begin_pass(2 + 2 * k);
+                ctx.begin_pass(iterations + 2 * k + 1);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline("lpv/scatter_sum.comp"),
                              {{0, uniforms}, {1, d.slots}, {2, d.next[k]}});

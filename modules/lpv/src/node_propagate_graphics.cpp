@@ -8,11 +8,12 @@
 // gather 1.4x slower). Writes lpv.accum.r/g/b/m: the injected light plus every iteration's result.
 //
 // Like the compute propagators, each iteration draws only the tiles that have work (tiles.hpp):
-// pass 0 resets the tile flags, then per iteration k a tile pass (1 + 2k, a compute dispatch
-// outside rendering) lists them as the instances of an indirect draw, and the render pass
-// (2 + 2k) draws it. Measured on the atrium (1024x600, 8 propagations, lavapipe): the scatter took
-// 320 ms drawing a point per cell, 220 ms drawing the listed tiles; the gather 142 ms drawing
-// every slice, 135 ms drawing the listed tiles and 100 ms reading the volumes as storage images.
+// pass 0 resets the tile flags, pass 1 flags the tiles that hold injected light, then per
+// iteration k a tile pass (2 + 2k, a compute dispatch outside rendering) lists them as the
+// instances of an indirect draw, and the render pass (3 + 2k) draws it. Measured on the atrium
+// (1024x600, 8 propagations, lavapipe): the scatter took 320 ms drawing a point per cell, 220 ms
+// drawing the listed tiles; the gather 142 ms drawing every slice, 135 ms drawing the listed tiles
+// and 100 ms reading the volumes as storage images.
 //
 // Per render pass k, 8 colour targets: 0-3 the next volume's R, G, B and mask, 4-7 the
 // accumulation's (additive blending; cleared by pass 0, loaded by the later passes).
@@ -78,11 +79,13 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
                        form == Form::Gather ? kGatherTileVertices : kScatterTilePoints);
     eng::rg::NodeBuilder reset = node.pass(0);
     d.tiles.declare_reset(graph, reset, f, prefix);
+    eng::rg::NodeBuilder seed = node.pass(1);
+    d.tiles.declare_seed(seed, injected);
     Volume src = injected;
     for (uint32_t k = 0; k < k_count; ++k) {
-        eng::rg::NodeBuilder list = node.pass(1 + 2 * k);
+        eng::rg::NodeBuilder list = node.pass(2 + 2 * k);
         d.tiles.declare_list(list);
-        eng::rg::NodeBuilder p = node.pass(2 + 2 * k);
+        eng::rg::NodeBuilder p = node.pass(3 + 2 * k);
         Volume& dst = (k % 2 == 0) ? ping : pong;
         Volume s;
         for (int i = 0; i < kVolumeImages; ++i) s.c[i] = p.read(src.c[i], Usage::StorageRead);
@@ -112,13 +115,16 @@ void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d, cons
     ctx.begin_pass(0);
     d.tiles.record_reset(ctx);
     ctx.end_pass();
+    ctx.begin_pass(1);
+    d.tiles.record_seed(ctx, block, f);
+    ctx.end_pass();
     const std::string tiles = form == Form::Gather ? "lpv/propagate_tiles.draw.comp"
                                                    : "lpv/propagate_tiles.scatter.draw.comp";
     for (uint32_t k = 0; k < f.settings.propagations; ++k) {
-        ctx.begin_pass(1 + 2 * k);
+        ctx.begin_pass(2 + 2 * k);
         d.tiles.record_list(ctx, block, tiles, k);
         ctx.end_pass();
-        ctx.begin_pass(2 + 2 * k);
+        ctx.begin_pass(3 + 2 * k);
         const Volume& s = d.src[k];
         ctx.bind(ctx.graphics_pipeline(k == 0 ? first_desc : desc), {{0, block},
                                                                      {1, s.c[0]},
@@ -144,7 +150,7 @@ void LpvModule::add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const
     const uint32_t k_count = f->settings.propagations;
     if (nothing_to_propagate(bb, f->names, k_count)) return;
     const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
-        node, eng::rg::NodeKind::Graphics, 1 + 2 * k_count,
+        node, eng::rg::NodeKind::Graphics, 2 + 2 * k_count,
         [&](eng::rg::NodeBuilder& b, GraphicsPropagation& d) {
             declare_passes(graph, b, d, injected, bb.image(f->names.gv), *f, Form::Gather,
                            "gather.gs");
@@ -175,7 +181,7 @@ void LpvModule::add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, cons
     const uint32_t k_count = f->settings.propagations;
     if (nothing_to_propagate(bb, f->names, k_count)) return;
     const GraphicsPropagation& data = graph.add_multipass_node<GraphicsPropagation>(
-        node, eng::rg::NodeKind::Graphics, 1 + 2 * k_count,
+        node, eng::rg::NodeKind::Graphics, 2 + 2 * k_count,
         [&](eng::rg::NodeBuilder& b, GraphicsPropagation& d) {
             declare_passes(graph, b, d, injected, bb.image(f->names.gv), *f, Form::Scatter,
                            "scatter.gs");

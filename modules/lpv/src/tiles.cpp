@@ -25,6 +25,11 @@ void TileList::declare_reset(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& 
                                    {layer_bytes() + kTileRow * sizeof(uint32_t)});
 }
 
+void TileList::declare_seed(eng::rg::NodeBuilder& pass, const Volume& injected) {
+    for (int i = 0; i < 3; ++i) seed_injected_[i] = pass.read(injected.c[i], Usage::StorageRead);
+    seed_lit_ = lit_ = pass.modify(lit_, Usage::StorageReadWrite);
+}
+
 void TileList::declare_list(eng::rg::NodeBuilder& pass) {
     list_lit_.push_back(pass.read(lit_, Usage::StorageRead));
     list_args_.push_back(args_ = pass.modify(args_, Usage::Atomic));
@@ -40,9 +45,9 @@ void TileList::declare_run(eng::rg::NodeBuilder& pass, VkPipelineStageFlags2 lis
 }
 
 void TileList::record_reset(eng::rg::NodeContext& ctx) const {
-    const VkBuffer lit = ctx.buffer(reset_lit_);
-    vkCmdFillBuffer(ctx.cmd(), lit, 0, layer_bytes(), 1u);
-    vkCmdFillBuffer(ctx.cmd(), lit, layer_bytes(), layer_bytes() * iterations_, 0u);
+    // Layer 0 is the seed's.
+    vkCmdFillBuffer(ctx.cmd(), ctx.buffer(reset_lit_), layer_bytes(), layer_bytes() * iterations_,
+                    0u);
     // Per iteration an empty list: no rows of workgroups, or no instances.
     std::vector<uint32_t> words;
     for (uint32_t k = 0; k < iterations_; ++k) {
@@ -53,6 +58,17 @@ void TileList::record_reset(eng::rg::NodeContext& ctx) const {
         }
     }
     vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(reset_args_), 0, args_bytes(), words.data());
+}
+
+void TileList::record_seed(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,
+                           const Frame& f) const {
+    ctx.bind(ctx.compute_pipeline(std::string("lpv/tiles_seed.") + f.format_suffix() + ".comp"),
+             {{0, uniforms},
+              {1, seed_injected_[0]},
+              {2, seed_injected_[1]},
+              {3, seed_injected_[2]},
+              {4, seed_lit_}});
+    ctx.dispatch_threads(tiles_);
 }
 
 void TileList::record_list(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,

@@ -10,6 +10,7 @@
 
 #include "engine/graph/node_context.hpp"
 #include "frame.hpp"
+#include "volumes.hpp"
 
 namespace lpv {
 
@@ -19,8 +20,10 @@ namespace lpv {
 //             listed tile, in index order (the tile pass's ".draw" builds, one workgroup).
 enum class TileRun { Dispatch, Draw };
 
-// The flags (one per 8x8x1 tile and layer; layer 0, the injected volume's, all lit), the
-// per-iteration arguments and the list, as each pass declared them.
+// The flags (one per 8x8x1 tile and layer; layer 0 the injected volume's, set by the seed pass),
+// the per-iteration arguments and the list, as each pass declared them. A node declares and
+// records, in passes of their own and in this order: the reset, the seed, then per iteration
+// the tile pass and its run.
 class TileList {
 public:
     TileList() = default;
@@ -37,6 +40,9 @@ public:
     // The pass that resets the flags and arguments (a transfer: a pass without attachments).
     void declare_reset(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& pass, const Frame& f,
                        const std::string& prefix);
+    // The pass that flags the tiles holding injected light (tiles_seed.comp): the first
+    // iteration's sources. It reads the injected R, G and B volumes as storage images.
+    void declare_seed(eng::rg::NodeBuilder& pass, const Volume& injected);
     // Iteration k's tile pass, then its propagation pass (which sets the flags of layer k + 1;
     // `stages`: those of the shaders that read the list and write the flags, 0 for the node
     // kind's default).
@@ -45,6 +51,8 @@ public:
                      VkPipelineStageFlags2 flag_stages = 0);
 
     void record_reset(eng::rg::NodeContext& ctx) const;
+    void record_seed(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,
+                     const Frame& f) const;
     // Binds and dispatches the tile pass's shader for iteration k.
     void record_list(eng::rg::NodeContext& ctx, eng::rg::UniformSlice uniforms,
                      const std::string& shader, uint32_t k) const;
@@ -63,7 +71,9 @@ private:
     uint32_t tiles_ = 0, iterations_ = 0;
     TileRun run_ = TileRun::Dispatch;
     uint32_t vertices_ = 0;
-    eng::rg::BufferHandle reset_lit_, reset_args_;                      // the reset pass
+    eng::rg::BufferHandle reset_lit_, reset_args_;  // the reset pass
+    eng::rg::BufferHandle seed_lit_;                // the seed pass
+    eng::rg::ImageHandle seed_injected_[3];
     std::vector<eng::rg::BufferHandle> list_lit_, list_args_, list_;    // per iteration: tile pass
     std::vector<eng::rg::BufferHandle> run_lit_, run_args_, run_list_;  // per iteration: its run
     eng::rg::BufferHandle lit_, args_, current_;                        // the latest versions
