@@ -13,7 +13,10 @@
 // the pixel's (cos^8) and its distance from the pixel's tangent plane, in units of two pixel
 // footprints there (1 / (1 + x^2)^2), so that light does not cross a crease, an edge or a depth
 // step. Written for llvmpipe, where every fetch and every operation counts: one texel per sample
-// (lpv_pack_sample), no pow or exp.
+// (lpv_pack_sample), read as a storage image (a texelFetch goes through llvmpipe's whole sampling
+// path), the block's depths in one gather, no pow or exp. Measured on the atrium at 1024x600, the
+// resolve node (both passes) took 32.5 ms with texelFetch for the samples and the depths, 30.7
+// with the samples as storage and 30.0 with the gather.
 // Where no sample lies on the pixel's surface (thin geometry), the best of the four stands in,
 // without the bilinear weights; where none was drawn at all, no indirect light. Then the
 // albedo, at full resolution, as resolve.comp applies it.
@@ -27,7 +30,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 1) uniform sampler2D gbuffer_albedo;
 layout(binding = 2) uniform sampler2D gbuffer_normal;
 layout(binding = 3) uniform sampler2D gbuffer_depth;
-layout(binding = 4) uniform usampler2D half_samples;  // lpv_pack_sample
+layout(binding = 4, rgba32ui) uniform readonly uimage2D half_samples;  // lpv_pack_sample
 #ifdef LPV_UPSAMPLE_GLOSSY
 layout(binding = 8, rgba16f) uniform image2D out_indirect;
 #else
@@ -42,7 +45,7 @@ struct Sample {
 };
 
 Sample sample_at(ivec2 q, ivec2 size) {
-    uvec4 packed = texelFetch(half_samples, q, 0);
+    uvec4 packed = imageLoad(half_samples, q);
     vec2 b_drawn = unpackHalf2x16(packed.y);
     Sample s;
     s.irradiance = vec3(unpackHalf2x16(packed.x), b_drawn.x);
@@ -86,11 +89,13 @@ void main() {
     } else {
         put_nothing(2 * q);
     }
+    // The block's depths in one fetch: (x, y, z, w) = pixels (0, 1), (1, 1), (1, 0), (0, 0).
+    vec4 depths = textureGather(gbuffer_depth, vec2(2 * q + 1) / vec2(size));
     for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
         ivec2 px = 2 * q + o;
         if (any(greaterThanEqual(px, size))) continue;
-        float depth = texelFetch(gbuffer_depth, px, 0).r;
+        float depth = k == 1 ? depths.z : k == 2 ? depths.x : depths.y;
         if (lpv_drawn(depth)) {
             vec3 p = lpv_world_position(px, depth);
             vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);

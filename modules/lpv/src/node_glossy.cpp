@@ -57,7 +57,7 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 b = node_builder.pass(1);
                 b.read(d.normal);
                 b.read(d.depth);
-                b.read(d.half_samples);
+                b.read(d.half_samples, eng::rg::Usage::StorageRead);
             }
             d.albedo = b.read(bb.image(io.albedo));
             d.indirect = b.modify(bb.image(io.indirect));

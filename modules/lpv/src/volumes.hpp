@@ -75,8 +75,8 @@ inline std::vector<eng::rg::Binding> upsample_bindings(const eng::rg::UniformSli
                                                        eng::rg::ImageHandle depth,
                                                        eng::rg::ImageHandle samples,
                                                        eng::rg::ImageHandle out) {
-    return {{0, uniforms},     {1, albedo, point},  {2, normal, point},
-            {3, depth, point}, {4, samples, point}, {8, out}};
+    return {{0, uniforms},     {1, albedo, point}, {2, normal, point},
+            {3, depth, point}, {4, samples},       {8, out}};
 }
 
 }  // namespace lpv
