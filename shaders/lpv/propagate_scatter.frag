@@ -17,8 +17,6 @@ layout(location = 0) in flat vec4 g_r;
 layout(location = 1) in flat vec4 g_g;
 layout(location = 2) in flat vec4 g_b;
 layout(location = 3) in flat vec4 g_m;
-layout(location = 4) in flat float g_to_next;
-layout(location = 5) in flat ivec3 g_texel;
 layout(location = 0) out vec4 next_r;
 layout(location = 1) out vec4 next_g;
 layout(location = 2) out vec4 next_b;
@@ -29,14 +27,14 @@ layout(location = 6) out vec4 acc_b;
 layout(location = 7) out vec4 acc_m;
 
 void main() {
-    bool to_next = g_to_next != 0.0;
     bool lit_cell = any(notEqual(g_r, vec4(0.0))) || any(notEqual(g_g, vec4(0.0))) ||
                     any(notEqual(g_b, vec4(0.0)));
-    if (to_next && lit_cell) lit[lit_slot(push.iteration + 1u, lpv_tile_of_texel(g_texel))] = 1u;
-    next_r = to_next ? g_r : vec4(0.0);
-    next_g = to_next ? g_g : vec4(0.0);
-    next_b = to_next ? g_b : vec4(0.0);
-    next_m = to_next ? g_m : vec4(0.0);
+    ivec3 texel = ivec3(ivec2(gl_FragCoord.xy), gl_Layer);
+    if (lit_cell) lit[lit_slot(push.iteration + 1u, lpv_tile_of_texel(texel))] = 1u;
+    next_r = g_r;
+    next_g = g_g;
+    next_b = g_b;
+    next_m = g_m;
     acc_r = g_r;
     acc_g = g_g;
     acc_b = g_b;

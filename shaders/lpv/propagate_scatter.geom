@@ -5,18 +5,18 @@
 // Graphics scatter: a source cell emits one point per neighbour inside its cascade, at the
 // neighbour's pixel in layer z, carrying what it sends there (lpv/propagate.glsl, shared with
 // propagate_scatter.comp); the fragment adds it into the next volume and
-// the accumulation. The first iteration also emits a point at the source itself carrying the
-// injected light into the accumulation only. Empty sources emit nothing.
+// the accumulation (which starts as a copy of the injected light). Empty sources emit nothing.
+// Four outputs, the least a point can carry: llvmpipe's cost here grows with every emitted vertex
+// and output. The fragment finds its texel itself, and the injected light is no longer a point
+// of the first iteration with a flag that every point carried: the node took 0.95x of its time
+// with those two outputs (atrium at 1024x600, 8 propagations, 5 interleaved runs).
 // gl_PointSize is not written: without shaderTessellationAndGeometryPointSize it must not be, and
 // the default size 1 covers exactly the target pixel.
 
 layout(points) in;
-layout(points, max_vertices = 7) out;
+layout(points, max_vertices = 6) out;
 
 layout(binding = 5, LPV_FORMAT) uniform readonly image3D gv;
-layout(push_constant) uniform Push {
-    uint iteration;  // the first puts the injected volume into the accumulation
-} push;
 
 layout(location = 0) in flat ivec3 v_texel[];
 layout(location = 1) in flat vec4 v_r[];
@@ -27,22 +27,18 @@ layout(location = 0) out flat vec4 g_r;
 layout(location = 1) out flat vec4 g_g;
 layout(location = 2) out flat vec4 g_b;
 layout(location = 3) out flat vec4 g_m;
-layout(location = 4) out flat float g_to_next;  // 0: accumulation only
-layout(location = 5) out flat ivec3 g_texel;    // the target cell
 
 vec4 gv_load(ivec3 texel) { return imageLoad(gv, texel); }
 #include "lpv/layered.glsl"
 #include "lpv/propagate.glsl"
 
-void emit(ivec3 texel, LpvCell v, float to_next) {
+void emit(ivec3 texel, LpvCell v) {
     gl_Position = lpv_point_position(texel);
     gl_Layer = texel.z;
     g_r = v.r;
     g_g = v.g;
     g_b = v.b;
     g_m = v.m;
-    g_to_next = to_next;
-    g_texel = texel;
     EmitVertex();
     EndPrimitive();
 }
@@ -55,7 +51,6 @@ void main() {
     s.m = v_m[0];
     if (cell_is_dark(s)) return;
     ivec3 t = v_texel[0];
-    if (push.iteration == 0u) emit(t, s, 0.0);
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
@@ -63,6 +58,6 @@ void main() {
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
-        emit(lpv_texel(c, dst), scatter_to(k, nb, s), 1.0);
+        emit(lpv_texel(c, dst), scatter_to(k, nb, s));
     }
 }

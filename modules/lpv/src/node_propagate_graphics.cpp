@@ -16,7 +16,8 @@
 // and 100 ms reading the volumes as storage images.
 //
 // Per render pass k, 8 colour targets: 0-3 the next volume's R, G, B and mask, 4-7 the
-// accumulation's (additive blending; cleared by pass 0, loaded by the later passes).
+// accumulation's (additive blending; the gather's cleared by its first render pass, the
+// scatter's copied, both loaded by the later passes).
 //   gather:  one quad per listed tile (propagate_tile.vert; the geometry shader routes it to its
 //            layer); each fragment is a destination cell gathering from its 6 neighbours (pass 0
 //            writes injected + step into the accumulation). The next volume is loaded from
@@ -25,8 +26,7 @@
 //   scatter: 64 points per listed tile (propagate_scatter.vert: the tiles whose cells hold
 //            light), one per source cell; the geometry shader emits a point per neighbour inside
 //            the cascade carrying its contribution, additively blended into the next volume
-//            (cleared) and the accumulation (pass 0 also emits a point at the source carrying
-//            the injected light, to the accumulation only).
+//            (cleared) and the accumulation, which pass 0 starts as a copy of the injected light.
 // The fragments flag the tiles they bring light to for the next iteration's list.
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
@@ -52,6 +52,7 @@ struct GraphicsPropagation {
     ImageHandle gv;
     Volume acc;  // the last iteration's accumulation
     TileList tiles;
+    Volume copy_from, copy_to;  // the scatter's: the injected light into the accumulation
 };
 
 // Points per tile of the scatter, vertices of the gather's quad (a strip).
@@ -79,6 +80,12 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
                        form == Form::Gather ? kGatherTileVertices : kScatterTilePoints);
     eng::rg::NodeBuilder reset = node.pass(0);
     d.tiles.declare_reset(graph, reset, f, prefix);
+    if (form == Form::Scatter) {  // the accumulation starts as a copy of the injected light
+        for (int i = 0; i < kVolumeImages; ++i) {
+            d.copy_from.c[i] = reset.read(injected.c[i], Usage::TransferSrc);
+            acc.c[i] = d.copy_to.c[i] = reset.write(acc.c[i], Usage::TransferDst);
+        }
+    }
     eng::rg::NodeBuilder seed = node.pass(1);
     d.tiles.declare_seed(seed, injected);
     Volume src = injected;
@@ -91,13 +98,14 @@ void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, Gra
         for (int i = 0; i < kVolumeImages; ++i) s.c[i] = p.read(src.c[i], Usage::StorageRead);
         p.read(d.gv, Usage::StorageRead);
         // The gather keeps the next volume's unlisted tiles from iteration 3 on (the first two
-        // passes find it fresh; pass 0 lists every tile).
+        // passes find it fresh).
         const bool keep = form == Form::Gather && k >= 2;
         for (int i = 0; i < kVolumeImages; ++i) {
             dst.c[i] = p.color(dst.c[i], keep ? Attachment::blended() : Attachment::cleared());
         }
+        const bool fresh = form == Form::Gather && k == 0;
         for (int i = 0; i < kVolumeImages; ++i) {
-            acc.c[i] = p.color(acc.c[i], k == 0 ? Attachment::cleared() : Attachment::blended());
+            acc.c[i] = p.color(acc.c[i], fresh ? Attachment::cleared() : Attachment::blended());
         }
         d.tiles.declare_run(p, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
                             VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
@@ -114,6 +122,16 @@ void record_passes(eng::rg::NodeContext& ctx, const GraphicsPropagation& d, cons
     const auto block = ctx.uniform(f.uniforms);
     ctx.begin_pass(0);
     d.tiles.record_reset(ctx);
+    if (form == Form::Scatter) {
+        const eng::rg::ImageInfo& info = ctx.info(d.copy_to.c[0]);
+        VkImageCopy region{};
+        region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.extent = info.extent;
+        for (int i = 0; i < kVolumeImages; ++i) {
+            vkCmdCopyImage(ctx.cmd(), ctx.image(d.copy_from.c[i]), ctx.layout(d.copy_from.c[i]),
+                           ctx.image(d.copy_to.c[i]), ctx.layout(d.copy_to.c[i]), 1, &region);
+        }
+    }
     ctx.end_pass();
     ctx.begin_pass(1);
     d.tiles.record_seed(ctx, block, f);
