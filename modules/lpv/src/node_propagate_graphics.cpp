@@ -45,8 +45,8 @@ namespace {
 // next volume's stale tiles listed; the scatter's clear the next volume every pass.
 enum class Form { Gather, Scatter };
 
-// What every render pass of both forms reads and renders: sources as textures, the next volume
-// and the accumulation as the 8 colour targets, in slot order; and the tiles.
+// What every render pass of both forms reads and renders: the sources as storage images, the
+// next volume and the accumulation as the 8 colour targets, in slot order; and the tiles.
 struct GraphicsPropagation {
     std::vector<Volume> src;  // per iteration
     ImageHandle gv;
@@ -58,10 +58,10 @@ struct GraphicsPropagation {
 // Points per tile of the scatter, vertices of the gather's quad (a strip).
 constexpr uint32_t kScatterTilePoints = 64, kGatherTileVertices = 4;
 
-// Declares the reset pass and per iteration its tile pass and render pass. Blended targets are
-// declared as cleared where a pass clears them: a cleared target does not read its previous
-// contents, blending or not (Attachment::blended would declare a read of a version that, for a
-// fresh transient, nobody wrote).
+// Declares the reset and seed passes and per iteration its tile pass and render pass. Blended
+// targets are declared as cleared where a pass clears them: a cleared target does not read its
+// previous contents, blending or not (Attachment::blended would declare a read of a version that,
+// for a fresh transient, nobody wrote).
 void declare_passes(eng::rg::RenderGraph& graph, eng::rg::NodeBuilder& node, GraphicsPropagation& d,
                     const Volume& injected, ImageHandle gv, const Frame& f, Form form,
                     const char* prefix) {

@@ -1,15 +1,15 @@
-// The propagators' active tiles (propagate_tiles.comp; propagate_gather.comp and .frag,
-// propagate_scatter.comp and .frag, propagate_tile.vert, propagate_scatter.vert). Include after
-// lpv/frame.glsl and lpv/lpv_math.h; where LPV_TILE_FLAGS is defined (the tile pass) with the
+// The propagators' active tiles (propagate_tiles.comp, tiles_seed.comp; propagate_gather.comp
+// and .frag, propagate_scatter.comp and .frag, propagate_tile.vert, propagate_scatter.vert).
+// Include after lpv/frame.glsl and lpv/lpv_math.h; where LPV_TILE_FLAGS is defined (the tile pass) with the
 // flags bound as
 //     buffer ... { uint lit[]; };
 // and where LPV_TILE_LIST is defined (the compute propagators) with the iteration's list as
 //     buffer ... { uint tiles[]; };
 //
 // A tile is 8x8x1 cells of the whole volume (a compute propagator's workgroup, a graphics
-// propagator's instance), indexed x-fastest over lpv_tile_grid(). Flag layer L says whether some cell of the tile sent light out of iteration
-// L - 1 (layer 0, the injected volume: every tile). Iteration k reads layer k and writes layer
-// k + 1.
+// propagator's instance), indexed x-fastest over lpv_tile_grid(). Flag layer L says whether some
+// cell of the tile sent light out of iteration L - 1 (layer 0: whether some cell holds injected
+// light, tiles_seed.comp). Iteration k reads layer k and writes layer k + 1.
 //
 // Why a list, not a test in the gather: llvmpipe runs the body of every `if`, masked, even when
 // no lane takes it, so a tile that found its sources dark and returned still paid for the gather's
