@@ -1,7 +1,7 @@
 // The propagators' active tiles (propagate_tiles.comp, tiles_seed.comp; propagate_gather.comp
 // and .frag, propagate_scatter.comp and .frag, propagate_tile.vert, propagate_scatter.vert).
-// Include after lpv/frame.glsl and lpv/lpv_math.h; where LPV_TILE_FLAGS is defined (the tile pass) with the
-// flags bound as
+// Include after lpv/frame.glsl and lpv/lpv_math.h; where LPV_TILE_FLAGS is defined (the tile
+// pass) with the flags bound as
 //     buffer ... { uint lit[]; };
 // and where LPV_TILE_LIST is defined (the compute propagators) with the iteration's list as
 //     buffer ... { uint tiles[]; };
