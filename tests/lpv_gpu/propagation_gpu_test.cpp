@@ -212,6 +212,31 @@ TEST_P(DefaultFormat, TwoCascadesInHalfFloatMatchTheCpuReference) {
     }
 }
 
+// A grid that is not a multiple of the 8x8x1 tiles, two cascades side by side: the last tiles of
+// each row and column are partial, and one tile spans both cascades. The propagators list, seed
+// and draw such tiles (a graphics tile's quad is clipped at the image's edge, a scatter's points
+// past it are dark), and none may read or write past the volume or across a cascade. f32, so that
+// the tolerance is the f32 test's.
+TEST_P(DefaultFormat, AGridOfPartialTilesMatchesTheCpuReference) {
+    const std::string variant = GetParam();
+    mod::Registry registry;
+    auto& module = registry.add<lpv::LpvModule>(context());
+    module.settings.propagations = 8;
+    module.settings.format = lpv::VolumeFormat::Float32;
+    const std::vector<RandomVolume> cascades = {random_volume(12, 21, 300, 300),
+                                                random_volume(12, 22, 300, 300)};
+    const std::vector<lpv::ShGrid> gpu =
+        run_propagation(context(), pipelines(), module, registry, variant, cascades);
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        const lpv::ShGrid cpu = lpv::propagate(cascades[c].injected, cascades[c].gv, 8, true);
+        const double error = coefficient_error(gpu[c], cpu, 1e-6 * largest_coefficient(cpu), 1e-4);
+        std::printf("%s, 12^3 x 2, cascade %zu: per coefficient %.3g of the tolerance\n",
+                    variant.c_str(), c, error);
+        EXPECT_LE(error, 1.0) << variant << " cascade " << c;
+        EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(cascades[c].injected).r);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Variants, DefaultFormat,
                          ::testing::Values("compute-gather", "compute-scatter", "graphics-gather",
                                            "graphics-scatter"),
