@@ -170,7 +170,35 @@ INSTANTIATE_TEST_SUITE_P(Variants, SparseLight,
 namespace eng::test {
 namespace {
 
-class DefaultFormat : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+class DefaultFormat : public GpuTest, public ::testing::WithParamInterface<std::string> {
+protected:
+    // Runs the variant over `cascades` (side by side in one volume) for `iterations` in `format`
+    // and expects every cascade within rtol |cpu| + atol (its largest coefficient) of the CPU
+    // reference, run on each cascade alone, with its light really propagated.
+    void expect_cascades_match(lpv::VolumeFormat format, uint32_t iterations,
+                               const std::vector<RandomVolume>& cascades, double atol, double rtol,
+                               const char* what) {
+        const std::string variant = GetParam();
+        mod::Registry registry;
+        auto& module = registry.add<lpv::LpvModule>(context());
+        module.settings.propagations = iterations;
+        module.settings.format = format;
+        const std::vector<lpv::ShGrid> gpu =
+            run_propagation(context(), pipelines(), module, registry, variant, cascades);
+        for (size_t c = 0; c < cascades.size(); ++c) {
+            const lpv::ShGrid cpu =
+                lpv::propagate(cascades[c].injected, cascades[c].gv, int(iterations), true);
+            const double error =
+                coefficient_error(gpu[c], cpu, atol * largest_coefficient(cpu), rtol);
+            std::printf(
+                "%s, %s, cascade %zu: relative error %.3g, per coefficient %.3g of the "
+                "tolerance\n",
+                variant.c_str(), what, c, relative_error(gpu[c], cpu), error);
+            EXPECT_LE(error, 1.0) << variant << " cascade " << c;
+            EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(cascades[c].injected).r);
+        }
+    }
+};
 
 std::string variant_name(const ::testing::TestParamInfo<std::string>& param) {
     std::string v = param.param;
@@ -189,27 +217,10 @@ TEST_P(DefaultFormat, TwoCascadesInHalfFloatMatchTheCpuReference) {
     // and iteration into f16 targets, each rounded to the target's precision (adds below half
     // an ulp of the running sum are lost): up to 6 x 16 roundings of 2^-11 (4.7 %); 8e-2 |cpu|
     // (measured 0.58 of it).
-    const std::string variant = GetParam();
-    mod::Registry registry;
-    auto& module = registry.add<lpv::LpvModule>(context());
-    module.settings.propagations = 16;
-    module.settings.format = lpv::VolumeFormat::Float16;
-    const std::vector<RandomVolume> cascades = {random_volume(16, 3, 600, 600),
-                                                random_volume(16, 4, 600, 600)};
-    const std::vector<lpv::ShGrid> gpu =
-        run_propagation(context(), pipelines(), module, registry, variant, cascades);
-    for (size_t c = 0; c < cascades.size(); ++c) {
-        const lpv::ShGrid cpu = lpv::propagate(cascades[c].injected, cascades[c].gv, 16, true);
-        const double largest = largest_coefficient(cpu);
-        const double rtol = variant == "graphics-scatter" ? 8e-2 : 1e-2;
-        const double error = coefficient_error(gpu[c], cpu, 1e-3 * largest, rtol);
-        std::printf(
-            "%s f16, cascade %zu of 2, 16 iterations: relative error %.3g, per coefficient "
-            "%.3g of the tolerance\n",
-            variant.c_str(), c, relative_error(gpu[c], cpu), error);
-        EXPECT_LE(error, 1.0) << variant << " cascade " << c;
-        EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(cascades[c].injected).r);
-    }
+    const bool scatter = GetParam() == "graphics-scatter";
+    expect_cascades_match(lpv::VolumeFormat::Float16, 16,
+                          {random_volume(16, 3, 600, 600), random_volume(16, 4, 600, 600)}, 1e-3,
+                          scatter ? 8e-2 : 1e-2, "f16, 16 iterations");
 }
 
 // A grid that is not a multiple of the 8x8x1 tiles, two cascades side by side: the last tiles of
@@ -218,23 +229,9 @@ TEST_P(DefaultFormat, TwoCascadesInHalfFloatMatchTheCpuReference) {
 // past it are dark), and none may read or write past the volume or across a cascade. f32, so that
 // the tolerance is the f32 test's.
 TEST_P(DefaultFormat, AGridOfPartialTilesMatchesTheCpuReference) {
-    const std::string variant = GetParam();
-    mod::Registry registry;
-    auto& module = registry.add<lpv::LpvModule>(context());
-    module.settings.propagations = 8;
-    module.settings.format = lpv::VolumeFormat::Float32;
-    const std::vector<RandomVolume> cascades = {random_volume(12, 21, 300, 300),
-                                                random_volume(12, 22, 300, 300)};
-    const std::vector<lpv::ShGrid> gpu =
-        run_propagation(context(), pipelines(), module, registry, variant, cascades);
-    for (size_t c = 0; c < cascades.size(); ++c) {
-        const lpv::ShGrid cpu = lpv::propagate(cascades[c].injected, cascades[c].gv, 8, true);
-        const double error = coefficient_error(gpu[c], cpu, 1e-6 * largest_coefficient(cpu), 1e-4);
-        std::printf("%s, 12^3 x 2, cascade %zu: per coefficient %.3g of the tolerance\n",
-                    variant.c_str(), c, error);
-        EXPECT_LE(error, 1.0) << variant << " cascade " << c;
-        EXPECT_GT(lpv::total_flux(cpu).r, 1.5f * lpv::total_flux(cascades[c].injected).r);
-    }
+    expect_cascades_match(lpv::VolumeFormat::Float32, 8,
+                          {random_volume(12, 21, 300, 300), random_volume(12, 22, 300, 300)}, 1e-6,
+                          1e-4, "12^3 x 2, 8 iterations");
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, DefaultFormat,
