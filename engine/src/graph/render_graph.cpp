@@ -1,7 +1,5 @@
 #include "engine/graph/render_graph.hpp"
 
-#include <algorithm>
-
 #include "engine/graph/compiler.hpp"
 #include "engine/util/error.hpp"
 
@@ -97,6 +95,7 @@ uint32_t NodeBuilder::access(uint32_t resource, ResourceKind kind, uint32_t vers
         res.writers.push_back(node_);
     }
     node.accesses.push_back(a);
+    if (attachment) node.renders.at(pass_) = true;
     return writes ? a.write_version : version;
 }
 
@@ -283,10 +282,7 @@ void RenderGraph::mark_output(BufferHandle h) {
 
 NodeKind NodeDecl::pass_kind(uint32_t pass) const {
     if (kind != NodeKind::Graphics) return kind;
-    const bool renders = std::any_of(accesses.begin(), accesses.end(), [&](const Access& a) {
-        return a.pass == pass && a.attachment.has_value();
-    });
-    return renders ? NodeKind::Graphics : NodeKind::Compute;
+    return pass < renders.size() && renders[pass] ? NodeKind::Graphics : NodeKind::Compute;
 }
 
 NodeBuilder RenderGraph::add_node(std::string name, NodeKind kind, ExecuteFn execute,
@@ -301,6 +297,7 @@ NodeBuilder RenderGraph::add_node(std::string name, NodeKind kind, ExecuteFn exe
     node.name = std::move(name);
     node.kind = kind;
     node.pass_count = pass_count;
+    node.renders.assign(pass_count, false);
     node.multi_pass = pass_count > 1;
     node.execute = std::move(execute);
     nodes_.push_back(std::move(node));

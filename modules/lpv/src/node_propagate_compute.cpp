@@ -146,9 +146,9 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count,
                        bytes = cells * kCellFloats * sizeof(float);
     // Passes: load (and the atomic form's tile reset), the atomic form's tile seed, then per
-    // iteration two from `iterations` on (atomics: clear the next volume and list the tiles,
+    // iteration two from `first_pass` on (atomics: clear the next volume and list the tiles,
     // scatter into it; slots: scatter into per-source slots, sum them per destination), then pack.
-    const uint32_t iterations = slots ? 1 : 2, passes = iterations + 2 * k_count + 1;
+    const uint32_t first_pass = slots ? 1 : 2, passes = first_pass + 2 * k_count + 1;
     struct Data {
         Volume injected, out;
         ImageHandle gv;
@@ -184,8 +184,8 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
             for (uint32_t k = 0; k < k_count; ++k) {
                 BufferHandle& cur = (k % 2 == 0) ? a : b;
                 BufferHandle& next = (k % 2 == 0) ? b : a;
-                eng::rg::NodeBuilder first = node.pass(iterations + 2 * k);
-                eng::rg::NodeBuilder second = node.pass(iterations + 2 * k + 1);
+                eng::rg::NodeBuilder first = node.pass(first_pass + 2 * k);
+                eng::rg::NodeBuilder second = node.pass(first_pass + 2 * k + 1);
                 if (slots) {
                     first.read(cur, Usage::StorageRead);
                     first.read(d.gv, Usage::StorageRead);
@@ -215,7 +215,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                                Usage::StorageWrite);
             }
         },
-        [f, n, count, k_count, suffix, slots, iterations](const Data& d,
+        [f, n, count, k_count, suffix, slots, first_pass](const Data& d,
                                                           eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
             ctx.begin_pass(0);
@@ -235,7 +235,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                 ctx.end_pass();
             }
             for (uint32_t k = 0; k < k_count; ++k) {
-                ctx.begin_pass(iterations + 2 * k);
+                ctx.begin_pass(first_pass + 2 * k);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline(std::string("lpv/scatter_slots.") +
                                                   f->propagation_prefix() + f->format_suffix() +
@@ -247,7 +247,7 @@ void LpvModule::add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const
                     d.tiles.record_list(ctx, uniforms, "lpv/propagate_tiles.scatter.comp", k);
                 }
                 ctx.end_pass();
-                ctx.begin_pass(iterations + 2 * k + 1);
+                ctx.begin_pass(first_pass + 2 * k + 1);
                 if (slots) {
                     ctx.bind(ctx.compute_pipeline("lpv/scatter_sum.comp"),
                              {{0, uniforms}, {1, d.slots}, {2, d.next[k]}});

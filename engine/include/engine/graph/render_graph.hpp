@@ -59,6 +59,7 @@ struct NodeDecl {
     bool multi_pass = false;
     bool side_effect = false;
     std::vector<Access> accesses;
+    std::vector<bool> renders;  // per pass: whether it declares an attachment (pass_kind)
     ExecuteFn execute;
     std::shared_ptr<void> data;
 
