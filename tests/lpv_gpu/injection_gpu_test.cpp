@@ -118,6 +118,38 @@ TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     EXPECT_EQ(graphics.gv, compute.gv);
 }
 
+TEST(InjectionFallback, WithoutLayeredVertexShadersTheGeometryShaderPlacesThePointsLikeCompute) {
+    // lavapipe can write gl_Layer from a vertex shader, so every other test injects through
+    // inject_points_layer.vert; a device made without shaderOutputLayer takes the geometry
+    // shader (inject_points.vert + inject_rsm.geom), with and without translucency.
+    vk::ContextDesc desc;
+    desc.app_name = "lpv without shaderOutputLayer";
+    desc.validation = true;
+    desc.requirements =
+        lpv::device_requirements(lpv::Injection::Graphics, lpv::Propagator::GraphicsGather);
+    std::erase(desc.requirements.optional_features, vk::Feature::ShaderOutputLayer);
+    vk::Context context(desc);
+    ASSERT_FALSE(context.has(vk::Feature::ShaderOutputLayer));
+    ASSERT_TRUE(context.has(vk::Feature::GeometryShader));
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context, atrium);
+    small_frame(r, lpv::VolumeFormat::Float32);
+    for (const bool translucency : {false, true}) {
+        r.settings.lpv.translucency = translucency;
+        const Frame compute = render(r, atrium, "compute-gather");
+        const Frame graphics = render(r, atrium, "graphics-gather");
+        const double sh_error = relative_error(graphics.sh, compute.sh, 4);
+        double dc = 0;
+        for (const glm::vec4& c : compute.sh[0]) dc += c.x;
+        std::printf("geometry-shader injection (translucency %d) vs compute: %.3g\n",
+                    int(translucency), sh_error);
+        EXPECT_GT(dc, 0.0);
+        EXPECT_LT(sh_error, 1e-4) << "translucency " << translucency;
+    }
+    context.wait_idle();
+    EXPECT_EQ(context.validation().errors(), 0u);
+}
+
 TEST_F(Injection, GraphicsInjectsTheAtriumsTranslucentCurtainLikeCompute) {
     // With translucency the sheer curtain's far side is a second VPL per texel in both.
     const scene::Scene atrium = scene::atrium();
