@@ -118,21 +118,28 @@ TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
     EXPECT_EQ(graphics.gv, compute.gv);
 }
 
+// A validated device with everything the GI may use except `missing` (lavapipe has it all), so
+// that the paths of devices without it run.
+std::unique_ptr<vk::Context> device_without(vk::Feature missing) {
+    vk::ContextDesc desc;
+    desc.app_name = std::string("lpv without ") + vk::feature_name(missing);
+    desc.validation = true;
+    desc.requirements =
+        lpv::device_requirements(lpv::Injection::Graphics, lpv::Propagator::GraphicsGather);
+    std::erase(desc.requirements.optional_features, missing);
+    auto context = std::make_unique<vk::Context>(desc);
+    EXPECT_FALSE(context->has(missing)) << vk::feature_name(missing);
+    return context;
+}
+
 TEST(InjectionFallback, WithoutLayeredVertexShadersTheGeometryShaderPlacesThePointsLikeCompute) {
     // lavapipe can write gl_Layer from a vertex shader, so every other test injects through
     // inject_points_layer.vert; a device made without shaderOutputLayer takes the geometry
     // shader (inject_points.vert + inject_rsm.geom), with and without translucency.
-    vk::ContextDesc desc;
-    desc.app_name = "lpv without shaderOutputLayer";
-    desc.validation = true;
-    desc.requirements =
-        lpv::device_requirements(lpv::Injection::Graphics, lpv::Propagator::GraphicsGather);
-    std::erase(desc.requirements.optional_features, vk::Feature::ShaderOutputLayer);
-    vk::Context context(desc);
-    ASSERT_FALSE(context.has(vk::Feature::ShaderOutputLayer));
-    ASSERT_TRUE(context.has(vk::Feature::GeometryShader));
+    const auto context = device_without(vk::Feature::ShaderOutputLayer);
+    ASSERT_TRUE(context->has(vk::Feature::GeometryShader));
     const scene::Scene atrium = scene::atrium();
-    samples::Renderer r(context, atrium);
+    samples::Renderer r(*context, atrium);
     small_frame(r, lpv::VolumeFormat::Float32);
     for (const bool translucency : {false, true}) {
         r.settings.lpv.translucency = translucency;
@@ -146,8 +153,42 @@ TEST(InjectionFallback, WithoutLayeredVertexShadersTheGeometryShaderPlacesThePoi
         EXPECT_GT(dc, 0.0);
         EXPECT_LT(sh_error, 1e-4) << "translucency " << translucency;
     }
-    context.wait_idle();
-    EXPECT_EQ(context.validation().errors(), 0u);
+    context->wait_idle();
+    EXPECT_EQ(context->validation().errors(), 0u);
+}
+
+TEST(InjectionFallback, WithoutFloatAtomicsAutoTakesFixedPointAndFloatIsRefusedByName) {
+    // Settings::atomics = auto on a device without shaderBufferFloat32AtomicAdd: the fixed-point
+    // injection, voxelization and scatter, the same integers as chosen explicitly on a device
+    // that has float atomics (integer adds do not depend on their order).
+    const auto context = device_without(vk::Feature::ShaderBufferFloat32AtomicAdd);
+    const scene::Scene cornell = scene::cornell_box();
+    samples::Renderer fallback(*context, cornell);
+    small_frame(fallback, lpv::VolumeFormat::Float32);
+    ASSERT_EQ(fallback.settings.lpv.atomics, lpv::Atomics::Auto);
+    const Frame automatic = render(fallback, cornell, "compute-scatter");
+    samples::Renderer chosen(*gpu().context, cornell);
+    small_frame(chosen, lpv::VolumeFormat::Float32);
+    chosen.settings.lpv.atomics = lpv::Atomics::FixedPoint;
+    const Frame fixed = render(chosen, cornell, "compute-scatter");
+    double dc = 0;
+    for (const glm::vec4& c : fixed.accum[0]) dc += c.x;
+    EXPECT_GT(dc, 0.0);
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(automatic.sh[c], fixed.sh[c]) << c;
+        EXPECT_EQ(automatic.accum[c], fixed.accum[c]) << c;
+    }
+    EXPECT_EQ(automatic.gv, fixed.gv);
+    fallback.settings.lpv.atomics = lpv::Atomics::Float;
+    try {
+        render(fallback, cornell, "compute-scatter");
+        ADD_FAILURE() << "atomics = float ran on a device without float atomics";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("shaderBufferFloat32AtomicAdd"), std::string::npos)
+            << e.what();
+    }
+    context->wait_idle();
+    EXPECT_EQ(context->validation().errors(), 0u);
 }
 
 TEST_F(Injection, GraphicsInjectsTheAtriumsTranslucentCurtainLikeCompute) {
