@@ -61,10 +61,14 @@ struct Options {
 };
 
 // Per-cell-iteration costs of one propagation pass, from the shaders (lpv/propagate.glsl): the
-// fewest bytes it must move if every datum were touched once (texel = 8 bytes in f16), and its
-// arithmetic: per face (30) 3 channel dot products (21 flops), the GV visibility (~10), scaling
-// and adding into its axis (6) = ~37; plus the 6 face averages of the 8 corner GVs (~100), the
-// expansion of the 18 axis fluxes (~36) and the accumulation (12): ~1260 flops.
+// fewest bytes it must move if every datum were touched once (a cell's light is 4 volumes, R, G,
+// B and the emitter mask: 4 texels of 8 bytes in f16, 64 bytes in the scatters' float buffers),
+// and its arithmetic in the pencil step (the default), counted in the shaders' source: per face
+// (30) the 3 channels' dot products with its pencil (21 flops), the flux through it (6: its solid
+// angle times the visibility), the flux into the total, the pencil vector (1 axis component on
+// a front face, 2 on a side) and the sent flux (12 or 18): 39 and 45, 219 per neighbour; the mask
+// that neighbour hands on (~17): 236 x 6 = 1416; then the expansion into coefficients (12), the
+// next volume's precompensation (3 x ~17) and the accumulation (16): ~1500 flops.
 struct PassModel {
     double bytes;
     double flops;
@@ -72,24 +76,24 @@ struct PassModel {
 };
 
 PassModel pass_model(const std::string& variant) {
-    constexpr double texel = 8.0, flops = 1260.0;
+    constexpr double texel = 8.0, cell = 64.0, flops = 1500.0;
     if (variant == "compute-gather" || variant == "graphics-gather") {
-        // src 3 texels + GV 1 + next 3 written + accumulation 3 read and 3 written
-        return {13 * texel, flops, "src 3 + GV 1 + dst 3 + accum 3 RMW (f16 texels)"};
+        // src 4 texels + GV 1 + next 4 written + accumulation 4 read and 4 written
+        return {17 * texel, flops, "src 4 + GV 1 + dst 4 + accum 4 RMW (f16 texels)"};
     }
     if (variant == "compute-scatter-slots") {
-        // current 48 B read, 6 slots x 48 B written and read back, next 48 written, accum RMW, GV
-        return {48 + 2 * 288 + 48 + 96 + texel, flops,
-                "cur 48 B + slots 288 W + 288 R + next 48 + accum RMW 96 + GV 8"};
+        // current cell read, 6 slots of a cell written and read back, next written, accum RMW, GV
+        return {cell + 2 * 6 * cell + cell + 2 * cell + texel, flops,
+                "cur 64 B + slots 384 W + 384 R + next 64 + accum RMW 128 + GV 8"};
     }
     if (variant == "compute-scatter") {
-        // float buffers: current 12 floats read, next cleared + written, accumulation RMW, GV 1
-        return {48 + 48 + 48 + 96 + texel, flops,
-                "cur 48 B + next clear 48 + write 48 + accum RMW 96 + GV 8"};
+        // float buffers: current cell read, next cleared + written, accumulation RMW, GV 1
+        return {cell + cell + cell + 2 * cell + texel, flops,
+                "cur 64 B + next clear 64 + write 64 + accum RMW 128 + GV 8"};
     }
-    // graphics scatter: src 3 texels read, 6 points each blending into next (3) and accum (3)
-    return {3 * texel + texel + 6 * 6 * 2 * texel, flops,
-            "src 3 + GV 1 + 6 points x 6 blended texels (RMW)"};
+    // graphics scatter: src 4 texels read, 6 points each blending into next (4) and accum (4)
+    return {4 * texel + texel + 6 * 8 * 2 * texel, flops,
+            "src 4 + GV 1 + 6 points x 8 blended texels (RMW)"};
 }
 
 struct Bench {
