@@ -9,7 +9,8 @@
 // the accumulation (its own cell: no atomics).
 // Each workgroup is one tile of the iteration's list of lit tiles (propagate_tiles.comp's scatter
 // build, lpv/tiles.glsl), dispatched indirectly: dark tiles send nothing and add nothing. A
-// source that sends light into a cell flags that cell's tile for the next iteration.
+// source that sends light into a cell flags that cell's tile for the next iteration; where it
+// sends nothing (behind its light, or through a covered face) it makes no atomics.
 
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 layout(binding = 1, LPV_FORMAT) uniform readonly image3D gv;
@@ -72,9 +73,8 @@ void main() {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
         LpvCell o = scatter_to(k, nb, s);
-        if (!cell_is_dark(o)) {
-            lit[lit_slot(push.iteration + 1u, lpv_tile_of_texel(lpv_texel(c, dst)))] = 1u;
-        }
+        if (cell_is_dark(o)) continue;
+        lit[lit_slot(push.iteration + 1u, lpv_tile_of_texel(lpv_texel(c, dst)))] = 1u;
         int d = lpv_index(c, dst) * LPV_CELL_FLOATS;
         for (int q = 0; q < 4; ++q) {
             add(d + q, o.r[q]);

@@ -5,7 +5,10 @@
 // Graphics scatter: a source cell emits one point per neighbour inside its cascade, at the
 // neighbour's pixel in layer z, carrying what it sends there (lpv/propagate.glsl, shared with
 // propagate_scatter.comp); the fragment adds it into the next volume and
-// the accumulation (which starts as a copy of the injected light). Empty sources emit nothing.
+// the accumulation (which starts as a copy of the injected light). Empty sources emit nothing,
+// nor does a source to a neighbour it sends nothing (behind its light, or through a covered face):
+// llvmpipe pays per point, and skipping those took the node to 0.93x (atrium, 8 propagations,
+// 8 interleaved runs).
 // Four outputs, the least a point can carry: llvmpipe's cost here grows with every emitted vertex
 // and output. The fragment finds its texel itself, and the injected light is no longer a point
 // of the first iteration with a flag that every point carried: the node took 0.95x of its time
@@ -58,6 +61,7 @@ void main() {
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
         if (!lpv_inside(dst)) continue;
-        emit(lpv_texel(c, dst), scatter_to(k, nb, s));
+        LpvCell o = scatter_to(k, nb, s);
+        if (!cell_is_dark(o)) emit(lpv_texel(c, dst), o);
     }
 }
