@@ -14,9 +14,11 @@
 // footprints there (1 / (1 + x^2)^2), so that light does not cross a crease, an edge or a depth
 // step. Written for llvmpipe, where every fetch and every operation counts: one texel per sample
 // (lpv_pack_sample), read as a storage image (a texelFetch goes through llvmpipe's whole sampling
-// path), the block's depths in one gather, no pow or exp. Measured on the atrium at 1024x600, the
-// resolve node (both passes) took 32.5 ms with texelFetch for the samples and the depths, 30.7
-// with the samples as storage and 30.0 with the gather.
+// path), the block's depths, albedos and normals in gathers of a channel each, no pow or exp.
+// Measured on the atrium at 1024x600, the resolve node (both passes) took 32.5 ms with texelFetch
+// for the samples and the depths, 30.7 with the samples as storage and 30.0 with the depths'
+// gather; then the albedos' 4 gathers instead of 4 fetches gave 0.95x, the normals' 3 instead of
+// 3 fetches 0.96x (6 interleaved runs each; the same texels, so the same image).
 // Where no sample lies on the pixel's surface (thin geometry), the best of the four stands in,
 // without the bilinear weights; where none was drawn at all, no indirect light. Then the
 // albedo, at full resolution, as resolve.comp applies it.
@@ -55,10 +57,9 @@ Sample sample_at(ivec2 q, ivec2 size) {
     return s;
 }
 
-// Pixel px (at p, normal n) gets the interpolated value x: the resolve's irradiance through the
-// albedo, or the glossy light through the reflectance, added.
-void put(ivec2 px, vec3 p, vec3 n, vec3 x) {
-    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
+// Pixel px (at p, normal n, G-buffer albedo `albedo`) gets the interpolated value x: the
+// resolve's irradiance through the albedo, or the glossy light through the reflectance, added.
+void put(ivec2 px, vec3 p, vec3 n, vec4 albedo, vec3 x) {
 #ifdef LPV_UPSAMPLE_GLOSSY
     vec3 glossy = lpv_glossy_reflectance(albedo, p, n, texelFetch(gbuffer_normal, px, 0).w) * x;
     imageStore(out_indirect, px, imageLoad(out_indirect, px) + vec4(glossy, 0.0));
@@ -83,22 +84,33 @@ void main() {
     if (any(greaterThanEqual(q, half_size))) return;
     Sample samples[4];
     for (int j = 0; j < 4; ++j) samples[j] = sample_at(min(q + ivec2(j & 1, j >> 1), half_size - 1), size);
+    // The block's depths in one fetch and its albedos in four, a channel each: (x, y, z, w) =
+    // pixels (0, 1), (1, 1), (1, 0), (0, 0).
+    vec2 corner = vec2(2 * q + 1) / vec2(size);
+    vec4 depths = textureGather(gbuffer_depth, corner);
+    mat4 albedos = transpose(mat4(textureGather(gbuffer_albedo, corner, 0),
+                                  textureGather(gbuffer_albedo, corner, 1),
+                                  textureGather(gbuffer_albedo, corner, 2),
+                                  textureGather(gbuffer_albedo, corner, 3)));
+    // And the normals of the other three, three channels in three.
+    mat4x3 normals = transpose(mat3x4(textureGather(gbuffer_normal, corner, 0),
+                                      textureGather(gbuffer_normal, corner, 1),
+                                      textureGather(gbuffer_normal, corner, 2)));
     // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
     if (samples[0].drawn > 0.0) {
-        put(2 * q, samples[0].position, samples[0].normal, samples[0].irradiance);
+        put(2 * q, samples[0].position, samples[0].normal, albedos[3], samples[0].irradiance);
     } else {
         put_nothing(2 * q);
     }
-    // The block's depths in one fetch: (x, y, z, w) = pixels (0, 1), (1, 1), (1, 0), (0, 0).
-    vec4 depths = textureGather(gbuffer_depth, vec2(2 * q + 1) / vec2(size));
     for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
         ivec2 px = 2 * q + o;
         if (any(greaterThanEqual(px, size))) continue;
-        float depth = k == 1 ? depths.z : k == 2 ? depths.x : depths.y;
+        int gathered = k == 1 ? 2 : k == 2 ? 0 : 1;  // the pixel's lane in the gathers
+        float depth = depths[gathered];
         if (lpv_drawn(depth)) {
             vec3 p = lpv_world_position(px, depth);
-            vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
+            vec3 n = normalize(normals[gathered]);
             // 1 / two pixel footprints at p.
             float inv_scale = 0.5 / (distance(p, lpv.camera_position.xyz) * lpv.params.z);
             vec2 t = vec2(o) * 0.5;  // 0 on the block's sample, 1/2 between two
@@ -121,7 +133,7 @@ void main() {
                     best_sum = s.irradiance;
                 }
             }
-            put(px, p, n, weight > 1e-3 ? sum / weight : best_sum);
+            put(px, p, n, albedos[gathered], weight > 1e-3 ? sum / weight : best_sum);
         } else {
             put_nothing(px);
         }
