@@ -26,7 +26,9 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 3) uniform sampler2D gbuffer_depth;
 #ifdef LPV_FOG_UPSAMPLE
 layout(binding = 1) uniform sampler2D frame_in;
-layout(binding = 4) uniform sampler2D samples;  // S (rgb) and end (a) of every 2x2 block
+// S (rgb) and end (a) of every 2x2 block, as a storage image: on llvmpipe a texelFetch goes
+// through the whole sampling path (resolve_upsample.comp reads its samples the same way).
+layout(binding = 4, rgba16f) uniform readonly image2D samples;
 layout(binding = 8, rgba16f) uniform writeonly image2D frame_out;
 #else
 layout(binding = 4) uniform sampler3D acc_r;
@@ -133,7 +135,7 @@ void main() {
     float weight = 0.0, closest = 1e30;
     for (int j = 0; j < 4; ++j) {
         ivec2 o = ivec2(j & 1, j >> 1);
-        vec4 s = texelFetch(samples, min(q0 + o, half_size - 1), 0);
+        vec4 s = imageLoad(samples, min(q0 + o, half_size - 1));
         float gap = abs(s.a - r.end) / max(0.05 * r.end, 1e-3);
         float near = 1.0 / (1.0 + gap * gap);
         vec2 b = mix(1.0 - t, t, vec2(o));

@@ -70,7 +70,7 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
                                                  (r.height + 1) / 2)));
                 b = node_builder.pass(1);
                 b.read(d.depth);
-                b.read(d.half_samples);
+                b.read(d.half_samples, eng::rg::Usage::StorageRead);
             }
             d.frame = b.read(bb.image(io.frame));
             d.out = b.write(b.create_image(
@@ -93,7 +93,7 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
                                   {{0, uniforms},
                                    {1, d.frame, point},
                                    {3, d.depth, point},
-                                   {4, d.half_samples, point},
+                                   {4, d.half_samples},
                                    {8, d.out}},
                                   false});
         });
