@@ -31,10 +31,8 @@ layout(binding = 1) uniform sampler2D frame_in;
 layout(binding = 4, rgba16f) uniform readonly image2D samples;
 layout(binding = 8, rgba16f) uniform writeonly image2D frame_out;
 #else
-layout(binding = 4) uniform sampler3D acc_r;
-layout(binding = 5) uniform sampler3D acc_g;
-layout(binding = 6) uniform sampler3D acc_b;
-layout(binding = 7) uniform sampler3D sun_volume;
+// rgb: the LPV light's DC coefficients, a: the sun's visibility (fog_source.comp).
+layout(binding = 4) uniform sampler3D fog_source;
 #ifdef LPV_FOG_HALF
 layout(binding = 8, rgba16f) uniform writeonly image2D out_samples;
 #else
@@ -96,10 +94,9 @@ vec3 in_scattered(FogRay r) {
         float n = float(lpv_n());
         vec3 q = (x - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
         vec3 uvw = lpv_volume_uvw(c, clamp(q, vec3(0.5), vec3(n - 0.5)));
-        vec3 fluence = LPV_DC_TO_FLUX * lpv.params.x *
-                       max(vec3(texture(acc_r, uvw).x, texture(acc_g, uvw).x, texture(acc_b, uvw).x),
-                           vec3(0.0));
-        float visible = texture(sun_volume, uvw).x;
+        vec4 source = texture(fog_source, uvw);
+        vec3 fluence = LPV_DC_TO_FLUX * lpv.params.x * max(source.rgb, vec3(0.0));
+        float visible = source.a;
         // Outside every cascade (a camera outside them: they stay over the scene) no light.
         float held = lpv_inside_cells(c, x) >= 0.0 ? 1.0 : 0.0;
         float after = exp(-sigma * float(i + 1) * dt);

@@ -1,6 +1,8 @@
 // Fog (Settings::fog): lpv.sun, the sun's visibility from every cell (built with the volumes, from
-// the RSM's depth: shaders/lpv/sun_visibility.comp), and lpv.fog, the ray march that attenuates
-// the composed frame and adds what the fog scatters towards the camera (shaders/lpv/fog.comp).
+// the RSM's depth: shaders/lpv/sun_visibility.comp); lpv.fog.source, the march's source (that and
+// the LPV light's DC coefficients in one volume, every frame: shaders/lpv/fog_source.comp); and
+// lpv.fog, the ray march that attenuates the composed frame and adds what the fog scatters
+// towards the camera (shaders/lpv/fog.comp).
 #include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
@@ -49,8 +51,34 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
                 node, *name);
         }
     }
+    // The march's source, one texel per cell (shaders/lpv/fog_source.comp): one filtered fetch
+    // per step instead of four. Atrium 1024x600, fog 0.02: lpv.fog took 126 ms with four, 71 with
+    // one (and 2.9 for this node; 4 interleaved runs; the same image).
+    struct Source {
+        ImageHandle acc[3], sun, out;
+    };
+    const uint32_t n = f->settings.grid, count = f->settings.cascades;
+    const Source& source = graph.add_compute_node<Source>(
+        f->names("fog.source"),
+        [&](eng::rg::NodeBuilder& b, Source& d) {
+            for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
+            d.sun = b.read(bb.image(f->names.sun));
+            d.out = b.write(b.create_image(f->names("fog.source"), f->volume_info()));
+        },
+        [this, f, n, count](const Source& d, eng::rg::NodeContext& ctx) {
+            const VkSampler point = point_.handle();
+            ctx.bind(
+                ctx.compute_pipeline("lpv/fog_source." + std::string(f->format_suffix()) + ".comp"),
+                {{0, ctx.uniform(f->uniforms)},
+                 {1, d.acc[0], point},
+                 {2, d.acc[1], point},
+                 {3, d.acc[2], point},
+                 {4, d.sun, point},
+                 {5, d.out}});
+            ctx.dispatch_threads(n * count, n, n);
+        });
     struct Data {
-        ImageHandle frame, depth, acc[3], sun, out;
+        ImageHandle frame, depth, source, out;
         ImageHandle half_samples;  // Resolve::Half: the march's samples
     };
     // At the resolve's resolution: at half, the march runs at one pixel of every 2x2 block and
@@ -61,8 +89,7 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
         [&](eng::rg::NodeBuilder& node_builder, Data& d) {
             eng::rg::NodeBuilder b = node_builder.pass(0);
             d.depth = b.read(bb.image(io.depth));
-            for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
-            d.sun = b.read(bb.image(f->names.sun));
+            d.source = b.read(source.out);
             if (half) {
                 d.half_samples = b.write(b.create_image(
                     node + ".half",
@@ -81,10 +108,7 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
             const auto uniforms = ctx.uniform(f->uniforms);
             std::vector<eng::rg::Binding> march{{0, uniforms},
                                                 {3, d.depth, point},
-                                                {4, d.acc[0], linear},
-                                                {5, d.acc[1], linear},
-                                                {6, d.acc[2], linear},
-                                                {7, d.sun, linear},
+                                                {4, d.source, linear},
                                                 {8, half ? d.half_samples : d.out}};
             if (!half) march.push_back({1, d.frame, point});
             // The second pass gives every pixel its own attenuation, so it runs at every pixel.
