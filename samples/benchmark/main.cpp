@@ -69,6 +69,9 @@ struct Options {
 // a front face, 2 on a side) and the sent flux (12 or 18): 39 and 45, 219 per neighbour; the mask
 // that neighbour hands on (~17): 236 x 6 = 1416; then the expansion into coefficients (12), the
 // next volume's precompensation (3 x ~17) and the accumulation (16): ~1500 flops.
+// Propagations of the paper's measurements, and of every table here that does not vary them.
+constexpr uint32_t kPaperPropagations = 8;
+
 struct PassModel {
     double bytes;
     double flops;
@@ -108,6 +111,9 @@ struct Bench {
         base.width = o.width;
         base.height = o.height;
         base.lpv.reuse = false;  // the tables time the GI's nodes in every frame
+        // The paper's settings, not the engine's default (16 since the truth kit): table 3, the
+        // derived costs, the reuse and extension tables and the figures at the paper's count.
+        base.lpv.propagations = kPaperPropagations;
         if (o.quick) {
             base.shadows.resolution = 256;
         }
@@ -353,7 +359,7 @@ int run(const Options& o) {
         for (size_t k = 0; k < o.lpv_sizes.size(); ++k) {
             const double cells =
                 double(o.lpv_sizes[k]) * o.lpv_sizes[k] * o.lpv_sizes[k] * cascades;
-            const double ns = m3[k][vi + 1] * 1e6 / (cells * 8.0);
+            const double ns = m3[k][vi + 1] * 1e6 / (cells * kPaperPropagations);
             per_cell[o.lpv_sizes[k]] = ns;
             row.push_back(std::isnan(ns) ? "n/a" : fmt::format("{:.1f}", ns));
             jd[v]["ns_per_cell_iteration"][std::to_string(o.lpv_sizes[k])] = ns;
