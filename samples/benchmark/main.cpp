@@ -217,6 +217,18 @@ int run(const Options& o) {
         results["setup"]["csm"].get<std::string>(), o.warmup, o.frames);
     std::printf("device: %s (%s)\n", context.info().name.c_str(), context.info().driver.c_str());
 
+    // The device's limits, probed before the tables and again before the roofline, the best of
+    // the two kept: the roofline is what the device can do, and this VM has slow moments (one
+    // run's single probe read 23.9 GFLOP/s, half its usual rate, and its roofline row 47 %).
+    const auto probe = [&] {
+        // 256 MiB even when quick (fewer repeats): the probe shrinks it to what the device lets
+        // a shader see (maxStorageBufferRange, 128 MiB on lavapipe), and CI's quick run checks
+        // that.
+        return bench::probe_device(context, bench.renderer.pipelines(), 256u << 20,
+                                   o.quick ? 1 : 5);
+    };
+    const bench::DeviceLimits first_probe = probe();
+
     // --- Table 1: RSM size -> RSM draw, graphics injection, compute injection ---------------
     bench::Table t1{"Table 1: RSM size vs time (ms)",
                     {"RSM", "paper draw", "paper inject GS", "paper inject CS", "RSM draw",
@@ -386,11 +398,11 @@ int run(const Options& o) {
     results["derived"] = jd;
 
     // --- Roofline -------------------------------------------------------------------------
-    const bench::DeviceLimits limits = bench::probe_device(
-        // 256 MiB even when quick (fewer repeats): the probe shrinks it to what the device lets
-        // a shader see (maxStorageBufferRange, 128 MiB on lavapipe), and CI's quick run checks
-        // that.
-        context, bench.renderer.pipelines(), 256u << 20, o.quick ? 1 : 5);
+    const bench::DeviceLimits second_probe = probe();
+    bench::DeviceLimits limits = second_probe;
+    limits.compute_copy_gbps = std::max(first_probe.compute_copy_gbps, limits.compute_copy_gbps);
+    limits.transfer_copy_gbps = std::max(first_probe.transfer_copy_gbps, limits.transfer_copy_gbps);
+    limits.alu_gflops = std::max(first_probe.alu_gflops, limits.alu_gflops);
     bench::Table roof{
         fmt::format(
             "Roofline: compute copy {:.1f} GB/s, transfer copy {:.1f} GB/s, FMA {:.1f} GFLOP/s",
@@ -401,7 +413,14 @@ int run(const Options& o) {
     json jr{{"compute_copy_gbps", limits.compute_copy_gbps},
             {"transfer_copy_gbps", limits.transfer_copy_gbps},
             {"alu_gflops", limits.alu_gflops},
-            {"probe_bytes", limits.bytes}};
+            {"probe_bytes", limits.bytes},
+            {"probes",
+             {{{"compute_copy_gbps", first_probe.compute_copy_gbps},
+               {"transfer_copy_gbps", first_probe.transfer_copy_gbps},
+               {"alu_gflops", first_probe.alu_gflops}},
+              {{"compute_copy_gbps", second_probe.compute_copy_gbps},
+               {"transfer_copy_gbps", second_probe.transfer_copy_gbps},
+               {"alu_gflops", second_probe.alu_gflops}}}}};
     const double cells32 = 32.0 * 32 * 32 * cascades;
     for (size_t vi = 0; vi < kColumns.size(); ++vi) {
         const auto model = pass_model(kColumns[vi]);
