@@ -204,7 +204,10 @@ int run(const Options& o) {
         {"resolution", {o.width, o.height}},
         {"csm", fmt::format("{} cascades of {}^2", bench.base.shadows.cascades,
                             bench.base.shadows.resolution)},
-        {"lpv", "4 cascades of 32^3, RSM 64^2 per cascade, 8 propagations unless varied"},
+        {"lpv", fmt::format("{} cascades of {}^3, RSM {}^2 per cascade, {} propagations unless "
+                            "varied",
+                            bench.base.lpv.cascades, bench.base.lpv.grid, bench.base.lpv.rsm_size,
+                            bench.base.lpv.propagations)},
         {"warmup_frames", o.warmup},
         {"measured_frames", o.frames},
         {"quick", o.quick}};
@@ -277,7 +280,8 @@ int run(const Options& o) {
     results["table1"] = j1;
 
     // --- Tables 2 and 3: propagation time per variant ------------------------------------
-    auto variant_table = [&](const char* title, const char* key_name, const std::vector<int>& keys,
+    auto variant_table = [&](const std::string& title, const char* key_name,
+                             const std::vector<int>& keys,
                              const std::vector<bench::PaperVariantRow>& paper_rows,
                              bool vary_grid) {
         bench::Table t{title, {key_name}, {}};
@@ -329,14 +333,16 @@ int run(const Options& o) {
             t.rows.push_back(row);
             j.push_back(entry);
             medians.push_back(line);
-            std::printf("%s: %d done\n", title, key);
+            std::printf("%s: %d done\n", title.c_str(), key);
         }
         return std::tuple{t, j, medians};
     };
     auto [t2, j2, m2] = variant_table("Table 2: propagations vs propagation time (ms)",
                                       "propagations", o.propagations, bench::paper_table2(), false);
-    auto [t3, j3, m3] = variant_table("Table 3: LPV size vs propagation time (ms), 8 propagations",
-                                      "lpv", o.lpv_sizes, bench::paper_table3(), true);
+    auto [t3, j3, m3] =
+        variant_table(fmt::format("Table 3: LPV size vs propagation time (ms), {} propagations",
+                                  kPaperPropagations),
+                      "lpv", o.lpv_sizes, bench::paper_table3(), true);
     results["table2"] = j2;
     results["table3"] = j3;
     std::vector<std::string> series;
@@ -345,7 +351,7 @@ int run(const Options& o) {
     for (const auto& v : kVariants) series.push_back("paper " + v), dashed.push_back(true);
     bench::Plot p2{
         "Table 2: propagations vs time", "propagations", "ms", true, true, series, dashed, m2};
-    bench::Plot p3{"Table 3: LPV size vs time (8 propagations)",
+    bench::Plot p3{fmt::format("Table 3: LPV size vs time ({} propagations)", kPaperPropagations),
                    "LPV cells per axis",
                    "ms",
                    true,
