@@ -347,7 +347,7 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         std::vector<std::unique_ptr<rg::ImageReadback>> volumes;
         for (const std::string& name : gi_->names().accum) volumes.push_back(read(*graph, name));
         if (gi_->settings.sky_light) volumes.push_back(read(*graph, gi_->names().sky));
-        if (gi_->settings.fog > 0.0f) volumes.push_back(read(*graph, gi_->names().sun));
+        if (gi_->settings.fog > 0.0f) volumes.push_back(read(*graph, gi_->names().fog_source));
         if (gi_->settings.glossy) volumes.push_back(read(*graph, gi_->names().gv));
         if (gi_->settings.bounces > 1) {
             for (const std::string& name : gi_->names().bounces) {
@@ -363,7 +363,7 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         return r;
     };
     // Every propagator, and the default one with the sky light, the fog, the glossy reflections
-    // and two bounces, whose volumes (the sky's, the sun's visibility, the geometry volume) are
+    // and two bounces, whose volumes (the sky's, the fog's source, the geometry volume) are
     // kept too.
     std::vector<std::pair<lpv::Propagator, bool>> runs;
     for (lpv::Propagator p : lpv::all_propagators()) runs.push_back({p, false});

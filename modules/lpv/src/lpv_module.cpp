@@ -35,6 +35,7 @@ Names::Names(std::string_view name) : instance(name) {
     gv = (*this)("gv");
     sky = (*this)("sky");
     sun = (*this)("sun");
+    fog_source = (*this)("fog.source");
     for (int i = 0; i < 4; ++i) {
         const char c[2] = {"rgbm"[i], 0};
         injected[size_t(i)] = (*this)(std::string("injected.") + c);
@@ -304,7 +305,7 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
         add_propagation(graph, build, build->settings.propagator);
         if (f->settings.bounces > 1) add_bounces(graph, build);
         if (f->settings.sky_light) add_sky(graph, build);
-        if (f->settings.fog > 0.0f) add_sun_visibility(graph, build);
+        if (f->settings.fog > 0.0f) add_fog_volumes(graph, build);
         if (f->settings.reuse) keep_volumes(graph, *f, *build, last_built_, inputs);
     }
     if (f->settings.reuse) import_kept(graph, *f);

@@ -1,8 +1,8 @@
-// Fog (Settings::fog): lpv.sun, the sun's visibility from every cell (built with the volumes, from
-// the RSM's depth: shaders/lpv/sun_visibility.comp); lpv.fog.source, the march's source (that and
-// the LPV light's DC coefficients in one volume, every frame: shaders/lpv/fog_source.comp); and
-// lpv.fog, the ray march that attenuates the composed frame and adds what the fog scatters
-// towards the camera (shaders/lpv/fog.comp).
+// Fog (Settings::fog), built with the volumes: lpv.sun, the sun's visibility from every cell (from
+// the RSM's depth: shaders/lpv/sun_visibility.comp), and lpv.fog.source, the march's source (that
+// and the LPV light's DC coefficients in one volume, kept for reuse: shaders/lpv/fog_source.comp);
+// every frame, lpv.fog, the ray march that attenuates the composed frame and adds what the fog
+// scatters towards the camera (shaders/lpv/fog.comp).
 #include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
@@ -13,13 +13,13 @@ namespace lpv {
 
 using eng::rg::ImageHandle;
 
-void LpvModule::add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& f) {
+void LpvModule::add_fog_volumes(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
     struct Data {
         ImageHandle depth, volume;
     };
-    const Data& data = graph.add_compute_node<Data>(
+    const Data& sun = graph.add_compute_node<Data>(
         f->names("sun"),
         [&](eng::rg::NodeBuilder& b, Data& d) {
             d.depth = b.read(bb.image(f->names.rsm_depth));
@@ -31,39 +31,19 @@ void LpvModule::add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& 
                      {{0, ctx.uniform(f->uniforms)}, {1, d.depth, point_.handle()}, {2, d.volume}});
             ctx.dispatch_threads(n * count, n, n);
         });
-    bb.put(f->names.sun, data.volume);
-}
-
-void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
-    const FramePtr f = frame_for_setup("fog");
-    if (!(f->settings.fog > 0.0f)) return;
-    auto& bb = graph.blackboard();
-    const std::string node = f->names("fog");
-    const Bindings& io = f->bindings;
-    const VkExtent2D r = f->resolution;
-    eng::frame::check_gbuffer_image(graph, io.depth, eng::frame::kDepthFormat, r, node);
-    eng::frame::check_gbuffer_image(graph, io.frame, eng::frame::kHdrFormat, r, node);
-    for (const std::string* name : {&f->names.accum[0], &f->names.sun}) {
-        if (!bb.has(*name)) {
-            eng::fail(
-                "{}: '{}' is not on the blackboard; add the GI (LpvModule::add) with the "
-                "fog on before the fog",
-                node, *name);
-        }
-    }
     // The march's source, one texel per cell (shaders/lpv/fog_source.comp): one filtered fetch
     // per step instead of four. Atrium 1024x600, fog 0.02: lpv.fog took 126 ms with four, 71 with
-    // one (and 2.9 for this node; 4 interleaved runs; the same image).
+    // one (and 2.9 for this node; 4 interleaved runs; the same image). Built with the volumes, so
+    // that a reusing frame reads the kept one and a partial build copies only its cascades.
     struct Source {
         ImageHandle acc[3], sun, out;
     };
-    const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const Source& source = graph.add_compute_node<Source>(
         f->names("fog.source"),
         [&](eng::rg::NodeBuilder& b, Source& d) {
             for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
-            d.sun = b.read(bb.image(f->names.sun));
-            d.out = b.write(b.create_image(f->names("fog.source"), f->volume_info()));
+            d.sun = b.read(sun.volume);
+            d.out = b.write(b.create_image(f->names.fog_source, f->volume_info()));
         },
         [this, f, n, count](const Source& d, eng::rg::NodeContext& ctx) {
             const VkSampler point = point_.handle();
@@ -77,6 +57,24 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
                  {5, d.out}});
             ctx.dispatch_threads(n * count, n, n);
         });
+    bb.put(f->names.fog_source, source.out);
+}
+
+void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
+    const FramePtr f = frame_for_setup("fog");
+    if (!(f->settings.fog > 0.0f)) return;
+    auto& bb = graph.blackboard();
+    const std::string node = f->names("fog");
+    const Bindings& io = f->bindings;
+    const VkExtent2D r = f->resolution;
+    eng::frame::check_gbuffer_image(graph, io.depth, eng::frame::kDepthFormat, r, node);
+    eng::frame::check_gbuffer_image(graph, io.frame, eng::frame::kHdrFormat, r, node);
+    if (!bb.has(f->names.fog_source)) {
+        eng::fail(
+            "{}: '{}' is not on the blackboard; add the GI (LpvModule::add) with the fog on "
+            "before the fog",
+            node, f->names.fog_source);
+    }
     struct Data {
         ImageHandle frame, depth, source, out;
         ImageHandle half_samples;  // Resolve::Half: the march's samples
@@ -89,7 +87,7 @@ void LpvModule::add_fog(eng::rg::RenderGraph& graph) {
         [&](eng::rg::NodeBuilder& node_builder, Data& d) {
             eng::rg::NodeBuilder b = node_builder.pass(0);
             d.depth = b.read(bb.image(io.depth));
-            d.source = b.read(source.out);
+            d.source = b.read(bb.image(f->names.fog_source));
             if (half) {
                 d.half_samples = b.write(b.create_image(
                     node + ".half",

@@ -23,8 +23,9 @@
 //   lpv.glossy           (compute; Settings::glossy, after the resolve) gbuffer.*, lpv.accum.*,
 //                        lpv.gv, lighting.indirect             -> lighting.indirect (+ glossy)
 //   lpv.sun              (compute; Settings::fog) lpv.rsm.depth  -> lpv.sun
+//   lpv.fog.source       (compute; Settings::fog) lpv.accum.*, lpv.sun -> lpv.fog.source
 //   lpv.fog              (compute; add_fog, after the host's compose) frame.hdr, gbuffer.depth,
-//                        lpv.accum.*, lpv.sun                  -> frame.hdr (fogged)
+//                        lpv.fog.source                        -> frame.hdr (fogged)
 //
 // Volumes: the cascades side by side along X (N * cascades x N x N); one RGBA image per colour
 // channel holds the 4 SH coefficients, a fourth the emitter mask (see
@@ -81,6 +82,8 @@ struct Names {
     std::array<std::string, 4> bounces;
     std::string sky;  // the sky light's volume (Settings::sky_light)
     std::string sun;  // the sun's visibility from every cell (Settings::fog)
+    // The fog's march source: the accumulated light's DC coefficients and the sun's visibility.
+    std::string fog_source;
     // "<instance>.<what>": node names ("rsm", "inject.compute") and internal resources.
     std::string operator()(std::string_view what) const;
 };
@@ -214,7 +217,8 @@ private:
     void add_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
     void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
     void add_sky(eng::rg::RenderGraph& graph, const FramePtr& f);
-    void add_sun_visibility(eng::rg::RenderGraph& graph, const FramePtr& f);
+    // lpv.sun and lpv.fog.source (Settings::fog), with the volumes.
+    void add_fog_volumes(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_bounces(eng::rg::RenderGraph& graph, const FramePtr& f);
