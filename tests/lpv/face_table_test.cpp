@@ -298,4 +298,26 @@ TEST(FaceTable, DirectionsAreCentrallySymmetricSoFirstMomentVanishes) {
     EXPECT_LT(glm::length(moment), 1e-6);
 }
 
+TEST(FaceTable, FaceWeightsGiveEveryFacesSampleAndReprojectionVector) {
+    // The GPU's step (propagate.glsl, add_neighbour) uses the weights of d and the tangent in
+    // place of the vectors: they must be the same vectors for every neighbour, face and step.
+    for (int mode : {sh::LPV_PROPAGATION_STANDARD, sh::LPV_PROPAGATION_PENCIL,
+                     sh::LPV_PROPAGATION_DIRECTION_PRESERVING}) {
+        for (int i = 0; i < 6; ++i) {
+            for (int f = 0; f < 5; ++f) {
+                SCOPED_TRACE(fmt::format("mode {}, neighbour {}, face {}", mode, i, f));
+                const glm::vec3 d = sh::neighbour_dir(i);
+                const glm::vec3 t = f == 0 ? glm::vec3(0.0f) : sh::side_tangent(i, f);
+                const glm::vec2 ws = sh::face_sample_weights(f, mode);
+                const glm::vec2 wr = sh::reprojection_weights(f, mode);
+                const glm::vec3 sampled = ws.x * d + ws.y * t, reprojected = wr.x * d + wr.y * t;
+                for (int k = 0; k < 3; ++k) {
+                    EXPECT_NEAR(sampled[k], sh::face_sample_dir(i, f, mode)[k], 1e-7f);
+                    EXPECT_NEAR(reprojected[k], sh::reprojection_vector(i, f, mode)[k], 1e-7f);
+                }
+            }
+        }
+    }
+}
+
 }  // namespace

@@ -207,6 +207,23 @@ LPV_FN vec3 reprojection_vector(int i, int f, int mode) {
     return mode != LPV_PROPAGATION_STANDARD ? face_pencil(i, f) : face_normal(i, f);
 }
 
+// The same vectors as weights of d and of the face's tangent t (side_tangent; 0 for the front):
+// face_sample_dir(i, f, mode) = w.x d + w.y t for w = face_sample_weights(f, mode), and
+// reprojection_vector likewise with reprojection_weights. They do not depend on the neighbour,
+// which is what lets the GPU's step share terms between the 5 faces (lpv/propagate.glsl,
+// add_neighbour); tests/lpv/face_table_test.cpp checks them against the vectors.
+LPV_FN vec2 face_sample_weights(int f, int mode) {
+    if (mode != LPV_PROPAGATION_STANDARD) {
+        return f == 0 ? vec2(LPV_FRONT_PENCIL, 0.0f) : vec2(LPV_SIDE_PENCIL_D, LPV_SIDE_PENCIL_T);
+    }
+    return f == 0 ? vec2(1.0f, 0.0f) : vec2(2.0f * LPV_INV_SQRT5, LPV_INV_SQRT5);
+}
+
+LPV_FN vec2 reprojection_weights(int f, int mode) {
+    if (mode != LPV_PROPAGATION_STANDARD) return face_sample_weights(f, mode);
+    return f == 0 ? vec2(1.0f, 0.0f) : vec2(0.0f, 1.0f);
+}
+
 LPV_FN float reprojection_band1(int mode) {
     return mode != LPV_PROPAGATION_STANDARD ? LPV_PI * LPV_SH_C1 : LPV_SH_COS_C1;
 }
@@ -384,7 +401,6 @@ LPV_FN LpvCell propagate_neighbour(int i, LpvCell src, float visibility, int mod
 LPV_FN vec4 vpl_coeffs(vec3 n, float flux) {
     return sh_cos(n) * (flux * LPV_INV_PI);
 }
-
 
 // ---- more bounces (Settings::bounces) -------------------------------------------------------
 // A cell's own face in axis direction d, seen from its centre: solid angle 4 pi / 6 and

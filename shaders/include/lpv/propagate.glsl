@@ -58,10 +58,28 @@ Received nothing_received() {
     return a;
 }
 
+// The band-1 part of a source's intensity <c, sh_dir(w)> in direction w, per channel: the basis'
+// (-y, z, -x) order times C1. For the axis vectors it is given, one coefficient each.
+vec3 band1_along(vec4 r, vec4 g, vec4 b, vec3 w) {
+    vec3 k = LPV_SH_C1 * vec3(-w.y, w.z, -w.x);
+    return vec3(dot(r.yzw, k), dot(g.yzw, k), dot(b.yzw, k));
+}
+
 // Adds what a source with channels r, g, b sends through neighbour i's 5 faces (`visibility`
 // through the face they cross into the destination); returns that flux per channel (physical
 // units: pi times face_flux's).
 // `compensated`: the source's channels already hold clamp_compensation's factor (precompensated).
+//
+// The sum over the faces of lpv_math.h's face_flux times reprojection_vector, factored: every
+// face's sample and reprojection vectors lie in the plane of d (neighbour_dir) and its tangent
+// t (u for sides 1 and 2, v for 3 and 4, + then -): the front's along d, a side's along
+// d +- t with one weight for d and one for t (face_sample_dir, reprojection_vector). So the 5
+// intensities share the terms along d, u and v, and their flux-weighted vectors sum per axis
+// before they are added: 28 operations per channel instead of 43, which took the compute
+// gather to 0.80x of its time (atrium, 8 propagations, 8 interleaved runs). The weights
+// (face_sample_weights, reprojection_weights) are scalars: taking them as dot products of the
+// reference's vectors with d and t, which the compiler did not fold through the mode's select,
+// cost 10 % of that.
 vec3 add_neighbour(inout Received a, int i, vec4 r, vec4 g, vec4 b, float visibility, int mode,
                    bool compensated) {
     vec3 sent = vec3(0.0);
@@ -86,19 +104,31 @@ vec3 add_neighbour(inout Received a, int i, vec4 r, vec4 g, vec4 b, float visibi
                                     : vec3(clamp_compensation(r, mode), clamp_compensation(g, mode),
                                            clamp_compensation(b, mode));
     compensation *= visibility;
-    for (int f = 0; f < LPV_FACE_COUNT; ++f) {
-        vec4 basis = sh_dir(face_sample_dir(i, f, mode));
-        float factor = face_solid_angle(f) * LPV_INV_PI;
-        vec3 intensity = max(vec3(dot(r, basis), dot(g, basis), dot(b, basis)), vec3(0.0));
-        vec3 flux = factor * intensity * compensation;
-        vec3 n = reprojection_vector(i, f, mode);
-        a.total += flux;
-        a.x += flux * n.x;
-        a.y += flux * n.y;
-        a.z += flux * n.z;
-        sent += flux;
-    }
-    return LPV_PI * sent;
+    vec3 d = neighbour_dir(i), u = neighbour_u(i), v = neighbour_v(i);
+    vec2 sample_front = face_sample_weights(0, mode), sample_side = face_sample_weights(1, mode);
+    vec2 lobe_front = reprojection_weights(0, mode), lobe_side = reprojection_weights(1, mode);
+    // The intensities at the 5 faces: front, +u, -u, +v, -v.
+    vec3 dc = LPV_SH_C0 * vec3(r.x, g.x, b.x);
+    vec3 along_d = band1_along(r, g, b, d);
+    vec3 side = dc + sample_side.x * along_d;
+    vec3 tu = sample_side.y * band1_along(r, g, b, u);
+    vec3 tv = sample_side.y * band1_along(r, g, b, v);
+    vec3 front = max(dc + sample_front.x * along_d, vec3(0.0));
+    vec3 plus_u = max(side + tu, vec3(0.0)), minus_u = max(side - tu, vec3(0.0));
+    vec3 plus_v = max(side + tv, vec3(0.0)), minus_v = max(side - tv, vec3(0.0));
+    vec3 sides = (plus_u + minus_u) + (plus_v + minus_v);
+    // Their fluxes (face_flux) and flux-weighted reprojection vectors, per axis.
+    vec3 k_front = compensation * (face_solid_angle(0) * LPV_INV_PI);
+    vec3 k_side = compensation * (face_solid_angle(1) * LPV_INV_PI);
+    vec3 flux = k_front * front + k_side * sides;
+    vec3 on_d = lobe_front.x * k_front * front + lobe_side.x * k_side * sides;
+    vec3 k_t = lobe_side.y * k_side;
+    vec3 on_u = k_t * (plus_u - minus_u), on_v = k_t * (plus_v - minus_v);
+    a.total += flux;
+    a.x += on_d * d.x + on_u * u.x + on_v * v.x;
+    a.y += on_d * d.y + on_u * u.y + on_v * v.y;
+    a.z += on_d * d.z + on_u * u.z + on_v * v.z;
+    return LPV_PI * (sent + flux);
 }
 
 // Sum of flux * reprojected_lobe per channel: (C0, -k n.y, k n.z, -k n.x) in the basis'
