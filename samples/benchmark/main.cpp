@@ -63,12 +63,15 @@ struct Options {
 // Per-cell-iteration costs of one propagation pass, from the shaders (lpv/propagate.glsl): the
 // fewest bytes it must move if every datum were touched once (a cell's light is 4 volumes, R, G,
 // B and the emitter mask: 4 texels of 8 bytes in f16, 64 bytes in the scatters' float buffers),
-// and its arithmetic in the pencil step (the default), counted in the shaders' source: per face
-// (30) the 3 channels' dot products with its pencil (21 flops), the flux through it (6: its solid
-// angle times the visibility), the flux into the total, the pencil vector (1 axis component on
-// a front face, 2 on a side) and the sent flux (12 or 18): 39 and 45, 219 per neighbour; the mask
-// that neighbour hands on (~17): 236 x 6 = 1416; then the expansion into coefficients (12), the
-// next volume's precompensation (3 x ~17) and the accumulation (16): ~1500 flops.
+// and its arithmetic in the pencil step (the default), counted in the shaders' source as the
+// compiler sees it (constant weights folded, an FMA 2 flops), per neighbour and channel: the
+// source's DC and its band 1 along d, u and v (4), the 5 face intensities from them (13), their
+// sum and the two tangent differences (5), the fluxes and their vector along d (6), along u and
+// v (2), added to the received sums (4): 34, so 102 for three channels, with the face's
+// visibility and the scalar weights (8), the flux sent (3) and the mask that neighbour hands on
+// (15): 128 x 6 = 768; then the expansion into coefficients (12), the next volume's
+// precompensation (3 x ~21) and the accumulation (16): ~860 flops. (Before the step was
+// factored, 1500: 5 faces of 3 full dot products each, 39-45 flops a face.)
 // Propagations of the paper's measurements, and of every table here that does not vary them.
 constexpr uint32_t kPaperPropagations = 8;
 
@@ -79,7 +82,7 @@ struct PassModel {
 };
 
 PassModel pass_model(const std::string& variant) {
-    constexpr double texel = 8.0, cell = 64.0, flops = 1500.0;
+    constexpr double texel = 8.0, cell = 64.0, flops = 860.0;
     if (variant == "compute-gather" || variant == "graphics-gather") {
         // src 4 texels + GV 1 + next 4 written + accumulation 4 read and 4 written
         return {17 * texel, flops, "src 4 + GV 1 + dst 4 + accum 4 RMW (f16 texels)"};

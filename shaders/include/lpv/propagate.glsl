@@ -75,11 +75,12 @@ vec3 band1_along(vec4 r, vec4 g, vec4 b, vec3 w) {
 // t (u for sides 1 and 2, v for 3 and 4, + then -): the front's along d, a side's along
 // d +- t with one weight for d and one for t (face_sample_dir, reprojection_vector). So the 5
 // intensities share the terms along d, u and v, and their flux-weighted vectors sum per axis
-// before they are added: 28 operations per channel instead of 43, which took the compute
-// gather to 0.80x of its time (atrium, 8 propagations, 8 interleaved runs). The weights
-// (face_sample_weights, reprojection_weights) are scalars: taking them as dot products of the
-// reference's vectors with d and t, which the compiler did not fold through the mode's select,
-// cost 10 % of that.
+// before they are added: 34 operations per channel where the faces one by one made about 60
+// (samples/benchmark/main.cpp counts them), which took the compute gather to 0.74-0.89x of its
+// time (atrium, 8 propagations, interleaved runs in three blocks). The weights
+// (face_sample_weights, reprojection_weights) are scalars: taken as dot products of the
+// reference's vectors with d and t, which the compiler did not fold through the step's select,
+// they cost 10 % of the time.
 vec3 add_neighbour(inout Received a, int i, vec4 r, vec4 g, vec4 b, float visibility, int mode,
                    bool compensated) {
     vec3 sent = vec3(0.0);
