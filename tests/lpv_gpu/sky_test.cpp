@@ -3,6 +3,7 @@
 // the analytic attenuation and in-scattering of a sunlit medium over open ground.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -234,6 +235,19 @@ TEST_F(Sky, FogAttenuatesTheFrameAndScattersTheSunAsTheAnalyticMediumDoes) {
         bool has_fog_node = false;
         for (const auto& t : r.timings()) has_fog_node |= t.name == "lpv.fog";
         EXPECT_EQ(has_fog_node, fog > 0.0f);
+        if (fog > 0.0f) {
+            // The same frame again reuses the volumes, the march's source among them: it runs
+            // the march alone (no lpv.sun, no lpv.fog.source) and gives the same image.
+            r.render(camera, s.lights[0], layers);
+            std::vector<std::string> nodes;
+            for (const auto& t : r.timings()) nodes.push_back(t.name);
+            EXPECT_TRUE(std::count(nodes.begin(), nodes.end(), "lpv.fog") == 1);
+            EXPECT_TRUE(std::count(nodes.begin(), nodes.end(), "lpv.fog.source") == 0);
+            EXPECT_TRUE(std::count(nodes.begin(), nodes.end(), "lpv.sun") == 0);
+            for (size_t i = 0; i < layers.size(); ++i) {
+                EXPECT_TRUE(r.layer(layers[i]).pixels == out[i].pixels) << layers[i];
+            }
+        }
         return out;
     };
     const auto clear = render(0.0f, {"final", "depth"});
