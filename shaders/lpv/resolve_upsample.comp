@@ -33,8 +33,18 @@ layout(binding = 1) uniform sampler2D gbuffer_albedo;
 layout(binding = 2) uniform sampler2D gbuffer_normal;
 layout(binding = 3) uniform sampler2D gbuffer_depth;
 layout(binding = 4, rgba32ui) uniform readonly uimage2D half_samples;  // lpv_pack_sample
-#ifdef LPV_UPSAMPLE_GLOSSY
+#if defined(LPV_UPSAMPLE_GLOSSY)
 layout(binding = 8, rgba16f) uniform image2D out_indirect;
+#elif defined(LPV_UPSAMPLE_PACKED)
+// The indirect layer as half floats in rows of 2 * (half width) pixels, two pixels per element,
+// which the node copies into the image: on llvmpipe a store costs about the same for 16 bytes
+// as for 8, and image stores are its slowest operation, so a block's 4 pixels go out in 2
+// stores instead of 4. Atrium at 1024x600: 27.9 -> 25.2 ms for the resolve with 2 wide stores
+// and no copy (6 interleaved runs); built, with its copy, 0.93x and 0.95x of the node against
+// the stores per pixel (ab.sh, 10 rounds each, a slow block).
+layout(binding = 8, std430) writeonly buffer Packed {
+    uvec4 packed_pixels[];
+};
 #else
 layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 #endif
@@ -57,23 +67,43 @@ Sample sample_at(ivec2 q, ivec2 size) {
     return s;
 }
 
-// Pixel px (at p, normal n, G-buffer albedo `albedo`) gets the interpolated value x: the
-// resolve's irradiance through the albedo, or the glossy light through the reflectance, added.
-void put(ivec2 px, vec3 p, vec3 n, vec4 albedo, vec3 x) {
 #ifdef LPV_UPSAMPLE_GLOSSY
+// Pixel px (at p, normal n, G-buffer albedo `albedo`) gets the interpolated glossy light x
+// through its reflectance, added.
+void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
     vec3 glossy = lpv_glossy_reflectance(albedo, p, n, texelFetch(gbuffer_normal, px, 0).w) * x;
     imageStore(out_indirect, px, imageLoad(out_indirect, px) + vec4(glossy, 0.0));
+}
+void put_nothing(ivec2 px, int k) {}
 #else
-    imageStore(out_indirect, px, vec4(albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * x, 1.0));
-#endif
+// The block's 4 pixels, k = 0..3 at (k & 1, k >> 1), written together at the end (write_block).
+vec4 block[4] = vec4[4](vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0),
+                        vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0));
+// Pixel k of the block (at p, normal n, G-buffer albedo `albedo`) gets the interpolated
+// irradiance x through the albedo.
+void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
+    block[k] = vec4(albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * x, 1.0);
 }
+// Nothing reaches pixel k.
+void put_nothing(ivec2 px, int k) {}
 
-// Nothing reaches pixel px.
-void put_nothing(ivec2 px) {
-#ifndef LPV_UPSAMPLE_GLOSSY
-    imageStore(out_indirect, px, vec4(0.0, 0.0, 0.0, 1.0));
+void write_block(ivec2 q, ivec2 size, ivec2 half_size) {
+#ifdef LPV_UPSAMPLE_PACKED
+    uint row = uint(2 * half_size.x);  // pixels per row; the last column may be padding
+    uint first = (uint(2 * q.y) * row + uint(2 * q.x)) / 2u;
+    packed_pixels[first] = uvec4(packHalf2x16(block[0].xy), packHalf2x16(block[0].zw),
+                                 packHalf2x16(block[1].xy), packHalf2x16(block[1].zw));
+    packed_pixels[first + row / 2u] =
+        uvec4(packHalf2x16(block[2].xy), packHalf2x16(block[2].zw), packHalf2x16(block[3].xy),
+              packHalf2x16(block[3].zw));
+#else
+    for (int k = 0; k < 4; ++k) {
+        ivec2 px = 2 * q + ivec2(k & 1, k >> 1);
+        if (all(lessThan(px, size))) imageStore(out_indirect, px, block[k]);
+    }
 #endif
 }
+#endif
 
 // One invocation per 2x2 block: its four pixels share the four samples around them (the block's
 // own, its right, lower and diagonal neighbours'), decoded once.
@@ -98,9 +128,9 @@ void main() {
                                       textureGather(gbuffer_normal, corner, 2)));
     // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
     if (samples[0].drawn > 0.0) {
-        put(2 * q, samples[0].position, samples[0].normal, albedos[3], samples[0].irradiance);
+        put(2 * q, 0, samples[0].position, samples[0].normal, albedos[3], samples[0].irradiance);
     } else {
-        put_nothing(2 * q);
+        put_nothing(2 * q, 0);
     }
     for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
@@ -133,9 +163,12 @@ void main() {
                     best_sum = s.irradiance;
                 }
             }
-            put(px, p, n, albedos[gathered], weight > 1e-3 ? sum / weight : best_sum);
+            put(px, k, p, n, albedos[gathered], weight > 1e-3 ? sum / weight : best_sum);
         } else {
-            put_nothing(px);
+            put_nothing(px, k);
         }
     }
+#ifndef LPV_UPSAMPLE_GLOSSY
+    write_block(q, size, half_size);
+#endif
 }

@@ -3,6 +3,7 @@
 // G-buffer contract (named mismatches, reversed-Z) and requirements without geometry shaders.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -479,6 +480,69 @@ TEST_F(HostContract, ABrokenMeshDrawIsANamedError) {
     draw.mesh.stride = 24;
     draw.mesh.normal_offset = 20;
     EXPECT_THROW(frame::check_mesh_draw(draw, "lpv.rsm"), Error);
+}
+
+// Channels of a and b (RGB and A) further apart than one rounding to f16 (a relative 2^-10, or
+// the smallest subnormal step): a NaN, an infinity or a shape mismatch counts every channel.
+size_t beyond_f16_rounding(const img::Image& a, const img::Image& b) {
+    if (a.width != b.width || a.height != b.height) return a.pixels.size() + 1;
+    size_t beyond = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        const float x = a.pixels[i], y = b.pixels[i];
+        const bool finite = std::isfinite(x) && std::isfinite(y);
+        const float bound = std::max(std::abs(x), std::abs(y)) * (1.0f / 1024.0f) + 6.0e-8f;
+        if (!finite || !(std::abs(x - y) <= bound)) ++beyond;
+    }
+    return beyond;
+}
+
+TEST_F(HostContract, AHostsOwnIndirectTargetIsWrittenInPlaceWithOrWithoutCopies) {
+    // At half resolution the upsampling writes two pixels per store into a buffer that the node
+    // copies into the target, where the target can be a copy's destination; a host's target
+    // created without VK_IMAGE_USAGE_TRANSFER_DST_BIT gets the pixels one by one. Both give the
+    // engine's own target's image, the copy exactly, the stores to an f16 rounding (their
+    // conversion rounds differently); an odd size too, whose last column the buffer pads.
+    for (const VkExtent2D size : {kSize, VkExtent2D{kSize.width - 1, kSize.height - 3}}) {
+        SCOPED_TRACE(fmt::format("{}x{}", size.width, size.height));
+        const scene::CameraMatrices camera = view(cornell_);
+        // `usage` 0: the engine's own target; else a host's, imported, of that usage.
+        const auto frame = [&](VkImageUsageFlags usage) {
+            auto graph = std::make_unique<rg::RenderGraph>();
+            direct_->set_frame({gpu_scene_.get(), camera, cornell_.lights.at(0), size});
+            registry_.build_node(*graph, "direct.gbuffer");
+            std::unique_ptr<vk::Image> target;
+            if (usage != 0) {
+                vk::ImageDesc d;
+                d.format = eng::frame::kHdrFormat;
+                d.extent = {size.width, size.height, 1};
+                d.usage = usage;
+                d.name = "host.indirect";
+                target = std::make_unique<vk::Image>(context(), d);
+                rg::ImportedImage imp;
+                imp.image = target->handle();
+                imp.view = target->view();
+                imp.info = rg::ImageInfo::image_2d(d.format, size.width, size.height);
+                imp.usage = usage;
+                graph->blackboard().put(eng::frame::kIndirect,
+                                        graph->import_image("host.indirect", imp));
+            }
+            lpv::FrameInputs in = inputs(camera);
+            in.resolution = size;
+            gi_->add(*graph, in);
+            auto rb = read(*graph, eng::frame::kIndirect);
+            run(*graph);
+            return rb->image();
+        };
+        const VkImageUsageFlags stored = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                         VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        const img::Image own = frame(0);
+        const img::Image copied = frame(stored | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        const img::Image pixel_by_pixel = frame(stored);
+        EXPECT_GT(mean_rgb(own), 0.0);
+        EXPECT_EQ(beyond_f16_rounding(copied, own), 0u);
+        EXPECT_TRUE(copied.pixels == own.pixels) << "the same buffer, the same copy";
+        EXPECT_EQ(beyond_f16_rounding(pixel_by_pixel, own), 0u);
+    }
 }
 
 TEST_F(HostContract, AGBufferImportInTheWrongFormatIsANamedError) {

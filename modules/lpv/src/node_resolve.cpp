@@ -45,11 +45,23 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     struct Data {
         ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
         ImageHandle half_samples;            // Resolve::Half: pass 0 writes, pass 1 reads
+        eng::rg::BufferHandle packed;        // Resolve::Half, `packed`: pass 1 writes, 2 copies
         ImageHandle sky;                     // Settings::sky_light
         ImageHandle bounces[kVolumeImages];  // Settings::bounces > 1
     };
     const bool half = f->settings.resolve == Resolve::Half, sky = f->settings.sky_light;
     const bool bounces = f->settings.bounces > 1;
+    // At half resolution the upsampling writes its pixels two at a time into a buffer that a
+    // third pass copies into the indirect layer (resolve_upsample.comp, LPV_UPSAMPLE_PACKED),
+    // where the target can be a copy's destination: always our own; a host's imported target
+    // only if it says it was created with VK_IMAGE_USAGE_TRANSFER_DST_BIT (else the upsampling
+    // stores into it pixel by pixel, the same values).
+    const auto& imported = target ? graph.resource(target->index).imported_image
+                                  : std::optional<eng::rg::ImportedImage>{};
+    const bool packed =
+        half && (!target || (imported && (imported->usage & VK_IMAGE_USAGE_TRANSFER_DST_BIT)));
+    // Rows of 2 * (half width) pixels of 8 bytes (an odd width's last column is padding).
+    const uint32_t packed_width = 2 * ((r.width + 1) / 2), packed_height = 2 * ((r.height + 1) / 2);
     if (sky && !bb.has(f->names.sky)) {
         eng::fail(
             "{}: the sky light is on but '{}' is not on the blackboard; build the stage "
@@ -57,7 +69,10 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
             node, f->names.sky, instance_.stage);
     }
     const Data& data = graph.add_multipass_node<Data>(
-        node, eng::rg::NodeKind::Compute, half ? 2 : 1,
+        node, eng::rg::NodeKind::Compute,
+        packed ? 3
+        : half ? 2
+               : 1,
         [&](eng::rg::NodeBuilder& node_builder, Data& d) {
             eng::rg::NodeBuilder b = node_builder.pass(0);
             d.normal = b.read(bb.image(io.normal));
@@ -82,12 +97,25 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 b.read(d.half_samples, eng::rg::Usage::StorageRead);
             }
             d.albedo = b.read(bb.image(io.albedo));
-            d.out = b.write(target ? *target
-                                   : b.create_image(io.indirect, eng::rg::ImageInfo::image_2d(
-                                                                     eng::frame::kHdrFormat,
-                                                                     r.width, r.height)));
+            // Sampled as well: what a compose does with it, and an image needs a usage that
+            // allows a view (a copy's destination alone does not).
+            eng::rg::ImageInfo info =
+                eng::rg::ImageInfo::image_2d(eng::frame::kHdrFormat, r.width, r.height);
+            info.extra_usage = VK_IMAGE_USAGE_SAMPLED_BIT;
+            ImageHandle out = target ? *target : b.create_image(io.indirect, info);
+            if (packed) {
+                d.packed = b.write(b.create_buffer(
+                    f->names("resolve.packed"),
+                    eng::rg::BufferInfo{VkDeviceSize(packed_width) * packed_height * 8, 0}));
+                b = node_builder.pass(2);
+                b.read(d.packed, eng::rg::Usage::TransferSrc);
+                d.out = b.write(out, eng::rg::Usage::TransferDst);
+            } else {
+                d.out = b.write(out);
+            }
         },
-        [this, f, r, half, sky, bounces](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, r, half, sky, bounces, packed, packed_width, packed_height](
+            const Data& d, eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
             // Damping and the sky light are builds of their own (resolve.comp says why).
             const std::string shader = std::string("lpv/resolve") + (half ? ".half" : "") +
@@ -107,10 +135,23 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                     volumes.push_back({10 + i, d.bounces[i], linear});
                 }
             }
+            std::vector<eng::rg::Binding> upsample = upsample_bindings(
+                uniforms, point, d.albedo, d.normal, d.depth, d.half_samples, d.out);
+            if (packed) upsample.back() = {8, d.packed};
             record_at_resolution(
                 ctx, r, half, shader, volumes,
-                {"lpv/resolve_upsample.comp", upsample_bindings(uniforms, point, d.albedo, d.normal,
-                                                                d.depth, d.half_samples, d.out)});
+                {packed ? "lpv/resolve_upsample.packed.comp" : "lpv/resolve_upsample.comp",
+                 upsample});
+            if (!packed) return;
+            ctx.begin_pass(2);
+            VkBufferImageCopy region{};
+            region.bufferRowLength = packed_width;
+            region.bufferImageHeight = packed_height;
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageExtent = {r.width, r.height, 1};
+            vkCmdCopyBufferToImage(ctx.cmd(), ctx.buffer(d.packed), ctx.image(d.out),
+                                   ctx.layout(d.out), 1, &region);
+            ctx.end_pass();
         });
     bb.put(io.indirect, data.out);
 }
