@@ -99,12 +99,16 @@ protected:
     // One view, the default instance through add(): the indirect layer.
     // `rebuild`: build the volumes even where the last frame's could be reused.
     img::Image indirect(const scene::CameraMatrices& camera, bool rebuild = false) {
-        auto graph = graph_with_gbuffer(camera);
         lpv::FrameInputs in = inputs(camera);
         in.rebuild = rebuild;
-        gi_->add(*graph, in);
-        auto rb = read(*graph, eng::frame::kIndirect);
-        run(*graph);
+        return indirect_of(*graph_with_gbuffer(camera), in);
+    }
+
+    // The default instance added to `graph` with `in`, run: the indirect layer.
+    img::Image indirect_of(rg::RenderGraph& graph, const lpv::FrameInputs& in) {
+        gi_->add(graph, in);
+        auto rb = read(graph, eng::frame::kIndirect);
+        run(graph);
         return rb->image();
     }
 
@@ -528,10 +532,7 @@ TEST_F(HostContract, AHostsOwnIndirectTargetIsWrittenInPlaceWithOrWithoutCopies)
             }
             lpv::FrameInputs in = inputs(camera);
             in.resolution = size;
-            gi_->add(*graph, in);
-            auto rb = read(*graph, eng::frame::kIndirect);
-            run(*graph);
-            return rb->image();
+            return indirect_of(*graph, in);
         };
         const VkImageUsageFlags stored = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                          VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
