@@ -55,7 +55,8 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
     // third pass copies into the indirect layer (resolve_upsample.comp, LPV_UPSAMPLE_PACKED),
     // where the target can be a copy's destination: always our own; a host's imported target
     // only if it says it was created with VK_IMAGE_USAGE_TRANSFER_DST_BIT (else the upsampling
-    // stores into it pixel by pixel, the same values).
+    // stores into it pixel by pixel: the same values to an f16 rounding, which packHalf2x16
+    // and lavapipe's image stores do differently).
     const auto& imported = target ? graph.resource(target->index).imported_image
                                   : std::optional<eng::rg::ImportedImage>{};
     const bool packed =
