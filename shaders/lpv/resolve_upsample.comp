@@ -74,9 +74,9 @@ void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
     vec3 glossy = lpv_glossy_reflectance(albedo, p, n, texelFetch(gbuffer_normal, px, 0).w) * x;
     imageStore(out_indirect, px, imageLoad(out_indirect, px) + vec4(glossy, 0.0));
 }
-void put_nothing(ivec2 px, int k) {}
 #else
-// The block's 4 pixels, k = 0..3 at (k & 1, k >> 1), written together at the end (write_block).
+// The block's 4 pixels, k = 0..3 at (k & 1, k >> 1), written together at the end (write_block);
+// a pixel that nothing reaches keeps its (0, 0, 0, 1).
 vec4 block[4] = vec4[4](vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0),
                         vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0));
 // Pixel k of the block (at p, normal n, G-buffer albedo `albedo`) gets the interpolated
@@ -84,8 +84,6 @@ vec4 block[4] = vec4[4](vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0),
 void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
     block[k] = vec4(albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * x, 1.0);
 }
-// Nothing reaches pixel k.
-void put_nothing(ivec2 px, int k) {}
 
 void write_block(ivec2 q, ivec2 size, ivec2 half_size) {
 #ifdef LPV_UPSAMPLE_PACKED
@@ -129,8 +127,6 @@ void main() {
     // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
     if (samples[0].drawn > 0.0) {
         put(2 * q, 0, samples[0].position, samples[0].normal, albedos[3], samples[0].irradiance);
-    } else {
-        put_nothing(2 * q, 0);
     }
     for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
@@ -164,8 +160,6 @@ void main() {
                 }
             }
             put(px, k, p, n, albedos[gathered], weight > 1e-3 ? sum / weight : best_sum);
-        } else {
-            put_nothing(px, k);
         }
     }
 #ifndef LPV_UPSAMPLE_GLOSSY
