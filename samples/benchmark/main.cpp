@@ -547,7 +547,7 @@ int run(const Options& o) {
          "sky_light"},
         {"fog (--fog 0.03)",
          [](samples::RenderSettings& r) { r.lpv.fog = 0.03f; },
-         {"lpv.sun", "lpv.fog"},
+         {"lpv.fog"},  // lpv.fog.source and lpv.fog
          "fog"},
         {"glossy reflections (--glossy on)",
          [](samples::RenderSettings& r) { r.lpv.glossy = true; },

@@ -6,9 +6,9 @@
 // Fog (Settings::fog): a homogeneous medium of extinction sigma (1/m) and albedo 1, scattering
 // evenly in every direction. Along a pixel's view ray, at distance t, it scatters towards the
 // camera J = (E_sun V + phi) / (4 pi) per unit of sigma: E_sun the sun's irradiance, V its
-// visibility (lpv.sun), phi the LPV light's fluence (the integral of its intensity over the
-// sphere, LPV_DC_TO_FLUX times the DC coefficient: the volumes hold intensity per unit area).
-// The frame becomes
+// visibility (in lpv.fog.source), phi the LPV light's fluence (the integral of its intensity
+// over the sphere, LPV_DC_TO_FLUX times the DC coefficient: the volumes hold intensity per unit
+// area). The frame becomes
 //     frame e^(-sigma d) + sum over the ray's segments of J (e^(-sigma t0) - e^(-sigma t1)),
 // d the distance to the surface (the background: infinitely far), the segments LPV_FOG_STEPS
 // equal ones up to where the ray leaves the coarsest cascade or meets the surface, each with J

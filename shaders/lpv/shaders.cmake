@@ -108,9 +108,8 @@ engine_add_shader(lpv/inject_points.frag)
 engine_add_shader(lpv/sky_depth.vert)
 engine_add_shader(lpv/sky_visibility.comp VARIANT f16 DEFINES LPV_FORMAT=rgba16f)
 engine_add_shader(lpv/sky_visibility.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f)
-# Fog (Settings::fog): the sun's visibility volume, the march's source volume, the ray march.
-engine_add_shader(lpv/sun_visibility.comp VARIANT f16 DEFINES LPV_FORMAT=rgba16f)
-engine_add_shader(lpv/sun_visibility.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f)
+# Fog (Settings::fog): the march's source volume (the light's DC and the sun's visibility), the
+# ray march.
 engine_add_shader(lpv/fog_source.comp VARIANT f16 DEFINES LPV_FORMAT=rgba16f)
 engine_add_shader(lpv/fog_source.comp VARIANT f32 DEFINES LPV_FORMAT=rgba32f)
 engine_add_shader(lpv/fog.comp)

@@ -237,13 +237,12 @@ TEST_F(Sky, FogAttenuatesTheFrameAndScattersTheSunAsTheAnalyticMediumDoes) {
         EXPECT_EQ(has_fog_node, fog > 0.0f);
         if (fog > 0.0f) {
             // The same frame again reuses the volumes, the march's source among them: it runs
-            // the march alone (no lpv.sun, no lpv.fog.source) and gives the same image.
+            // the march alone (no lpv.fog.source) and gives the same image.
             r.render(camera, s.lights[0], layers);
             std::vector<std::string> nodes;
             for (const auto& t : r.timings()) nodes.push_back(t.name);
             EXPECT_TRUE(std::count(nodes.begin(), nodes.end(), "lpv.fog") == 1);
             EXPECT_TRUE(std::count(nodes.begin(), nodes.end(), "lpv.fog.source") == 0);
-            EXPECT_TRUE(std::count(nodes.begin(), nodes.end(), "lpv.sun") == 0);
             for (size_t i = 0; i < layers.size(); ++i) {
                 EXPECT_TRUE(r.layer(layers[i]).pixels == out[i].pixels) << layers[i];
             }

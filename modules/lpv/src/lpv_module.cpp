@@ -34,7 +34,6 @@ Names::Names(std::string_view name) : instance(name) {
     rsm_depth = (*this)("rsm.depth");
     gv = (*this)("gv");
     sky = (*this)("sky");
-    sun = (*this)("sun");
     fog_source = (*this)("fog.source");
     for (int i = 0; i < 4; ++i) {
         const char c[2] = {"rgbm"[i], 0};

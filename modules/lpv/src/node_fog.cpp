@@ -1,8 +1,7 @@
-// Fog (Settings::fog), built with the volumes: lpv.sun, the sun's visibility from every cell (from
-// the RSM's depth: shaders/lpv/sun_visibility.comp), and lpv.fog.source, the march's source (that
-// and the LPV light's DC coefficients in one volume, kept for reuse: shaders/lpv/fog_source.comp);
-// every frame, lpv.fog, the ray march that attenuates the composed frame and adds what the fog
-// scatters towards the camera (shaders/lpv/fog.comp).
+// Fog (Settings::fog): built and kept with the volumes, lpv.fog.source, the march's source (the
+// LPV light's DC coefficients and the sun's visibility from every cell, from the RSM's depth, in
+// one volume: shaders/lpv/fog_source.comp); every frame, lpv.fog, the ray march that attenuates
+// the composed frame and adds what the fog scatters towards the camera (shaders/lpv/fog.comp).
 #include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
@@ -16,33 +15,18 @@ using eng::rg::ImageHandle;
 void LpvModule::add_fog_volumes(eng::rg::RenderGraph& graph, const FramePtr& f) {
     auto& bb = graph.blackboard();
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
-    struct Data {
-        ImageHandle depth, volume;
-    };
-    const Data& sun = graph.add_compute_node<Data>(
-        f->names("sun"),
-        [&](eng::rg::NodeBuilder& b, Data& d) {
-            d.depth = b.read(bb.image(f->names.rsm_depth));
-            d.volume = b.write(b.create_image(f->names.sun, f->volume_info()));
-        },
-        [this, f, n, count](const Data& d, eng::rg::NodeContext& ctx) {
-            ctx.bind(ctx.compute_pipeline("lpv/sun_visibility." + std::string(f->format_suffix()) +
-                                          ".comp"),
-                     {{0, ctx.uniform(f->uniforms)}, {1, d.depth, point_.handle()}, {2, d.volume}});
-            ctx.dispatch_threads(n * count, n, n);
-        });
     // The march's source, one texel per cell (shaders/lpv/fog_source.comp): one filtered fetch
     // per step instead of four. Atrium 1024x600, fog 0.02: lpv.fog took 126 ms with four, 71 with
-    // one (and 2.9 for this node; 4 interleaved runs; the same image). Built with the volumes, so
+    // one (and 2.9 for the copy; 4 interleaved runs; the same image). Built with the volumes, so
     // that a reusing frame reads the kept one and a partial build copies only its cascades.
     struct Source {
-        ImageHandle acc[3], sun, out;
+        ImageHandle acc[3], depth, out;
     };
     const Source& source = graph.add_compute_node<Source>(
         f->names("fog.source"),
         [&](eng::rg::NodeBuilder& b, Source& d) {
             for (int i = 0; i < 3; ++i) d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
-            d.sun = b.read(sun.volume);
+            d.depth = b.read(bb.image(f->names.rsm_depth));
             d.out = b.write(b.create_image(f->names.fog_source, f->volume_info()));
         },
         [this, f, n, count](const Source& d, eng::rg::NodeContext& ctx) {
@@ -53,7 +37,7 @@ void LpvModule::add_fog_volumes(eng::rg::RenderGraph& graph, const FramePtr& f) 
                  {1, d.acc[0], point},
                  {2, d.acc[1], point},
                  {3, d.acc[2], point},
-                 {4, d.sun, point},
+                 {4, d.depth, point},
                  {5, d.out}});
             ctx.dispatch_threads(n * count, n, n);
         });

@@ -22,8 +22,8 @@
 //                                                              -> lighting.indirect
 //   lpv.glossy           (compute; Settings::glossy, after the resolve) gbuffer.*, lpv.accum.*,
 //                        lpv.gv, lighting.indirect             -> lighting.indirect (+ glossy)
-//   lpv.sun              (compute; Settings::fog) lpv.rsm.depth  -> lpv.sun
-//   lpv.fog.source       (compute; Settings::fog) lpv.accum.*, lpv.sun -> lpv.fog.source
+//   lpv.fog.source       (compute; Settings::fog) lpv.accum.*, lpv.rsm.depth
+//                                                              -> lpv.fog.source
 //   lpv.fog              (compute; add_fog, after the host's compose) frame.hdr, gbuffer.depth,
 //                        lpv.fog.source                        -> frame.hdr (fogged)
 //
@@ -81,8 +81,8 @@ struct Names {
     // it, so that the resolve masks each with its own emitters (lpv_math.h, masked_irradiance).
     std::array<std::string, 4> bounces;
     std::string sky;  // the sky light's volume (Settings::sky_light)
-    std::string sun;  // the sun's visibility from every cell (Settings::fog)
-    // The fog's march source: the accumulated light's DC coefficients and the sun's visibility.
+    // The fog's march source (Settings::fog): the accumulated light's DC coefficients and the
+    // sun's visibility from every cell.
     std::string fog_source;
     // "<instance>.<what>": node names ("rsm", "inject.compute") and internal resources.
     std::string operator()(std::string_view what) const;
@@ -217,7 +217,7 @@ private:
     void add_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
     void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
     void add_sky(eng::rg::RenderGraph& graph, const FramePtr& f);
-    // lpv.sun and lpv.fog.source (Settings::fog), with the volumes.
+    // lpv.fog.source (Settings::fog), with the volumes.
     void add_fog_volumes(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f);

@@ -97,9 +97,9 @@ struct Settings {
     bool sky_light = false;
     // Fog: a homogeneous medium of this extinction coefficient (1/m; 0: none) that scatters
     // all it takes out (albedo 1), evenly in every direction, lit by the sun (through a
-    // visibility volume made from the RSM's depth, lpv.sun) and by the LPV's light. lpv.fog
-    // marches every pixel's view ray through the cascades (at the resolve's resolution: at half,
-    // one pixel of every 2x2 block, every pixel with its own attenuation) and attenuates the
+    // visibility from every cell, from the RSM's depth, in lpv.fog.source) and by the LPV's light.
+    // lpv.fog marches every pixel's view ray through the cascades (at the resolve's resolution: at
+    // half, one pixel of every 2x2 block, every pixel with its own attenuation) and attenuates the
     // composed frame (LpvModule::add_fog, after the host's compose). Off by default.
     float fog = 0.0f;
     // Glossy reflections: every pixel whose roughness is under 1 (the G-buffer's) reflects the
