@@ -1,3 +1,14 @@
 engine_add_test(bench_tests LABELS "gpu;bench" SOURCES bench_smoke_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_tests PRIVATE LPV_BENCH_EXE="$<TARGET_FILE:lpv_bench>")
 add_dependencies(bench_tests lpv_bench)
+# samples/benchmark/ab.sh: bad arguments are refused with the reason, before anything is built.
+add_test(NAME ab_script_refuses_a_missing_shader_folder
+         COMMAND bash ${PROJECT_SOURCE_DIR}/samples/benchmark/ab.sh --shaders
+                 ${CMAKE_CURRENT_BINARY_DIR}/no-such-folder)
+set_tests_properties(ab_script_refuses_a_missing_shader_folder PROPERTIES LABELS "unit;bench"
+                     PASS_REGULAR_EXPRESSION "--shaders needs a folder of SPIR-V files")
+add_test(NAME ab_script_refuses_an_unknown_base
+         COMMAND bash ${PROJECT_SOURCE_DIR}/samples/benchmark/ab.sh no-such-ref-0d1f --rounds 1
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(ab_script_refuses_an_unknown_base PROPERTIES LABELS "unit;bench"
+                     PASS_REGULAR_EXPRESSION "'no-such-ref-0d1f' is not a commit of this repository")
