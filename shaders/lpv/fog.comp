@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
 #include "lpv/gbuffer.glsl"
+#include "common/texel.glsl"
 #include "lpv/lpv_math.h"
 // Fog (Settings::fog): a homogeneous medium of extinction sigma (1/m) and albedo 1, scattering
 // evenly in every direction. Along a pixel's view ray, at distance t, it scatters towards the
@@ -62,7 +63,7 @@ struct FogRay {
     bool drawn;
 };
 FogRay fog_ray(ivec2 px) {
-    float depth = texelFetch(gbuffer_depth, px, 0).r;
+    float depth = texel_at(gbuffer_depth, px, vec2(lpv.resolution.xy)).r;
     FogRay r;
     r.drawn = lpv_drawn(depth);
     bool reversed = (lpv.dims.w & LPV_FLAG_REVERSED_DEPTH) != 0u;
@@ -148,7 +149,7 @@ void main() {
 #else
     vec3 light = in_scattered(r);
 #endif
-    vec3 frame = texelFetch(frame_in, px, 0).rgb;
+    vec3 frame = texel_at(frame_in, px, vec2(lpv.resolution.xy)).rgb;
     float through = r.drawn ? exp(-sigma * r.surface) : 0.0;
     imageStore(frame_out, px, vec4(frame * through + light, 1.0));
 #endif

@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
 #include "lpv/gbuffer.glsl"
+#include "common/texel.glsl"
 #include "lpv/glossy.glsl"
 #include "lpv/lpv_math.h"
 // Glossy reflections (Settings::glossy): the LPV's light seen along every glossy pixel's
@@ -206,8 +207,8 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
 #endif
-    float depth = texelFetch(gbuffer_depth, px, 0).r;
-    vec4 normal = texelFetch(gbuffer_normal, px, 0);
+    float depth = texel_at(gbuffer_depth, px, vec2(lpv.resolution.xy)).r;
+    vec4 normal = texel_at(gbuffer_normal, px, vec2(lpv.resolution.xy));
     float roughness = clamp(normal.w, 0.0, 1.0);
     bool lobe = lpv_drawn(depth) && lpv_specular_fade(roughness) > 0.0;
 #ifdef LPV_GLOSSY_HALF
@@ -223,7 +224,7 @@ void main() {
     if (!lobe) return;
     vec3 p = lpv_world_position(px, depth);
     vec3 n = normalize(normal.xyz);
-    vec3 glossy = lpv_glossy_reflectance(texelFetch(gbuffer_albedo, px, 0), p, n, roughness) *
+    vec3 glossy = lpv_glossy_reflectance(texel_at(gbuffer_albedo, px, vec2(lpv.resolution.xy)), p, n, roughness) *
                   glossy_light(p, n, roughness);
     imageStore(indirect, px, imageLoad(indirect, px) + vec4(glossy, 0.0));
 #endif

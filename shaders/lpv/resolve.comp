@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
 #include "lpv/gbuffer.glsl"
+#include "common/texel.glsl"
 #include "lpv/lpv_math.h"
 // Resolve: indirect diffuse light at every pixel. The accumulated LPV is read half a cell in
 // front of the surface with trilinear weights that leave out the cells behind the surface's plane
@@ -109,7 +110,7 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
 #endif
-    float depth = texelFetch(gbuffer_depth, px, 0).r;
+    float depth = texel_at(gbuffer_depth, px, vec2(lpv.resolution.xy)).r;
     if (!lpv_drawn(depth)) {  // nothing drawn there
 #ifdef LPV_RESOLVE_HALF
         imageStore(out_samples, q, lpv_pack_sample(vec3(0.0), false, vec3(0.0), depth));
@@ -119,7 +120,7 @@ void main() {
         return;
     }
     vec3 p = lpv_world_position(px, depth);
-    vec3 n = normalize(texelFetch(gbuffer_normal, px, 0).xyz);
+    vec3 n = normalize(texel_at(gbuffer_normal, px, vec2(lpv.resolution.xy)).xyz);
     vec3 e = lpv_irradiance(p, n);
 #ifdef LPV_DAMPING
     // Half a cell in front of the surface the light arriving at it should be at least as
@@ -138,7 +139,7 @@ void main() {
 #ifdef LPV_RESOLVE_HALF
     imageStore(out_samples, q, lpv_pack_sample(e * lpv.params.x, true, n, depth));
 #else
-    vec4 albedo = texelFetch(gbuffer_albedo, px, 0);
+    vec4 albedo = texel_at(gbuffer_albedo, px, vec2(lpv.resolution.xy));
     vec3 indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * e * lpv.params.x;
     imageStore(out_indirect, px, vec4(indirect, 1.0));
 #endif
