@@ -12,10 +12,9 @@ layout(binding = 2, rgba16f) uniform writeonly image2D out_frame;
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(p, imageSize(out_frame)))) return;
-    vec2 size = vec2(imageSize(out_frame));
-    vec3 c = texel_at(direct_light, p, size).rgb;
+    vec3 c = texel_at(direct_light, p).rgb;
 #ifdef WITH_INDIRECT
-    c += texel_at(indirect_light, p, size).rgb;
+    c += texel_at(indirect_light, p).rgb;
 #endif
     imageStore(out_frame, p, vec4(c, 1.0));
 }

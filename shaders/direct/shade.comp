@@ -66,15 +66,15 @@ float shadow_factor(vec3 world, vec3 n, float view_depth) {
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(p, ivec2(frame.resolution.xy)))) return;
-    float depth = texel_at(gbuffer_depth, p, vec2(frame.resolution.xy)).r;
+    float depth = texel_at(gbuffer_depth, p).r;
     if (depth >= 1.0) {
         imageStore(out_direct, p, vec4(0.0, 0.0, 0.0, 1.0));  // background: black sky
         return;
     }
     vec2 uv = (vec2(p) + 0.5) / vec2(frame.resolution.xy);
     vec3 world = world_from_depth(uv, depth);
-    vec4 albedo = texel_at(gbuffer_albedo, p, vec2(frame.resolution.xy));
-    vec4 normal = texel_at(gbuffer_normal, p, vec2(frame.resolution.xy));
+    vec4 albedo = texel_at(gbuffer_albedo, p);
+    vec4 normal = texel_at(gbuffer_normal, p);
     vec3 n = normalize(normal.xyz);
     vec3 l = frame.to_sun.xyz;
     vec3 v = normalize(frame.camera_position.xyz - world);

@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
 #include "lpv/lpv_math.h"
+#include "common/texel.glsl"
 // Settings::bounces: the next bounce's injected light, per cell. The last bounce's accumulation
 // is all the light that was in the cell, step after step, and each step it all leaves through
 // the cell's six faces (lpv_math.h, cell_face_kernel: the flux through one face). A face that the
@@ -26,9 +27,9 @@ void main() {
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
-    vec4 r = texelFetch(acc_r, t, 0), g = texelFetch(acc_g, t, 0), b = texelFetch(acc_b, t, 0);
-    vec3 own_coverage = texelFetch(gv, t, 0).xyz;
-    vec3 own_albedo = texelFetch(albedo, t, 0).rgb;
+    vec4 r = texel_at(acc_r, t), g = texel_at(acc_g, t), b = texel_at(acc_b, t);
+    vec3 own_coverage = texel_at(gv, t).xyz;
+    vec3 own_albedo = texel_at(albedo, t).rgb;
     vec4 o_r = vec4(0.0), o_g = vec4(0.0), o_b = vec4(0.0), o_m = vec4(0.0);
     for (int i = 0; i < LPV_NEIGHBOUR_COUNT; ++i) {
         vec3 d = neighbour_dir(i);  // towards the face
@@ -38,8 +39,8 @@ void main() {
         if (i % 2 == 0) {  // the upper face: the neighbour's lower one
             ivec3 up = cell;
             up[axis] += 1;
-            coverage = lpv_inside(up) ? texelFetch(gv, lpv_texel(c, up), 0)[axis] : 0.0;
-            rho = lpv_inside(up) ? texelFetch(albedo, lpv_texel(c, up), 0).rgb : vec3(0.0);
+            coverage = lpv_inside(up) ? texel_at(gv, lpv_texel(c, up))[axis] : 0.0;
+            rho = lpv_inside(up) ? texel_at(albedo, lpv_texel(c, up)).rgb : vec3(0.0);
         }
         vec4 k = cell_face_kernel(d);
         vec3 flux = rho * clamp(coverage, 0.0, 1.0) *

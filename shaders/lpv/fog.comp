@@ -63,7 +63,7 @@ struct FogRay {
     bool drawn;
 };
 FogRay fog_ray(ivec2 px) {
-    float depth = texel_at(gbuffer_depth, px, vec2(lpv.resolution.xy)).r;
+    float depth = texel_at(gbuffer_depth, px).r;
     FogRay r;
     r.drawn = lpv_drawn(depth);
     bool reversed = (lpv.dims.w & LPV_FLAG_REVERSED_DEPTH) != 0u;
@@ -149,7 +149,7 @@ void main() {
 #else
     vec3 light = in_scattered(r);
 #endif
-    vec3 frame = texel_at(frame_in, px, vec2(lpv.resolution.xy)).rgb;
+    vec3 frame = texel_at(frame_in, px).rgb;
     float through = r.drawn ? exp(-sigma * r.surface) : 0.0;
     imageStore(frame_out, px, vec4(frame * through + light, 1.0));
 #endif

@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
+#include "common/texel.glsl"
 // What the fog's march reads (Settings::fog, fog.comp), one texel per cell: the LPV light's DC
 // coefficients of R, G and B, copied from the accumulated volumes, and the sun's visibility
 // from the cell's centre, so that each step of the march makes one filtered fetch instead of
@@ -28,7 +29,7 @@ float sun_visibility(ivec3 t) {
     float v = 1.0;
     if (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0))) && clip.z <= 1.0) {
         ivec2 texel = ivec2(uv * float(rsm)) + ivec2(c * rsm, 0);
-        v = clip.z <= texelFetch(rsm_depth, texel, 0).r ? 1.0 : 0.0;
+        v = clip.z <= texel_at(rsm_depth, texel).r ? 1.0 : 0.0;
     }
     return v;
 }
@@ -37,6 +38,6 @@ void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     imageStore(source, t,
-               vec4(texelFetch(acc_r, t, 0).x, texelFetch(acc_g, t, 0).x, texelFetch(acc_b, t, 0).x,
+               vec4(texel_at(acc_r, t).x, texel_at(acc_g, t).x, texel_at(acc_b, t).x,
                     sun_visibility(t)));
 }

@@ -78,7 +78,7 @@ const float LPV_GLOSSY_MIN_T = 0.02;
 
 // The geometry-volume texel of cell k of cascade c (no blockers outside the grid).
 vec3 gv_face_coverage(int c, ivec3 k) {
-    return lpv_inside(k) ? texelFetch(gv, lpv_texel(c, k), 0).xyz : vec3(0.0);
+    return lpv_inside(k) ? texel_at(gv, lpv_texel(c, k)).xyz : vec3(0.0);
 }
 
 // The finest cascade, from c on, that holds p a cell away from its border; lpv_cascades() if
@@ -207,8 +207,8 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
 #endif
-    float depth = texel_at(gbuffer_depth, px, vec2(lpv.resolution.xy)).r;
-    vec4 normal = texel_at(gbuffer_normal, px, vec2(lpv.resolution.xy));
+    float depth = texel_at(gbuffer_depth, px).r;
+    vec4 normal = texel_at(gbuffer_normal, px);
     float roughness = clamp(normal.w, 0.0, 1.0);
     bool lobe = lpv_drawn(depth) && lpv_specular_fade(roughness) > 0.0;
 #ifdef LPV_GLOSSY_HALF
@@ -224,7 +224,7 @@ void main() {
     if (!lobe) return;
     vec3 p = lpv_world_position(px, depth);
     vec3 n = normalize(normal.xyz);
-    vec3 glossy = lpv_glossy_reflectance(texel_at(gbuffer_albedo, px, vec2(lpv.resolution.xy)), p, n, roughness) *
+    vec3 glossy = lpv_glossy_reflectance(texel_at(gbuffer_albedo, px), p, n, roughness) *
                   glossy_light(p, n, roughness);
     imageStore(indirect, px, imageLoad(indirect, px) + vec4(glossy, 0.0));
 #endif

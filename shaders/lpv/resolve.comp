@@ -110,7 +110,7 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(px, ivec2(lpv.resolution.xy)))) return;
 #endif
-    float depth = texel_at(gbuffer_depth, px, vec2(lpv.resolution.xy)).r;
+    float depth = texel_at(gbuffer_depth, px).r;
     if (!lpv_drawn(depth)) {  // nothing drawn there
 #ifdef LPV_RESOLVE_HALF
         imageStore(out_samples, q, lpv_pack_sample(vec3(0.0), false, vec3(0.0), depth));
@@ -120,7 +120,7 @@ void main() {
         return;
     }
     vec3 p = lpv_world_position(px, depth);
-    vec3 n = normalize(texel_at(gbuffer_normal, px, vec2(lpv.resolution.xy)).xyz);
+    vec3 n = normalize(texel_at(gbuffer_normal, px).xyz);
     vec3 e = lpv_irradiance(p, n);
 #ifdef LPV_DAMPING
     // Half a cell in front of the surface the light arriving at it should be at least as
@@ -139,7 +139,7 @@ void main() {
 #ifdef LPV_RESOLVE_HALF
     imageStore(out_samples, q, lpv_pack_sample(e * lpv.params.x, true, n, depth));
 #else
-    vec4 albedo = texel_at(gbuffer_albedo, px, vec2(lpv.resolution.xy));
+    vec4 albedo = texel_at(gbuffer_albedo, px);
     vec3 indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * e * lpv.params.x;
     imageStore(out_indirect, px, vec4(indirect, 1.0));
 #endif

@@ -72,7 +72,7 @@ Sample sample_at(ivec2 q, ivec2 size) {
 // Pixel px (at p, normal n, G-buffer albedo `albedo`) gets the interpolated glossy light x
 // through its reflectance, added.
 void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
-    vec3 glossy = lpv_glossy_reflectance(albedo, p, n, texel_at(gbuffer_normal, px, vec2(lpv.resolution.xy)).w) * x;
+    vec3 glossy = lpv_glossy_reflectance(albedo, p, n, texel_at(gbuffer_normal, px).w) * x;
     imageStore(out_indirect, px, imageLoad(out_indirect, px) + vec4(glossy, 0.0));
 }
 #else

@@ -4,6 +4,7 @@
 #include "lpv/lpv_math.h"
 #define LPV_SKY_BINDING 3
 #include "lpv/sky.glsl"
+#include "common/texel.glsl"
 // The sky light's volume: per cell, the SH projection of the light a uniform sky of radiance 1
 // sends it, sum over the directions d_k that its centre sees the sky along of
 // solid_angle_k * sh_dir(-d_k) (light arriving from d_k travels along -d_k, the volumes'
@@ -30,7 +31,7 @@ void main() {
     for (int k = 0; k < directions; ++k) {
         vec3 p = sky_project(c, k, centre);
         ivec2 texel = ivec2(clamp((p.xy * 0.5 + 0.5) * float(size), vec2(0.0), vec2(float(size - 1))));
-        float first = texelFetch(depth_atlas, texel + ivec2(k, c) * size, 0).r;
+        float first = texel_at(depth_atlas, texel + ivec2(k, c) * size).r;
         float open = p.z - bias <= first ? 1.0 : 0.0;
         sh += open * sky.direction[k].w * sh_dir(-sky.direction[k].xyz);
     }

@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
+#include "common/texel.glsl"
 // Settings::bounces: the accumulation of two bounces, volume by volume (R, G, B, the emitter
 // mask: all add).
 
@@ -21,8 +22,8 @@ layout(binding = 12, LPV_FORMAT) uniform writeonly image3D out_m;
 void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
-    imageStore(out_r, t, texelFetch(a_r, t, 0) + texelFetch(b_r, t, 0));
-    imageStore(out_g, t, texelFetch(a_g, t, 0) + texelFetch(b_g, t, 0));
-    imageStore(out_b, t, texelFetch(a_b, t, 0) + texelFetch(b_b, t, 0));
-    imageStore(out_m, t, texelFetch(a_m, t, 0) + texelFetch(b_m, t, 0));
+    imageStore(out_r, t, texel_at(a_r, t) + texel_at(b_r, t));
+    imageStore(out_g, t, texel_at(a_g, t) + texel_at(b_g, t));
+    imageStore(out_b, t, texel_at(a_b, t) + texel_at(b_b, t));
+    imageStore(out_m, t, texel_at(a_m, t) + texel_at(b_m, t));
 }

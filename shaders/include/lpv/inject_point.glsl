@@ -8,6 +8,7 @@
 // rsm_transmitted).
 #ifndef LPV_INJECT_POINT_GLSL
 #define LPV_INJECT_POINT_GLSL
+#include "common/texel.glsl"
 
 struct InjectedPoint {
     ivec3 texel;  // of the whole volume
@@ -32,22 +33,22 @@ bool lpv_inject_point(int index, out InjectedPoint point) {
     bool back = index >= texels;
     index -= back ? texels : 0;
     ivec2 t = ivec2(index % width, index / width);
-    float depth = texelFetch(rsm_depth, t, 0).r;
+    float depth = texel_at(rsm_depth, t).r;
     if (depth >= 1.0) return false;  // nothing there
     int c = t.x / rsm;
     vec2 uv = (vec2(t.x - c * rsm, t.y) + 0.5) / float(rsm);
     vec4 world = lpv.cascade[c].rsm_inv_view_proj * vec4(uv * 2.0 - 1.0, depth, 1.0);
     vec3 p = world.xyz / world.w;
-    vec3 n = normalize(texelFetch(rsm_normal, t, 0).xyz);
+    vec3 n = normalize(texel_at(rsm_normal, t).xyz);
     vec3 origin = lpv.cascade[c].origin_cell.xyz;
     float s = lpv.cascade[c].origin_cell.w;
     // The volumes hold intensity per unit of the cell's cross-section (lpv_math.h, units).
 #ifdef LPV_TRANSLUCENCY
-    vec3 flux = (back ? texelFetch(rsm_transmitted, t, 0).rgb : texelFetch(rsm_flux, t, 0).rgb) /
+    vec3 flux = (back ? texel_at(rsm_transmitted, t).rgb : texel_at(rsm_flux, t).rgb) /
                 (s * s);
     if (back) n = -n;
 #else
-    vec3 flux = texelFetch(rsm_flux, t, 0).rgb / (s * s);
+    vec3 flux = texel_at(rsm_flux, t).rgb / (s * s);
 #endif
 
     ivec3 cell = ivec3(floor((p + 0.5 * s * n - origin) / s));
