@@ -28,10 +28,11 @@ void main() {
     int directions = int(sky.dims.x), size = int(sky.dims.z);
     float bias = 0.1 * s / (sky.reach[c].x + sky.cascade[c].w);
     vec4 sh = vec4(0.0);
+    vec2 atlas = vec2(textureSize(depth_atlas, 0));
     for (int k = 0; k < directions; ++k) {
         vec3 p = sky_project(c, k, centre);
         ivec2 texel = ivec2(clamp((p.xy * 0.5 + 0.5) * float(size), vec2(0.0), vec2(float(size - 1))));
-        float first = texel_at(depth_atlas, texel + ivec2(k, c) * size).r;
+        float first = texel_at(depth_atlas, texel + ivec2(k, c) * size, atlas).r;
         float open = p.z - bias <= first ? 1.0 : 0.0;
         sh += open * sky.direction[k].w * sh_dir(-sky.direction[k].xyz);
     }
