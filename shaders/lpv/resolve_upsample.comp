@@ -15,11 +15,13 @@
 // footprints there (1 / (1 + x^2)^2), so that light does not cross a crease, an edge or a depth
 // step. Written for llvmpipe, where every fetch and every operation counts: one texel per sample
 // (lpv_pack_sample), read as a storage image (a texelFetch goes through llvmpipe's whole sampling
-// path), the block's depths, albedos and normals in gathers of a channel each, no pow or exp.
-// Measured on the atrium at 1024x600, the resolve node (both passes) took 32.5 ms with texelFetch
-// for the samples and the depths, 30.7 with the samples as storage and 30.0 with the depths'
-// gather; then the albedos' 4 gathers instead of 4 fetches gave 0.95x, the normals' 3 instead of
-// 3 fetches 0.96x (6 interleaved runs each; the same texels, so the same image).
+// path), the block's depths in one gather, its albedos and normals through texel_at, no pow or
+// exp. Measured on the atrium at 1024x600, the resolve node (both passes) took 32.5 ms with
+// texelFetch for the samples and the depths, 30.7 with the samples as storage and 30.0 with the
+// depths' gather; then the albedos' 4 gathers of a channel each instead of 4 texelFetches gave
+// 0.95x, the normals' 3 instead of 3 texelFetches 0.96x (6 interleaved runs each), and the same
+// 7 texels through texel_at instead of the 7 gathers 0.95x (medians of 10 rounds, twice; the
+// depths' gather as 3 texel_at: no better). The same texels, so the same image.
 // Where no sample lies on the pixel's surface (thin geometry), the best of the four stands in,
 // without the bilinear weights; where none was drawn at all, no indirect light. Then the
 // albedo, at full resolution, as resolve.comp applies it.
@@ -113,18 +115,19 @@ void main() {
     if (any(greaterThanEqual(q, half_size))) return;
     Sample samples[4];
     for (int j = 0; j < 4; ++j) samples[j] = sample_at(min(q + ivec2(j & 1, j >> 1), half_size - 1), size);
-    // The block's depths in one fetch and its albedos in four, a channel each: (x, y, z, w) =
-    // pixels (0, 1), (1, 1), (1, 0), (0, 0).
+    // The block's depths in one gather, (x, y, z, w) = pixels (0, 1), (1, 1), (1, 0), (0, 0) (the
+    // sampler clamps a pixel past an odd size's edge to it), its albedos and the other three's
+    // normals in that order, a texel each (texel_at: cheaper than a gather of a channel each).
     vec2 corner = vec2(2 * q + 1) / vec2(size);
     vec4 depths = textureGather(gbuffer_depth, corner);
-    mat4 albedos = transpose(mat4(textureGather(gbuffer_albedo, corner, 0),
-                                  textureGather(gbuffer_albedo, corner, 1),
-                                  textureGather(gbuffer_albedo, corner, 2),
-                                  textureGather(gbuffer_albedo, corner, 3)));
-    // And the normals of the other three, three channels in three.
-    mat4x3 normals = transpose(mat3x4(textureGather(gbuffer_normal, corner, 0),
-                                      textureGather(gbuffer_normal, corner, 1),
-                                      textureGather(gbuffer_normal, corner, 2)));
+    ivec2 last = size - 1;
+    ivec2 lower = min(2 * q + ivec2(0, 1), last), diagonal = min(2 * q + 1, last),
+          right = min(2 * q + ivec2(1, 0), last);
+    mat4 albedos = mat4(texel_at(gbuffer_albedo, lower), texel_at(gbuffer_albedo, diagonal),
+                        texel_at(gbuffer_albedo, right), texel_at(gbuffer_albedo, 2 * q));
+    mat4x3 normals = mat4x3(texel_at(gbuffer_normal, lower).xyz,
+                            texel_at(gbuffer_normal, diagonal).xyz,
+                            texel_at(gbuffer_normal, right).xyz, vec3(0.0));  // w: unused
     // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
     if (samples[0].drawn > 0.0) {
         put(2 * q, 0, samples[0].position, samples[0].normal, albedos[3], samples[0].irradiance);
