@@ -9,8 +9,10 @@
 // than such a sample. Atrium at 1024x600, interleaved A/B against the texelFetches (ab.sh),
 // every image bit-identical: direct.compose (two per pixel) 0.87-0.89x, lpv.inject.compute
 // 0.91-0.98x, lpv.resolve 0.96-0.99x, direct.shade 0.98x; in 3D lpv.bounce2 0.82x and
-// lpv.fog.source 0.89x. A storage image's imageLoad is cheaper still where a pass can have one:
-// the gather's sources read this way took 1.2x their imageLoads' time.
+// lpv.fog.source 0.89x; and in the resolve's upsampling 7 of them instead of 7 gathers of a
+// channel each, 0.95x. A storage image's imageLoad is cheaper still where a pass can have one:
+// the gather's sources read this way took 1.2x their imageLoads' time, the upsampling's packed
+// samples 1.05x.
 // With the texture's size given: for a loop that reads one texture many times (the query is
 // not hoisted out of it).
 vec4 texel_at(sampler2D t, ivec2 p, vec2 size) {
