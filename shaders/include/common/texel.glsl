@@ -13,6 +13,7 @@
 // channel each, 0.95x. A storage image's imageLoad is cheaper still where a pass can have one:
 // the gather's sources read this way took 1.2x their imageLoads' time, the upsampling's packed
 // samples 1.05x.
+
 // With the texture's size given: for a loop that reads one texture many times (the query is
 // not hoisted out of it).
 vec4 texel_at(sampler2D t, ivec2 p, vec2 size) {

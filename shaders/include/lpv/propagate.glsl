@@ -1,7 +1,7 @@
 // Per-cell propagation logic of every propagation shader (compute gather and scatter, graphics
 // gather fragment and scatter geometry shader), written once. Include after lpv/frame.glsl and
 // lpv/lpv_math.h, having defined
-//   vec4 gv_load(ivec3 texel)       a GV texel (texelFetch of a sampler, or imageLoad)
+//   vec4 gv_load(ivec3 texel)       a GV texel (an imageLoad: llvmpipe's cheapest read)
 // and, for gather_cell (compiled when LPV_GATHER is defined),
 //   LpvCell src_load(ivec3 texel)   the previous iteration's light at a texel.
 //
