@@ -283,7 +283,13 @@ void DirectLightingModule::add_tonemap(RenderGraph& graph) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/fullscreen.vert";
             desc.fragment = "direct/tonemap.frag";
-            ctx.bind(ctx.graphics_pipeline(desc), {{0, d.hdr, linear_.handle()}});
+            // A target of the frame's own size reads each pixel's texel (nearest: exactly it, and
+            // 0.85-0.96x of the node on lavapipe in three A/Bs: its bilinear path fetches four);
+            // a target of another size gets the frame scaled bilinearly.
+            const VkExtent3D from = ctx.info(d.hdr).extent, to = ctx.info(d.target).extent;
+            const bool same_size = from.width == to.width && from.height == to.height;
+            ctx.bind(ctx.graphics_pipeline(desc),
+                     {{0, d.hdr, same_size ? point_.handle() : linear_.handle()}});
             struct {
                 float exposure;
                 int32_t op;
