@@ -3,6 +3,8 @@
 // tests/truth/README.md.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,8 +31,31 @@ struct Options {
     fs::path images;  // score <images>/<scene>.indirect.exr instead of rendering
     std::string device;
     bool validation = false;
+    bool cell_sweep = false;
     samples::RenderSettings render;
 };
+
+// --cell-sweep: the finest cell at these multiples of the scene's (the default's, or the one
+// given), to show how much of a score is where the walls happen to fall on the grid.
+constexpr double kSweepFactors[] = {0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2, 1.25};
+
+struct Spread {
+    double min = 0, median = 0, max = 0;
+};
+
+// NaN if any value is (a scene without sunlit pixels), so that no range check passes on it.
+Spread spread(std::vector<double> v) {
+    for (const double x : v) {
+        if (!std::isfinite(x)) return {NAN, NAN, NAN};
+    }
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return {v.front(), n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
+}
+
+std::string spread_text(const Spread& s) {
+    return fmt::format("{:.2f}/{:.2f}/{:.2f}", s.min, s.median, s.max);
+}
 
 std::vector<std::string> split(const std::string& s) {
     std::vector<std::string> out;
@@ -84,6 +109,10 @@ int main(int argc, char** argv) {
                    [&](const std::string& v) { o.out = v; });
         cli.option("--json", "FILE", "also write the scores as JSON",
                    [&](const std::string& v) { o.json = v; });
+        cli.flag("--cell-sweep",
+                 "also score every scene with its finest cell at 0.8-1.25x of its own (10 "
+                 "sizes): min/median/max of each score and how many sizes meet the energy goal",
+                 [&] { o.cell_sweep = true; });
         cli.option("--images", "FOLDER",
                    "score FOLDER/<scene>.indirect.exr (another build's or renderer's, at the "
                    "truth's size) instead of rendering",
@@ -97,6 +126,9 @@ int main(int argc, char** argv) {
         if (!cli.parse(argc, argv)) return 0;
         if (o.scenes.empty()) o.scenes = truth::scene_names(o.kit);
         if (o.scenes.empty()) eng::fail("lpv_score: the kit {} has no scenes", o.kit.string());
+        if (o.cell_sweep && !o.images.empty()) {
+            eng::fail("lpv_score: --cell-sweep renders, --images scores what is given; use one");
+        }
 
         eng::vk::ContextDesc desc;
         desc.app_name = "lpv_score";
@@ -168,6 +200,41 @@ int main(int argc, char** argv) {
                                 {"nonfinite", s.nonfinite},
                                 {"surface_pixels", s.surface_pixels}};
             for (const auto& [region, r] : s.regions) j["regions"][region] = region_json(r);
+            if (o.cell_sweep) {
+                const float cell = renderer.lpv().cascades().at(0).cell_size;
+                std::vector<double> energy, correlation, sunlit, shadowed;
+                int in_band = 0;
+                for (const double f : kSweepFactors) {
+                    renderer.settings.lpv.cell_size = float(f) * cell;
+                    renderer.render(scene.cameras[0], scene.lights[0], {"indirect"});
+                    const truth::Score k = truth::score(renderer.layer("indirect"), t);
+                    energy.push_back(k.energy);
+                    correlation.push_back(k.correlation);
+                    sunlit.push_back(k.sunlit.ratio());
+                    shadowed.push_back(k.shadowed.ratio());
+                    in_band += k.energy >= 0.8 && k.energy <= 1.25;
+                }
+                renderer.settings.lpv.cell_size = o.render.lpv.cell_size;
+                const Spread e = spread(energy), c = spread(correlation), su = spread(sunlit),
+                             sh = spread(shadowed);
+                fmt::print(
+                    "    cells 0.8-1.25x of {:.4g} m (min/median/max): energy {}, corr {}, sunlit "
+                    "{}, shadow {}; energy within 0.8-1.25 at {} of {} sizes\n",
+                    cell, spread_text(e), spread_text(c), spread_text(su), spread_text(sh), in_band,
+                    energy.size());
+                const auto spread_json = [](const Spread& x) {
+                    return nlohmann::json{{"min", x.min}, {"median", x.median}, {"max", x.max}};
+                };
+                j["cell_sweep"] = {{"cell", cell},
+                                   {"factors", kSweepFactors},
+                                   {"energy", energy},
+                                   {"correlation", correlation},
+                                   {"sunlit", sunlit},
+                                   {"shadowed", shadowed},
+                                   {"energy_spread", spread_json(e)},
+                                   {"correlation_spread", spread_json(c)},
+                                   {"energy_in_band", in_band}};
+            }
             all[t.name] = j;
         }
         if (all.empty()) eng::fail("lpv_score: no scene was scored");

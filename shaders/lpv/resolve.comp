@@ -6,11 +6,12 @@
 #include "lpv/lpv_math.h"
 // Resolve: indirect diffuse light at every pixel. The accumulated LPV is read half a cell in
 // front of the surface with trilinear weights that leave out the cells behind the surface's plane
-// (lpv_math.h, resolve_cell_coordinate), in the finest cascade that holds it, blended into the
-// next near its border; evaluated against the clamped cosine lobe of the reversed normal, masked
-// by the light's emitter normals (masked_irradiance): the volumes hold intensity per unit of the
-// cell's cross-section, so that is irradiance in W/m^2 whatever the cell size; optionally damped
-// where the light grows against the normal (light bleeding through thin walls).
+// and those beyond the faces that the geometry volume covers (lpv_math.h, resolve_block), in the
+// finest cascade that holds it, blended into the next near its border; evaluated against the
+// clamped cosine lobe of the reversed normal, masked by the light's emitter normals
+// (masked_irradiance): the volumes hold intensity per unit of the cell's cross-section, so that is
+// irradiance in W/m^2 whatever the cell size; optionally damped where the light grows against the
+// normal (light bleeding through thin walls).
 //
 // Written for lavapipe as well as GPUs: llvmpipe runs 8 lanes at a time and executes the body of
 // every `if`, masked, even when no lane takes it (a uniform condition too), but a loop stops when
@@ -39,6 +40,10 @@ layout(binding = 4) uniform sampler3D acc_r;
 layout(binding = 5) uniform sampler3D acc_g;
 layout(binding = 6) uniform sampler3D acc_b;
 layout(binding = 7) uniform sampler3D acc_m;
+// The geometry volume's face coverage and its blockers' positions (occlusion-aware
+// interpolation, resolve_block_coordinate).
+layout(binding = 14) uniform sampler3D gv;
+layout(binding = 15) uniform sampler3D gv_offset;
 #ifdef LPV_SKY
 // Settings::sky_light: the sky's light per unit of its radiance (sky_visibility.comp).
 layout(binding = 9) uniform sampler3D sky_volume;
@@ -60,7 +65,15 @@ layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
     int size = lpv_n();
     float s = lpv.cascade[c].origin_cell.w;
-    vec3 q = resolve_cell_coordinate(p, n, lpv.cascade[c].origin_cell.xyz, s, size);
+    ResolveBlock block = resolve_block(p, n, lpv.cascade[c].origin_cell.xyz, s, size);
+    ivec3 fx = lpv_texel(c, ivec3(resolve_face_cell(block, 0)));
+    ivec3 fy = lpv_texel(c, ivec3(resolve_face_cell(block, 1)));
+    ivec3 fz = lpv_texel(c, ivec3(resolve_face_cell(block, 2)));
+    vec3 coverage = vec3(texel_at(gv, fx).x, texel_at(gv, fy).y, texel_at(gv, fz).z);
+    vec3 offset = vec3(texel_at(gv_offset, fx).x, texel_at(gv_offset, fy).y,
+                       texel_at(gv_offset, fz).z);
+    bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
+    vec3 q = resolve_block_coordinate(block, occlusion ? coverage : vec3(0.0), offset);
     vec3 uvw = lpv_volume_uvw(c, q);
     LpvCell v;
     v.r = texture(acc_r, uvw);

@@ -41,9 +41,10 @@ void main() {
     if (!lpv_inside(t)) return;
     int at = lpv_index(c, t) * LPV_GV_FLOATS;
     add(at + a, push.fragment_coverage.x);
+    add(at + 4 + a, push.fragment_coverage.x * face_offset(u, a));
 #ifdef LPV_ALBEDO
     // Settings::bounces: the albedo of what covers the cell's faces, weighted by coverage.
-    for (int k = 0; k < 3; ++k) add(at + 4 + k, push.fragment_coverage.x * push.fragment_coverage[k + 1]);
-    add(at + 7, push.fragment_coverage.x);
+    for (int k = 0; k < 3; ++k) add(at + 8 + k, push.fragment_coverage.x * push.fragment_coverage[k + 1]);
+    add(at + 11, push.fragment_coverage.x);
 #endif
 }

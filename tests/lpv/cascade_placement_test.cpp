@@ -120,3 +120,42 @@ TEST(CascadePlacement, OnlyWhatShapesTheVolumesRebuildsThem) {
 }
 
 }  // namespace
+
+namespace {
+
+// The 24 corners (4 per face, as a mesh has them) of an axis-aligned box.
+void add_box(eng::scene::Scene& s, glm::vec3 lo, glm::vec3 hi) {
+    for (int face = 0; face < 6; ++face) {
+        for (int k = 0; k < 8; ++k) {
+            const glm::ivec3 corner(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+            if (corner[face / 2] != face % 2) continue;
+            s.vertices.push_back({glm::mix(lo, hi, glm::vec3(corner))});
+        }
+    }
+}
+
+}  // namespace
+
+TEST(CascadePlacement, TheAutomaticCellComesFromAStreetsBuildingsNotItsFarTowers) {
+    // A street of 16 buildings 8-24 m high on 800 m of ground, and 6 towers 40-70 m high
+    // 150-350 m away (the truth kit's town): its full bounds are 71 m high, but its towers, 13 %
+    // of its vertices, should not set the finest cell; the coarser cascades serve them.
+    eng::scene::Scene town;
+    add_box(town, {-400, -1, -400}, {400, 0, 400});
+    const float heights[] = {12, 18, 9, 24, 15, 8, 20, 14};
+    for (int i = 0; i < 8; ++i) {
+        const float z0 = -8.0f - 14.0f * float(i);
+        add_box(town, {-34, 0, z0 - 12}, {-10, heights[i], z0});
+        add_box(town, {10, 0, z0 - 12}, {34, heights[(i + 3) % 8], z0});
+    }
+    const glm::vec3 towers[] = {{-60, -180, 50},  {20, -220, 70}, {90, -160, 40},
+                                {-120, -300, 60}, {60, -340, 65}, {150, -260, 45}};
+    for (const glm::vec3& t : towers)
+        add_box(town, {t.x - 15, 0, t.y - 15}, {t.x + 15, t.z, t.y + 15});
+    const float cell = lpv::auto_cell_size(town.bounds(), lpv::robust_bounds(town));
+    EXPECT_NEAR(cell, 1.4f * 24.0f / 8.0f, 1e-3f);  // the tallest street building's height
+    // A room keeps an eighth of its height: its robust bounds are its bounds.
+    eng::scene::Scene room;
+    add_box(room, {0, 0, 0}, {6, 3, 4});
+    EXPECT_NEAR(lpv::auto_cell_size(room.bounds(), lpv::robust_bounds(room)), 3.0f / 8.0f, 1e-5f);
+}

@@ -89,6 +89,7 @@ TEST(EmitterMask, PropagationCarriesTheMeanEmitterNormalWithTheFlux) {
 // in the GV below them, propagated 12 steps.
 struct Floor {
     ShGrid accumulated;
+    lpv::GvGrid gv;
     float y = 2.0f;
 };
 
@@ -109,6 +110,7 @@ Floor sunlit_floor() {
     lpv::inject_vpls(injected, vpls);
     lpv::inject_geometry(gv, surfels);
     f.accumulated = lpv::propagate(injected, gv, 12, true);
+    f.gv = gv;
     return f;
 }
 
@@ -118,11 +120,13 @@ TEST(EmitterMask, ASunlitFloorDoesNotLightItselfButLightsACeilingAboveIt) {
     for (int z = 6; z < 18; ++z) {
         for (int x = 6; x < 18; ++x) {
             const glm::vec3 on_floor(x + 0.5f, f.y, z + 0.5f);
-            floor_plain += lpv::resolve(f.accumulated, on_floor, glm::vec3(0, 1, 0), false).r;
-            floor_masked += lpv::resolve(f.accumulated, on_floor, glm::vec3(0, 1, 0), true).r;
+            floor_plain += lpv::resolve(f.accumulated, f.gv, on_floor, glm::vec3(0, 1, 0), false).r;
+            floor_masked += lpv::resolve(f.accumulated, f.gv, on_floor, glm::vec3(0, 1, 0), true).r;
             const glm::vec3 ceiling(x + 0.5f, f.y + 6.0f, z + 0.5f);
-            ceiling_plain += lpv::resolve(f.accumulated, ceiling, glm::vec3(0, -1, 0), false).r;
-            ceiling_masked += lpv::resolve(f.accumulated, ceiling, glm::vec3(0, -1, 0), true).r;
+            ceiling_plain +=
+                lpv::resolve(f.accumulated, f.gv, ceiling, glm::vec3(0, -1, 0), false).r;
+            ceiling_masked +=
+                lpv::resolve(f.accumulated, f.gv, ceiling, glm::vec3(0, -1, 0), true).r;
         }
     }
     std::printf("floor: %.4f without the mask, %.4f with it; ceiling: %.4f, %.4f\n", floor_plain,
@@ -145,15 +149,17 @@ TEST(Resolve, CellsBehindTheSurfaceGiveNoLight) {
             }
     // The wall's far face (normal +X) at x = 4.4 reads cells 4 and 5 (cell 4's centre, 4.5, is
     // just in front of it); cell 4's light travels along +X, away from it: nothing arrives.
-    EXPECT_EQ(lpv::resolve(grid, glm::vec3(4.4f, 4.0f, 4.0f), glm::vec3(1, 0, 0), false).r, 0.0f);
+    EXPECT_EQ(lpv::resolve(grid, {}, glm::vec3(4.4f, 4.0f, 4.0f), glm::vec3(1, 0, 0), false).r,
+              0.0f);
     // The near face (normal -X) at x = 4.2 faces the light: it reads cells 3 and 4, never 5.
     const float near =
-        lpv::resolve(grid, glm::vec3(4.2f, 4.0f, 4.0f), glm::vec3(-1, 0, 0), false).r;
+        lpv::resolve(grid, {}, glm::vec3(4.2f, 4.0f, 4.0f), glm::vec3(-1, 0, 0), false).r;
     EXPECT_NEAR(near, sh::irradiance(sh::vpl_coeffs(glm::vec3(1, 0, 0), 1.0f), glm::vec3(-1, 0, 0)),
                 1e-5f);
     // A face of the same wall seen from the unlit side (normal +X at x = 5.6) reads cells 5 and
     // 6 only: dark although cell 4 is 1.1 cells away.
-    EXPECT_EQ(lpv::resolve(grid, glm::vec3(5.6f, 4.0f, 4.0f), glm::vec3(1, 0, 0), false).r, 0.0f);
+    EXPECT_EQ(lpv::resolve(grid, {}, glm::vec3(5.6f, 4.0f, 4.0f), glm::vec3(1, 0, 0), false).r,
+              0.0f);
 }
 
 TEST(Resolve, AUniformFieldResolvesToItsIrradianceWhateverTheCellSize) {
@@ -164,7 +170,66 @@ TEST(Resolve, AUniformFieldResolvesToItsIrradianceWhateverTheCellSize) {
     // The volume holds intensity per unit cross-section: its irradiance is the resolve's.
     const float expected = sh::irradiance(c, n);
     for (const glm::vec3 p : {glm::vec3(0.1f, 0.3f, 0.7f), glm::vec3(-0.8f, 1.7f, 0.2f)})
-        EXPECT_NEAR(lpv::resolve(grid, p, n, false).r, expected, 1e-5f * expected);
+        EXPECT_NEAR(lpv::resolve(grid, {}, p, n, false).r, expected, 1e-5f * expected);
 }
 
 }  // namespace
+
+namespace {
+
+// Light only in the cells above a ceiling slab whose blockers lie at y = 4.8 (cells of 1 m: the
+// GV's face at y = 5, 0.2 cells below it), and a wall facing +X below the ceiling.
+struct Ceiling {
+    ShGrid grid{8, 1.0f, glm::vec3(0.0f)};
+    GvGrid gv{8, 1.0f, glm::vec3(0.0f)};
+};
+
+Ceiling lit_above_a_ceiling() {
+    Ceiling c;
+    for (int z = 0; z < 8; ++z)
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) {
+                const glm::ivec3 k(x, y, z);
+                if (y >= 5) c.grid.r[c.grid.index(k)] = sh::vpl_coeffs(glm::vec3(-1, 0, 0), 1.0f);
+            }
+    std::vector<lpv::Surfel> slab;
+    for (int i = 0; i < 32; ++i)
+        for (int k = 0; k < 32; ++k)
+            slab.push_back(
+                {glm::vec3((i + 0.5f) / 4, 4.8f, (k + 0.5f) / 4), glm::vec3(0, -1, 0), 1.0f / 16});
+    lpv::inject_geometry(c.gv, slab);
+    return c;
+}
+
+}  // namespace
+
+TEST(Resolve, TheVoxelizedBlockersPositionIsKeptPerFace) {
+    const Ceiling c = lit_above_a_ceiling();
+    const glm::vec4 face = c.gv.at(glm::ivec3(3, 5, 3)), at = c.gv.offset_at(glm::ivec3(3, 5, 3));
+    EXPECT_FLOAT_EQ(face.y, 1.0f);
+    EXPECT_NEAR(at.y, -0.2f, 1e-5f);                         // 4.8 is 0.2 cells below the face at 5
+    EXPECT_EQ(c.gv.offset_at(glm::ivec3(3, 4, 3)).y, 0.0f);  // nothing covers that face
+}
+
+TEST(Resolve, CellsBeyondABlockerGiveNoLightButCellsBeforeItDo) {
+    const Ceiling c = lit_above_a_ceiling();
+    const glm::vec3 n(1, 0, 0);
+    // A wall pixel at y = 4.75, just under the ceiling: its sample's block is cells 4 and 5
+    // along Y, a quarter of the way up. Without the GV a quarter of cell 5's light (above the
+    // ceiling) reaches it; with it, nothing: the blocker at 4.8 lies between it and cell 5.
+    const glm::vec3 under(2.2f, 4.75f, 4.0f);
+    const float open = lpv::resolve(c.grid, {}, under, n, false).r;
+    EXPECT_GT(open, 0.2f * sh::irradiance(sh::vpl_coeffs(glm::vec3(-1, 0, 0), 1.0f), n));
+    EXPECT_EQ(lpv::resolve(c.grid, c.gv, under, n, false).r, 0.0f);
+    // A pixel at y = 4.9, above the blocker though in the same cell row: cell 5 is its own side,
+    // and cell 4 (below the ceiling, dark) is what the blocker hides from it.
+    const glm::vec3 above(2.2f, 4.9f, 4.0f);
+    EXPECT_NEAR(lpv::resolve(c.grid, c.gv, above, n, false).r,
+                sh::irradiance(sh::vpl_coeffs(glm::vec3(-1, 0, 0), 1.0f), n), 1e-5f);
+    // A face half covered lets half of its share through.
+    Ceiling half = c;
+    for (glm::vec4& v : half.gv.coverage) v.y *= 0.5f;
+    const float partial = lpv::resolve(half.grid, half.gv, under, n, false).r;
+    EXPECT_GT(partial, 0.0f);
+    EXPECT_LT(partial, open);
+}

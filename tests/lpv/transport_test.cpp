@@ -81,8 +81,9 @@ TEST(Transport, AWallLightsTheFloorBesideItAsTheFormFactorSaysNearByAndShortOfIt
     for (const float d : {0.5f, 1.0f, 1.5f, 2.0f, 3.0f, 4.0f, 6.0f, 8.0f, 12.0f}) {
         const glm::vec3 p(kWallX + d, kFloorY, 0.5f * (kZ0 + kZ1));
         const double truth = form_factor_irradiance(glm::dvec3(p));
-        const double at16 = lpv::resolve(defaults, p, glm::vec3(0, 1, 0), true).r / truth;
-        const double at48 = lpv::resolve(converged, p, glm::vec3(0, 1, 0), true).r / truth;
+        const double at16 = lpv::resolve(defaults, scene.gv, p, glm::vec3(0, 1, 0), true).r / truth;
+        const double at48 =
+            lpv::resolve(converged, scene.gv, p, glm::vec3(0, 1, 0), true).r / truth;
         std::printf("   %5.1f      %8.5f     %8.3f       %8.3f\n", d, truth, at16, at48);
         // Within a quarter of the truth near the wall, where the truth kit's floors get most of
         // a wall's light (measured 0.85-1.17 up to 3 cells).

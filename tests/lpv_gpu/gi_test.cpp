@@ -378,11 +378,14 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixel) {
     r.settings.lpv.cascades = 1;
     r.render(cornell.cameras[0], cornell.lights[0],
              {"indirect", "albedo", "normal", "depth", "lpv.accum.r", "lpv.accum.g", "lpv.accum.b",
-              "lpv.accum.m"});
+              "lpv.accum.m", "lpv.gv", "lpv.gv.offset"});
     const lpv::CascadeGrid& cascade = r.lpv().cascades()[0];
     lpv::ShGrid acc(int(cascade.n), cascade.cell_size, cascade.origin);
     const char* names[4] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b", "lpv.accum.m"};
     for (int c = 0; c < 4; ++c) *acc.channels()[size_t(c)] = cells_of(r.readback(names[c]));
+    lpv::GvGrid gv(int(cascade.n), cascade.cell_size, cascade.origin);
+    gv.coverage = cells_of(r.readback("lpv.gv"));
+    gv.offset = cells_of(r.readback("lpv.gv.offset"));
     const img::Image ours = r.layer("indirect"), albedo = r.layer("albedo"),
                      normal = r.layer("normal"), depth = r.layer("depth");
     const auto m = scene::camera_matrices(cornell.cameras[0], 160.0f / 120.0f);
@@ -401,7 +404,7 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixel) {
             if (std::min({border.x, border.y, border.z}) < 1.0f) continue;  // outside
             const glm::vec3 n = glm::normalize(
                 glm::vec3(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]));
-            const glm::vec3 irradiance = lpv::resolve(acc, p, n, true) * r.lpv().volume_scale();
+            const glm::vec3 irradiance = lpv::resolve(acc, gv, p, n, true) * r.lpv().volume_scale();
             const float* a = albedo.at(x, y);
             for (int c = 0; c < 3; ++c)
                 e[c] = a[c] * (1.0f - a[3]) * lpv::shared::LPV_INV_PI * irradiance[c];

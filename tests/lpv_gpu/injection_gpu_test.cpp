@@ -331,7 +331,9 @@ TEST_F(Injection, VoxelizationCoversTheFacesAQuadCrossesAndNoOthers) {
     // One cascade of 16^3 cells of 0.25 m over a 2 m quad: the GV's coverage of the faces of each
     // axis must add up to the quad's area projected onto that axis (each face a cell's area), a
     // face well inside the quad's shadow along its axis be covered fully and no face of an axis
-    // the quad is parallel to be covered at all.
+    // the quad is parallel to be covered at all. Where a face is covered, lpv.gv.offset holds
+    // where along the axis the quad crosses it (lpv_math.h, face_offset): for the wall facing +X,
+    // the same for every face it covers.
     struct Case {
         glm::vec3 n;
         const char* name;
@@ -346,8 +348,32 @@ TEST_F(Injection, VoxelizationCoversTheFacesAQuadCrossesAndNoOthers) {
         r.settings.lpv.cascades = 1;
         r.settings.lpv.grid = 16;
         r.settings.lpv.cell_size = cell;
-        r.render(quad.cameras[0], quad.lights[0], {kGv});
+        r.render(quad.cameras[0], quad.lights[0], {kGv, "lpv.gv.offset"});
         const std::vector<glm::vec4> gv = cells(r.readback(kGv));
+        const std::vector<glm::vec4> offset = cells(r.readback("lpv.gv.offset"));
+        ASSERT_EQ(offset.size(), gv.size());
+        const lpv::CascadeGrid& grid = r.lpv().cascades()[0];
+        const glm::vec3 u = (centre - grid.origin) / grid.cell_size;
+        const float expected_offset = lpv::shared::face_offset(u, 0);
+        int offsets_checked = 0;
+        for (size_t i = 0; i < gv.size(); ++i) {
+            for (int a = 0; a < 3; ++a) {
+                if (gv[i][a] == 0.0f) {
+                    EXPECT_EQ(offset[i][a], 0.0f) << c.name << " axis " << a;
+                }
+                EXPECT_GE(offset[i][a], -0.5f);
+                EXPECT_LE(offset[i][a], 0.5f);
+            }
+            if (c.n.z == 0.0f && gv[i].x > 0.0f) {
+                EXPECT_NEAR(offset[i].x, expected_offset, 1e-4f) << c.name << " texel " << i;
+                ++offsets_checked;
+            }
+        }
+        if (c.n.z == 0.0f) {
+            std::printf("%s: %d covered faces at %.3f cells from the face\n", c.name,
+                        offsets_checked, expected_offset);
+            EXPECT_GT(offsets_checked, 36);
+        }
         glm::dvec3 total(0.0);
         int full = 0;
         for (const glm::vec4& v : gv) {

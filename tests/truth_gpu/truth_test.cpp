@@ -14,6 +14,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include "engine/scene/gltf.hpp"
 #include "gpu_fixture.hpp"
+#include "lpv/cascades.hpp"
 #include "samples/renderer.hpp"
 #include "truth/kit.hpp"
 #include "truth/score.hpp"
@@ -101,8 +102,8 @@ TEST_F(Truth, TheKitIsThereAndLinesUpWithTheEngine) {
 }
 
 TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
-    // Goal: 0.8-1.25 of the truth. Measured: cornell 0.84, divided 0.85, courtyard 0.97,
-    // town 1.22, plaza 1.05.
+    // Goal: 0.8-1.25 of the truth. Measured: cornell 0.89, divided 0.98, courtyard 1.02,
+    // town 1.21, plaza 1.14.
     for (const char* name : kScenes) {
         const truth::Score s = score(name);
         EXPECT_GE(s.energy, 0.8) << name;
@@ -112,13 +113,13 @@ TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
 
 TEST_F(Truth, TheSkyLightOfTheSkyLitCourtyardIsWithinTheGoal) {
     // The sky light's goal: 0.8-1.25 of the energy of the sky's direct light (Cycles, a uniform
-    // sky alone) and a correlation of at least 0.8. Measured: 0.94 and 0.88.
+    // sky alone) and a correlation of at least 0.8. Measured: 0.96 and 0.88.
     const truth::Score s = score("courtyard_sky");
     EXPECT_GE(s.energy, 0.8);
     EXPECT_LE(s.energy, 1.25);
     EXPECT_GE(s.correlation, 0.8);
     // The south wall: above the arcade it faces the open sky, behind the walkway it sees the sky
-    // only between the pillars (measured 1.13x of its truth).
+    // only between the pillars (measured 1.15x of its truth).
     const auto& south = s.regions.at("south_wall");
     EXPECT_GT(south.ratio(), 0.8);
     EXPECT_LT(south.ratio(), 1.25);
@@ -144,7 +145,7 @@ TEST_F(Truth, TheSecondBounceCarriesTheEnergyCyclesGivesIt) {
     // --bounces 2 against Cycles with exactly two diffuse bounces (indirect2.exr): the second
     // bounce alone, ours (two bounces less one) against the truth's (indirect2 - indirect), in
     // luminance over the surface pixels. Goal 0.7-1.4 on the Cornell box and the courtyard;
-    // measured 1.23 and 0.92 (Cycles' second bounce is 0.29 and 0.35 of its first there).
+    // measured 1.26 and 0.95 (Cycles' second bounce is 0.29 and 0.35 of its first there).
     for (const char* name : {"courtyard", "cornell"}) {
         const Loaded& l = kit(name);
         ASSERT_FALSE(l.truth.indirect2.pixels.empty()) << name << ": no indirect2.exr";
@@ -176,14 +177,14 @@ TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {
     const Loaded l{t, s};
     const truth::Score sc = truth::score(render(l), t);
     std::printf("shared cornell: energy %.3f, correlation %.3f\n", sc.energy, sc.correlation);
-    EXPECT_GE(sc.energy, 0.8);  // measured 0.94
+    EXPECT_GE(sc.energy, 0.8);  // measured 0.97
     EXPECT_LE(sc.energy, 1.25);
-    EXPECT_GE(sc.correlation, 0.8);  // measured 0.83
+    EXPECT_GE(sc.correlation, 0.8);  // measured 0.86
 }
 
 TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
-    // Goal: Cornell >= 0.85, courtyard >= 0.8, divided room >= 0.6. Measured 0.90, 0.93, 0.90;
-    // the town 0.92 and the plaza 0.93.
+    // Goal: Cornell >= 0.85, courtyard >= 0.8, divided room >= 0.6. Measured 0.85, 0.94, 0.88;
+    // the town 0.93 and the plaza 0.92.
     EXPECT_GE(score("cornell").correlation, 0.85);
     EXPECT_GE(score("courtyard").correlation, 0.8);
     EXPECT_GE(score("divided").correlation, 0.6);
@@ -193,11 +194,11 @@ TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
 
 TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFallShort) {
     // Goal: ours / truth within 0.75-1.33 on sunlit and on shadowed pixels, each. It holds for
-    // the courtyard (measured 0.99 and 0.94) and the town (1.23, 1.22), and on the shadowed
+    // the courtyard (measured 1.03 and 0.97) and the town (1.22, 1.21), and on the shadowed
     // pixels everywhere. Sunlit pixels that are floors facing the sky, whose truth comes from
     // the few sunlit walls beside them, get less: their cells' light comes mostly from
     // themselves, and the emitter mask that keeps a floor from lighting itself also dims the
-    // walls' light there (measured: the Cornell box's sunlit floor 0.20, the plaza's 0.52).
+    // walls' light there (measured: the Cornell box's sunlit floor 0.20, the plaza's 0.53).
     for (const char* name : {"courtyard", "town"}) {
         const truth::Score s = score(name);
         EXPECT_GE(s.sunlit.ratio(), 0.75) << name;
@@ -213,7 +214,7 @@ TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFall
 }
 
 TEST_F(Truth, TheThinDividersDarkFaceStaysDark) {
-    // Goal: the divider's dark face (truth: 0) under 5 % of the lit half's mean. Measured 1.4 %.
+    // Goal: the divider's dark face (truth: 0) under 5 % of the lit half's mean. Measured 0.95 %.
     const truth::Score s = score("divided");
     const double ratio = s.regions.at("divider_dark").ours / s.regions.at("lit_half").ours;
     std::printf("divider's dark face: %.4f of the lit half\n", ratio);
@@ -221,6 +222,27 @@ TEST_F(Truth, TheThinDividersDarkFaceStaysDark) {
     // The dark half as a whole gets about its truth, from what comes through the doorway.
     EXPECT_GT(s.regions.at("dark_half").ratio(), 0.3);
     EXPECT_LT(s.regions.at("dark_half").ratio(), 1.5);
+}
+
+TEST_F(Truth, TheThinDividerHoldsAtEveryCellSizeNearTheDefault) {
+    // Where the walls fall on the grid moves the light by up to 30 % (lpv/cascades.hpp), but
+    // light must not come through the roof or the divider at any cell size: with cells of
+    // 0.8-1.25x the default, the divided room's correlation stays high and the divider's dark
+    // face dark (measured: correlation 0.88-0.92, the dark face at most 1.9 % of the lit half,
+    // energy 0.46-1.40). Before the resolve left out the cells beyond the GV's blockers, five of
+    // these ten sizes had the sunlit roof's light on the top of the dark half's walls
+    // (correlation 0.18-0.73, energy up to 2.6x).
+    const Loaded& l = kit("divided");
+    const float cell = lpv::auto_cell_size(l.scene.bounds(), lpv::robust_bounds(l.scene));
+    for (const float f : {0.8f, 0.85f, 0.9f, 0.95f, 1.0f, 1.05f, 1.1f, 1.15f, 1.2f, 1.25f}) {
+        const truth::Score s = truth::score(
+            render(l, [&](samples::RenderSettings& r) { r.lpv.cell_size = f * cell; }), l.truth);
+        const double dark = s.regions.at("divider_dark").ours / s.regions.at("lit_half").ours;
+        std::printf("cells of %.3f m: energy %.3f, correlation %.3f, divider's dark face %.4f\n",
+                    f * cell, s.energy, s.correlation, dark);
+        EXPECT_GE(s.correlation, 0.8) << f;
+        EXPECT_LT(dark, 0.05) << f;
+    }
 }
 
 }  // namespace
@@ -238,7 +260,7 @@ double mean_luminance(const img::Image& im) {
 TEST_F(Truth, TheIndirectLightDoesNotDependOnTheRsmSize) {
     // Goal: the energy over RSM 32^2 - 512^2 within +-5 % (flux per texel is albedo x irradiance
     // x texel area, so the injected flux does not depend on it; what moves is where the texels
-    // fall). Measured: cornell +-3.0 %, courtyard +-4.2 %.
+    // fall). Measured: cornell +-4.6 %, courtyard +-3.9 %.
     for (const char* name : {"cornell", "courtyard"}) {
         double lo = 1e30, hi = 0;
         for (uint32_t rsm : {32u, 64u, 128u, 256u, 512u}) {
@@ -276,10 +298,11 @@ TEST_F(Truth, CoarserCascadesServeFartherBandsAndDistantBuildingsGetBounceLight)
     // Goal, for a scene of 300 m or more: each cascade serves its distance band, and distant
     // buildings get bounce light. The town is 800 m across with towers 150-350 m from the
     // camera: the street is resolved from the finest cascade, the towers from coarser ones,
-    // each band farther than the last, and the towers get about their truth (measured 1.2x;
-    // with one cascade they get nothing). With 7 m cells the finest cascade reaches 112 m and
-    // the second 225 m: the third serves only the farthest towers' tops and the fourth, whose
-    // band starts at 450 m, nothing the camera sees (measured: 64253, 1811, 29, 0 pixels).
+    // each band farther than the last, and the towers get about their truth (measured 1.07x;
+    // with one cascade they get nothing). With its 4.2 m cells (from its street's buildings,
+    // not its towers: lpv/cascades.hpp) the finest cascade serves the street (measured: 62320
+    // pixels, 22 m away on average), the second the street's far end (2139, 88 m), the third
+    // the towers (1605, 215 m) and the fourth the farthest towers' tops (29, 276 m).
     const Loaded& town = kit("town");
     samples::Renderer r(context(), town.scene);
     r.settings.width = town.truth.width();
@@ -320,7 +343,8 @@ TEST_F(Truth, CoarserCascadesServeFartherBandsAndDistantBuildingsGetBounceLight)
     EXPECT_EQ(pixels[cascades.size()], 0u) << "pixels outside every cascade";
     EXPECT_GT(pixels[0], 10000u);
     EXPECT_GT(pixels[1], 500u);
-    EXPECT_GT(distance[1] / pixels[1], 150.0);  // the towers
+    EXPECT_GT(pixels[2], 500u);
+    EXPECT_GT(distance[2] / pixels[2], 150.0);  // the towers
     const truth::Score s = truth::score(r.layer("indirect"), town.truth);
     const double towers = s.regions.at("towers").ratio();
     const truth::Score one = truth::score(

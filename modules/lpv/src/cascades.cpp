@@ -18,7 +18,7 @@ float smallest_extent(const eng::scene::Bounds& b) {
 }  // namespace
 
 float auto_cell_size(const eng::scene::Bounds& scene, const eng::scene::Bounds& robust) {
-    return std::min(smallest_extent(scene), 1.25f * smallest_extent(robust)) / 8.0f;
+    return std::min(smallest_extent(scene), 1.4f * smallest_extent(robust)) / 8.0f;
 }
 
 eng::scene::Bounds robust_bounds(const eng::scene::Scene& scene) {
@@ -27,7 +27,7 @@ eng::scene::Bounds robust_bounds(const eng::scene::Scene& scene) {
     std::vector<float> v(scene.vertices.size());
     for (int a = 0; a < 3; ++a) {
         for (size_t i = 0; i < v.size(); ++i) v[i] = scene.vertices[i].position[a];
-        const size_t lo = v.size() / 10, hi = v.size() - 1 - v.size() / 10;
+        const size_t lo = v.size() * 15 / 100, hi = v.size() - 1 - lo;
         std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(lo), v.end());
         b.min[a] = v[lo];
         std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(hi), v.end());

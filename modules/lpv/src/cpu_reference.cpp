@@ -85,7 +85,7 @@ void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls) {
 }
 
 void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels) {
-    std::vector<glm::vec4> sum(gv.coverage.size(), glm::vec4(0.0f));
+    std::vector<glm::vec4> sum(gv.coverage.size(), glm::vec4(0.0f)), at(sum);
     for (const Surfel& surfel : surfels) {
         const glm::vec3 u = (surfel.position - gv.origin) / gv.cell_size;
         glm::ivec3 inside;
@@ -94,11 +94,19 @@ void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels) {
         const glm::vec3 c = shared::surfel_coverage(surfel.normal, surfel.area, gv.cell_size);
         for (int a = 0; a < 3; ++a) {
             const glm::ivec3 t = shared::face_texel(u, a);
-            if (gv.contains(t)) sum[gv.index(t)][a] += c[a];
+            if (!gv.contains(t)) continue;
+            sum[gv.index(t)][a] += c[a];
+            at[gv.index(t)][a] += c[a] * shared::face_offset(u, a);
         }
     }
+    if (gv.offset.size() != gv.coverage.size())
+        gv.offset.assign(gv.coverage.size(), glm::vec4(0.0f));
     for (size_t i = 0; i < sum.size(); ++i) {
-        gv.coverage[i] = glm::min(glm::max(gv.coverage[i], sum[i]), glm::vec4(1.0f));
+        for (int a = 0; a < 3; ++a) {
+            if (!(sum[i][a] > gv.coverage[i][a])) continue;
+            gv.coverage[i][a] = std::min(sum[i][a], 1.0f);
+            gv.offset[i][a] = at[i][a] / sum[i][a];
+        }
     }
 }
 
@@ -223,12 +231,22 @@ glm::vec3 irradiance(const LpvCell& c, const glm::vec3& n) {
     return shared::cell_irradiance(c, n, false);
 }
 
-glm::vec3 resolve(const ShGrid& grid, glm::vec3 p, glm::vec3 n, bool mask) {
+glm::vec3 resolve(const ShGrid& grid, const GvGrid& gv, glm::vec3 p, glm::vec3 n, bool mask) {
     if (grid.n < 2) eng::fail("resolve: the grid needs at least 2 cells per axis");
+    const bool occlusion = !gv.coverage.empty();
+    if (occlusion) check_same_shape(grid, gv, "resolve");
     const float s = grid.cell_size;
+    const shared::ResolveBlock block = shared::resolve_block(p, n, grid.origin, s, grid.n);
+    glm::vec3 coverage(0.0f), offset(0.0f);
+    if (occlusion) {
+        for (int a = 0; a < 3; ++a) {
+            const glm::ivec3 face(shared::resolve_face_cell(block, a));
+            coverage[a] = gv.at(face)[a];
+            offset[a] = gv.offset_at(face)[a];
+        }
+    }
     // A texture coordinate in texels: trilinear filtering around it, clamped to the edge.
-    const glm::vec3 u =
-        shared::resolve_cell_coordinate(p, n, grid.origin, s, grid.n) - glm::vec3(0.5f);
+    const glm::vec3 u = shared::resolve_block_coordinate(block, coverage, offset) - glm::vec3(0.5f);
     const glm::ivec3 i0 = glm::min(glm::ivec3(glm::floor(u)), glm::ivec3(grid.n - 2));
     const glm::vec3 t = u - glm::vec3(i0);
     LpvCell sum{};

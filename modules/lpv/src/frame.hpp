@@ -31,14 +31,16 @@ struct Frame {
     }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
-    // The volumes a frame keeps for reuse: the accumulation's four, the sky light's and the fog's
-    // march source (the sun's visibility with the light's DC), for the glossy march the geometry
-    // volume, and the later bounces' four, where they are on.
+    // The volumes a frame keeps for reuse: the accumulation's four, the geometry volume and its
+    // blockers' positions (the resolve's interpolation and the glossy march read them), the sky
+    // light's and the fog's march source (the sun's visibility with the light's DC), and the
+    // later bounces' four, where they are on.
     std::vector<std::string> kept_volumes() const {
         std::vector<std::string> v(names.accum.begin(), names.accum.end());
+        v.push_back(names.gv);
+        v.push_back(names.gv_offset);
         if (settings.sky_light) v.push_back(names.sky);
         if (settings.fog > 0.0f) v.push_back(names.fog_source);
-        if (settings.glossy) v.push_back(names.gv);
         if (settings.bounces > 1) v.insert(v.end(), names.bounces.begin(), names.bounces.end());
         return v;
     }

@@ -33,6 +33,7 @@ Names::Names(std::string_view name) : instance(name) {
     rsm_transmitted = (*this)("rsm.transmitted");
     rsm_depth = (*this)("rsm.depth");
     gv = (*this)("gv");
+    gv_offset = (*this)("gv.offset");
     sky = (*this)("sky");
     fog_source = (*this)("fog.source");
     for (int i = 0; i < 4; ++i) {
@@ -171,10 +172,12 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
     };
     node("rsm", {}, rsm, &LpvModule::add_rsm,
          "reflective shadow maps of every cascade, instanced into tiles");
-    node("voxelize", {}, {n.gv}, &LpvModule::add_voxelize,
+    node("voxelize", {}, {n.gv, n.gv_offset}, &LpvModule::add_voxelize,
          "the frame's geometry into the geometry volume's face coverage");
-    node("resolve", {io.albedo, io.normal, io.depth, accum[0], accum[1], accum[2], accum[3]},
-         {io.indirect}, &LpvModule::add_resolve, "indirect diffuse light at every pixel");
+    node(
+        "resolve",
+        {io.albedo, io.normal, io.depth, accum[0], accum[1], accum[2], accum[3], n.gv, n.gv_offset},
+        {io.indirect}, &LpvModule::add_resolve, "indirect diffuse light at every pixel");
     node("sky", {}, {n.sky}, &LpvModule::add_sky,
          "the sky light's volume: depth views from the sky, then what every cell sees of it");
     registry.add_variant({instance_.stage + ".sky",

@@ -43,7 +43,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
         target = h;
     }
     struct Data {
-        ImageHandle albedo, normal, depth, acc[kVolumeImages], out;
+        ImageHandle albedo, normal, depth, acc[kVolumeImages], gv, gv_offset, out;
         ImageHandle half_samples;            // Resolve::Half: pass 0 writes, pass 1 reads
         eng::rg::BufferHandle packed;        // Resolve::Half, `packed`: pass 1 writes, 2 copies
         ImageHandle sky;                     // Settings::sky_light
@@ -81,6 +81,8 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
             for (int i = 0; i < kVolumeImages; ++i) {
                 d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             }
+            d.gv = b.read(bb.image(f->names.gv));
+            d.gv_offset = b.read(bb.image(f->names.gv_offset));
             if (sky) d.sky = b.read(bb.image(f->names.sky));
             if (bounces) {
                 for (int i = 0; i < kVolumeImages; ++i) {
@@ -128,7 +130,8 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 {0, uniforms},         {2, d.normal, point},
                 {3, d.depth, point},   {4, d.acc[0], linear},
                 {5, d.acc[1], linear}, {6, d.acc[2], linear},
-                {7, d.acc[3], linear}, {8, half ? d.half_samples : d.out}};
+                {7, d.acc[3], linear}, {8, half ? d.half_samples : d.out},
+                {14, d.gv, point},     {15, d.gv_offset, point}};
             if (!half) volumes.push_back({1, d.albedo, point});
             if (sky) volumes.push_back({9, d.sky, linear});
             if (bounces) {

@@ -5,7 +5,8 @@
 //                       instance orthographically onto an R x R tile of a wide target (R = 2N:
 //                       a face is 4 pixels); every fragment adds its pixel's share of a face to
 //                       the face between the cell centres around it (voxelize.vert/.frag);
-//   lpv.voxelize.pack   (compute) writes the sums, at most 1, into lpv.gv.
+//   lpv.voxelize.pack   (compute) writes the sums, at most 1, into lpv.gv, and where on each
+//                       face its blockers lie into lpv.gv.offset.
 // The paper fills the GV from the RSM's and the G-buffer's texels instead: then a wall that
 // neither the sun nor the camera sees (the far side of a closed room) blocks nothing, and light
 // left the divided room of the truth kit through its unseen walls and came back in elsewhere.
@@ -35,9 +36,10 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const uint32_t n = f->settings.grid, count = f->settings.cascades, tile = n * kVoxelSamples;
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count;
     const std::string kind = f->float_atomics ? "float" : "int";
-    // Settings::bounces: the covering surfaces' albedo too, 8 floats per cell, and lpv.albedo.
+    // Settings::bounces: the covering surfaces' albedo too, 4 more floats per cell, and
+    // lpv.albedo.
     const bool albedo = f->settings.bounces > 1;
-    const VkDeviceSize floats = albedo ? 2 * kGvFloats : kGvFloats;
+    const VkDeviceSize floats = albedo ? kGvFloats + kGvAlbedoFloats : kGvFloats;
     const std::string variant = albedo ? ".albedo" : "";
 
     struct Clear {
@@ -84,18 +86,19 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
 
     struct Pack {
         BufferHandle coverage;
-        ImageHandle gv, albedo;
+        ImageHandle gv, offset, albedo;
     };
     const Pack& pack = graph.add_compute_node<Pack>(
         node + ".pack",
         [&](eng::rg::NodeBuilder& b, Pack& d) {
             d.coverage = b.read(raster.coverage, Usage::StorageRead);
             d.gv = b.write(b.create_image(f->names.gv, f->volume_info()));
+            d.offset = b.write(b.create_image(f->names.gv_offset, f->volume_info()));
             if (albedo) d.albedo = b.write(b.create_image(f->names("albedo"), f->volume_info()));
         },
         [f, n, count, kind, variant, albedo](const Pack& d, eng::rg::NodeContext& ctx) {
             std::vector<eng::rg::Binding> bindings{
-                {0, ctx.uniform(f->uniforms)}, {1, d.coverage}, {2, d.gv}};
+                {0, ctx.uniform(f->uniforms)}, {1, d.coverage}, {2, d.gv}, {4, d.offset}};
             if (albedo) bindings.push_back({3, d.albedo});
             ctx.bind(ctx.compute_pipeline("lpv/voxelize_pack." + kind + "." + f->format_suffix() +
                                           variant + ".comp"),
@@ -103,6 +106,7 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
             ctx.dispatch_threads(n * count, n, n);
         });
     graph.blackboard().put(f->names.gv, pack.gv);
+    graph.blackboard().put(f->names.gv_offset, pack.offset);
     if (albedo) graph.blackboard().put(f->names("albedo"), pack.albedo);
 }
 

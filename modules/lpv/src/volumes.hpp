@@ -15,9 +15,11 @@ inline constexpr int kVolumeImages = 4;
 inline constexpr const char* kVolumeSuffix = "rgbm";
 
 // Floats per cell in the compute paths' buffers (LPV_CELL_FLOATS in frame.glsl) and in the
-// voxelization's coverage buffer (LPV_GV_FLOATS).
+// voxelization's coverage buffer (LPV_GV_FLOATS: coverage and position sums; the albedo's
+// with Settings::bounces).
 inline constexpr VkDeviceSize kCellFloats = 16;
-inline constexpr VkDeviceSize kGvFloats = 4;
+inline constexpr VkDeviceSize kGvFloats = 8;
+inline constexpr VkDeviceSize kGvAlbedoFloats = 4;
 
 struct Volume {
     eng::rg::ImageHandle c[kVolumeImages];

@@ -54,14 +54,15 @@ int lpv_index(int c, ivec3 cell) {
 // Floats per cell in the compute paths' buffers: R, G, B coefficients and the emitter mask.
 #define LPV_CELL_FLOATS 16
 // The voxelization's coverage buffer: LPV_GV_FLOATS floats per cell, the summed coverage of the
-// cell's three lower faces (voxelize.frag). Fixed point for the integer-atomics path: coverage
-// sums stay far below 2^31 / LPV_COVERAGE_SCALE.
-// With LPV_ALBEDO (Settings::bounces) 8: then floats 4-6 sum the covering surfaces' albedo
-// times their coverage and 7 the coverage, on every face of the cell.
+// cell's three lower faces (floats 0-2, voxelize.frag) and the sums of coverage times position
+// from the face (4-6, lpv_math.h, face_offset). Fixed point for the integer-atomics path:
+// coverage sums stay far below 2^31 / LPV_COVERAGE_SCALE.
+// With LPV_ALBEDO (Settings::bounces) 12: then floats 8-10 sum the covering surfaces' albedo
+// times their coverage and 11 the coverage, on every face of the cell.
 #ifdef LPV_ALBEDO
-#define LPV_GV_FLOATS 8
+#define LPV_GV_FLOATS 12
 #else
-#define LPV_GV_FLOATS 4
+#define LPV_GV_FLOATS 8
 #endif
 #define LPV_COVERAGE_SCALE 65536.0
 // How far world point p is inside cascade c, in cells from its nearest face (negative: outside).

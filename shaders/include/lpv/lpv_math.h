@@ -170,6 +170,13 @@ LPV_FN ivec3 face_texel(vec3 u, int axis) {
     return t;
 }
 
+// Where a surfel at continuous cell coordinate u lies along `axis` from the face it covers
+// (face_texel), in cells: -0.5 to 0.5. The GV keeps the coverage-weighted mean per face (the
+// resolve's occlusion-aware interpolation, resolve_block_coordinate).
+LPV_FN float face_offset(vec3 u, int axis) {
+    return u[axis] - floor(u[axis] + 0.5f);
+}
+
 // Fraction of light that passes a face of the given coverage.
 LPV_FN float gv_visibility(float coverage) {
     return 1.0f - clamp(coverage, 0.0f, 1.0f);
@@ -435,29 +442,75 @@ LPV_FN float resolve_plane_weight(float d) {
     return clamp(2.0f * d + 0.5f, 0.0f, 1.0f);
 }
 
-// The fractional trilinear coordinate along one axis that realises those weights: t is the
-// plain one (0 at the lower cell's centre), d0 and d1 the lower and upper cells' distances in
-// front of p along the axis (in cells).
-LPV_FN float resolve_axis_fraction(float t, float d0, float d1) {
-    float w0 = (1.0f - t) * resolve_plane_weight(d0);
-    float w1 = t * resolve_plane_weight(d1);
-    return w0 + w1 > 0.0f ? w1 / (w0 + w1) : t;
-}
+// The 2x2x2 block of cells whose trilinear weights the resolve of surface point p (unit normal n)
+// uses, in a grid of n cells per axis, cell size s and min corner `origin`: `lower` the block's
+// lower cell (cell indices as floats), `own` which of its two cells per axis holds
+// q = p + LPV_RESOLVE_OFFSET s n (0 or 1), and w0, w1 the lower and upper cells' weights per
+// axis (linear, times resolve_plane_weight).
+struct ResolveBlock {
+    vec3 lower;
+    vec3 t;  // the plain trilinear fractions (0 at the lower cells' centres)
+    vec3 own;
+    vec3 w0;
+    vec3 w1;
+};
 
-// The continuous cell coordinate (cell k's centre at k + 0.5, as a texture's texel centres) at
-// which to sample a grid of n cells per axis, cell size s and min corner `origin` for surface
-// point p of unit normal n.
-LPV_FN vec3 resolve_cell_coordinate(vec3 p, vec3 n, vec3 origin, float s, int cells) {
+LPV_FN ResolveBlock resolve_block(vec3 p, vec3 n, vec3 origin, float s, int cells) {
     vec3 q = p + LPV_RESOLVE_OFFSET * s * n;
     vec3 u = clamp((q - origin) / s - 0.5f, vec3(0.0f), vec3(float(cells - 1)));
-    vec3 i0 = min(floor(u), vec3(float(cells - 2)));
-    vec3 t = u - i0;
-    vec3 c0 = origin + (i0 + 0.5f) * s;  // the lower cells' centres
+    ResolveBlock b;
+    b.lower = min(floor(u), vec3(float(cells - 2)));
+    vec3 t = u - b.lower;
+    b.t = t;
+    b.own = step(vec3(0.5f), t);
+    vec3 c0 = origin + (b.lower + 0.5f) * s;  // the lower cells' centres
     vec3 d0 = n * (c0 - p) / s;
     vec3 d1 = d0 + n;
-    return i0 + 0.5f + vec3(resolve_axis_fraction(t.x, d0.x, d1.x),
-                            resolve_axis_fraction(t.y, d0.y, d1.y),
-                            resolve_axis_fraction(t.z, d0.z, d1.z));
+    b.w0 = (1.0f - t) * vec3(resolve_plane_weight(d0.x), resolve_plane_weight(d0.y),
+                             resolve_plane_weight(d0.z));
+    b.w1 = t * vec3(resolve_plane_weight(d1.x), resolve_plane_weight(d1.y),
+                    resolve_plane_weight(d1.z));
+    return b;
+}
+
+// The cell whose geometry-volume texel holds, in its `axis` component, the face between the
+// block's own cell and the block's other cell along that axis (the face at lower + 1).
+LPV_FN vec3 resolve_face_cell(ResolveBlock b, int axis) {
+    vec3 k = b.lower + b.own;
+    k[axis] = b.lower[axis] + 1.0f;
+    return k;
+}
+
+// Occlusion-aware interpolation: the resolve's point cannot see through a blocker. Along each
+// axis the face between the block's two cells (in the row of q's own cell, resolve_face_cell)
+// has a coverage and the mean position of what covers it (face_offset, in cells from the face);
+// the cell on the far side of that position from q loses that share of its weight. A sunlit
+// roof's light then does not reach a wall just under the ceiling across a cell that straddles
+// the slab, nor a thin divider's light the far side of it (the plane weights above only take out
+// what lies behind the receiver's own plane), while a point in front of a wall that lies inside
+// a cell, beyond the face that it covers, still reads the cell in front. Measured on the truth
+// kit (tests/truth/README.md): at five of ten cell sizes of 0.8-1.25x its default the divided
+// room's correlation fell to 0.18-0.73 (the tops of its dark walls lit by the sunlit roof), and
+// its energy rose to 2.6x; with it, 0.88-0.92 at all ten.
+// Separable, like the plane weights, so one hardware-filtered fetch per volume realises it.
+// Returns the continuous cell coordinate (cell k's centre at k + 0.5, as a texture's texel
+// centres) at which to sample.
+LPV_FN vec3 resolve_block_coordinate(ResolveBlock b, vec3 coverage, vec3 offset) {
+    vec3 cov = clamp(coverage, vec3(0.0f), vec3(1.0f));
+    vec3 at = b.t - 0.5f;  // q, in cells from the face
+    vec3 w0 = b.w0 * (vec3(1.0f) - cov * (vec3(1.0f) - step(at, offset)));  // offset < at
+    vec3 w1 = b.w1 * (vec3(1.0f) - cov * (vec3(1.0f) - step(offset, at)));  // offset > at
+    vec3 sum = w0 + w1;
+    vec3 t = b.t;  // where both weights are 0 (q outside the grid)
+    if (sum.x > 0.0f) t.x = w1.x / sum.x;
+    if (sum.y > 0.0f) t.y = w1.y / sum.y;
+    if (sum.z > 0.0f) t.z = w1.z / sum.z;
+    return b.lower + 0.5f + t;
+}
+
+// The same coordinate with every face open (no geometry volume).
+LPV_FN vec3 resolve_cell_coordinate(vec3 p, vec3 n, vec3 origin, float s, int cells) {
+    return resolve_block_coordinate(resolve_block(p, n, origin, s, cells), vec3(0.0f), vec3(0.0f));
 }
 
 // Irradiance-like response at a surface of unit normal n to the intensity c arriving there: the

@@ -22,19 +22,22 @@ struct CascadeGrid {
 };
 
 // The finest cell size for a scene when Settings::cell_size is 0: an eighth of the scene's
-// smallest dimension (a room's height, a box's width, a street's buildings), or of 1.25 times
+// smallest dimension (a room's height, a box's width, a street's buildings), or of 1.4 times
 // the smallest dimension of its robust bounds where those are smaller: a few tall or far things
-// (towers at the end of a street) do not make the cells coarse for everything else. Light moves
-// one cell per propagation, so the default 16 propagations carry it across that extent and back
-// in the finest cascade; finer cells give sharper but shorter-reaching indirect light. Measured
-// on the truth kit (tests/truth/README.md): its town (8-24 m buildings, 40-70 m towers) got
-// 8.9 m cells from its full bounds and 1.36x the truth's indirect light, 7.0 m and ~1.1x from
-// this rule; the kit's rooms, courtyard and plaza keep the cells of their full bounds. The
-// results move by up to 30 % when the cell size changes by 10 %, as walls fall on or between cell
-// boundaries: a property of the method that the truth kit tests report.
+// (towers at the end of a street) do not make the cells coarse for everything else, and the
+// coarser cascades serve them. Light moves one cell per propagation, so the default 16
+// propagations carry it across that extent and back in the finest cascade; finer cells give
+// sharper but shorter-reaching indirect light. Measured on the truth kit (tests/truth/README.md):
+// its town (8-24 m buildings, 40-70 m towers) got 8.9 m cells from its full bounds, 7.0 m from
+// bounds trimmed by 10 % (its towers are 13 % of its vertices; 1.39x the truth's indirect light
+// once the resolve stopped reading cells beyond blockers, which had darkened the feet of its
+// walls) and 4.2 m from this rule (1.21x; over cells 0.8-1.25x of it, median 1.16x); the kit's
+// rooms, courtyard and plaza keep the cells of their full bounds. The results move by up to
+// 30 % when the cell size changes by 10 %, as walls fall on or between cell boundaries: a
+// property of the method that `lpv_score --cell-sweep` reports.
 float auto_cell_size(const eng::scene::Bounds& scene, const eng::scene::Bounds& robust);
 
-// The box between the 10th and the 90th percentile of the scene's vertex coordinates, per axis:
+// The box between the 15th and the 85th percentile of the scene's vertex coordinates, per axis:
 // its extent without the few tall or far things that stand out of it.
 eng::scene::Bounds robust_bounds(const eng::scene::Scene& scene);
 

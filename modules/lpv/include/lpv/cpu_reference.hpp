@@ -89,9 +89,12 @@ enum class PropagationForm { gather, scatter };
 [[nodiscard]] glm::vec3 irradiance(const LpvCell& c, const glm::vec3& n);
 
 // The resolve of shaders/lpv/resolve.comp for one cascade: the irradiance (W/m^2 per channel) at
-// surface point p of unit normal n, read half a
-// cell in front of p with trilinear weights that leave out the cells behind p's plane
-// (shared::resolve_cell_coordinate), with or without the emitter mask.
-[[nodiscard]] glm::vec3 resolve(const ShGrid& accumulated, glm::vec3 p, glm::vec3 n, bool mask);
+// surface point p of unit normal n, read half a cell in front of p with trilinear weights that
+// leave out the cells behind p's plane and those beyond the faces the GV covers
+// (shared::resolve_block, resolve_block_coordinate), with or without the emitter mask. An empty
+// GV (GvGrid{}) is no occlusion, as the GPU's with Settings::occlusion off; else it must have the
+// grid's shape.
+[[nodiscard]] glm::vec3 resolve(const ShGrid& accumulated, const GvGrid& gv, glm::vec3 p,
+                                glm::vec3 n, bool mask);
 
 }  // namespace lpv

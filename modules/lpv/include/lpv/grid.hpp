@@ -82,6 +82,10 @@ struct ShGrid : GridShape {
 
 struct GvGrid : GridShape {
     std::vector<glm::vec4> coverage;
+    // Per face (.x, .y, .z as coverage), the coverage-weighted mean position of what covers it
+    // along its axis, in cells from the face (-0.5 to 0.5; lpv_math.h, face_offset); 0 where
+    // nothing does. Only the resolve reads it; may be left empty (every blocker at its face).
+    std::vector<glm::vec4> offset;
 
     GvGrid() = default;
     GvGrid(int size, float cell, glm::vec3 lpv_min_corner) {
@@ -90,6 +94,7 @@ struct GvGrid : GridShape {
         cell_size = cell;
         origin = lpv_min_corner;
         coverage.assign(cell_count(), glm::vec4(0.0f));
+        offset.assign(cell_count(), glm::vec4(0.0f));
     }
 
     // The lower corner of cell c, where its three lower faces meet.
@@ -99,6 +104,9 @@ struct GvGrid : GridShape {
     // Zero outside the grid: nothing covered.
     [[nodiscard]] glm::vec4 at(glm::ivec3 c) const {
         return contains(c) ? coverage[index(c)] : glm::vec4(0.0f);
+    }
+    [[nodiscard]] glm::vec4 offset_at(glm::ivec3 c) const {
+        return contains(c) && !offset.empty() ? offset[index(c)] : glm::vec4(0.0f);
     }
 };
 

@@ -6,7 +6,7 @@
 //                        the frame's geometry                  (+ lpv.rsm.transmitted with
 //                                                              Settings::translucency)
 //   lpv.voxelize         (transfer, graphics instanced per cascade and axis, compute)
-//                        the frame's geometry                  -> lpv.gv
+//                        the frame's geometry                  -> lpv.gv, lpv.gv.offset
 //   lpv.inject.compute   (compute, 3 passes: clear, RSM, pack)
 //   lpv.inject.graphics  (graphics, points with additive blending; geometry shader)
 //                        lpv.rsm.*                             -> lpv.injected.r/g/b/m
@@ -17,7 +17,8 @@
 //                                                              -> lpv.bounces.* (bounces 2..N)
 //   lpv.sky.depth, lpv.sky (graphics, compute; Settings::sky_light) the frame's geometry
 //                                                              -> lpv.sky
-//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.sky (with the sky light),
+//   lpv.resolve          (compute) gbuffer.*, lpv.accum.*, lpv.gv, lpv.gv.offset,
+//                        lpv.sky (with the sky light),
 //                        lpv.bounces.* (with more bounces)
 //                                                              -> lighting.indirect
 //   lpv.glossy           (compute; Settings::glossy, after the resolve) gbuffer.*, lpv.accum.*,
@@ -76,6 +77,9 @@ struct Names {
     // The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
     std::array<std::string, 4> injected;
     std::string gv;
+    // Where each face's blockers lie (lpv_math.h, face_offset): the resolve's occlusion-aware
+    // interpolation reads it with the GV.
+    std::string gv_offset;
     std::array<std::string, 4> accum;
     // Settings::bounces > 1: the accumulated light of the bounces after the first, apart from
     // it, so that the resolve masks each with its own emitters (lpv_math.h, masked_irradiance).
