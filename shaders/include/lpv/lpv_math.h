@@ -443,8 +443,8 @@ LPV_FN float resolve_plane_weight(float d) {
 }
 
 // The 2x2x2 block of cells whose trilinear weights the resolve of surface point p (unit normal n)
-// uses, in a grid of n cells per axis, cell size s and min corner `origin`: `lower` the block's
-// lower cell (cell indices as floats), `own` which of its two cells per axis holds
+// uses, in a grid of `cells` cells per axis, cell size s and min corner `origin`: `lower` the
+// block's lower cell (cell indices as floats), `own` which of its two cells per axis holds
 // q = p + LPV_RESOLVE_OFFSET s n (0 or 1), and w0, w1 the lower and upper cells' weights per
 // axis (linear, times resolve_plane_weight).
 struct ResolveBlock {
@@ -508,7 +508,7 @@ LPV_FN vec3 resolve_block_coordinate(ResolveBlock b, vec3 coverage, vec3 offset)
     return b.lower + 0.5f + t;
 }
 
-// The same coordinate with every face open (no geometry volume).
+// The same coordinate with every face open (no geometry volume; the glossy march's reads).
 LPV_FN vec3 resolve_cell_coordinate(vec3 p, vec3 n, vec3 origin, float s, int cells) {
     return resolve_block_coordinate(resolve_block(p, n, origin, s, cells), vec3(0.0f), vec3(0.0f));
 }
