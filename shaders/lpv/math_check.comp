@@ -24,7 +24,7 @@ void main() {
     vec3 tc = resolve_cell_coordinate(n, n, vec3(0.0), 1.0, 32) + vec3(neighbour_offset(i)) +
               resolve_block_coordinate(resolve_block(n, -n, vec3(0.0), 1.0, 32), coverage, n) +
               face_offset(n, i % 3) +
-              resolve_face_cell(resolve_block(n, n, vec3(0.0), 0.5, 32), i % 3);
+              resolve_face_cell(resolve_block(n, n, vec3(0.0), 0.5, 32));
     vec3 basis = neighbour_u(i) + neighbour_v(i) + side_tangent(i, 1 + f % 4) +
                  reprojection_vector(i, f, mode) + face_pencil(i, f) + face_sample_dir(i, f, mode) +
                  reprojected_lobe(i, f, mode).yzw + cell_irradiance(o, n, mode == 1);

@@ -66,12 +66,9 @@ vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
     int size = lpv_n();
     float s = lpv.cascade[c].origin_cell.w;
     ResolveBlock block = resolve_block(p, n, lpv.cascade[c].origin_cell.xyz, s, size);
-    ivec3 fx = lpv_texel(c, ivec3(resolve_face_cell(block, 0)));
-    ivec3 fy = lpv_texel(c, ivec3(resolve_face_cell(block, 1)));
-    ivec3 fz = lpv_texel(c, ivec3(resolve_face_cell(block, 2)));
-    vec3 coverage = vec3(texel_at(gv, fx).x, texel_at(gv, fy).y, texel_at(gv, fz).z);
-    vec3 offset = vec3(texel_at(gv_offset, fx).x, texel_at(gv_offset, fy).y,
-                       texel_at(gv_offset, fz).z);
+    ivec3 faces = lpv_texel(c, ivec3(resolve_face_cell(block)));
+    vec3 coverage = texel_at(gv, faces).xyz;
+    vec3 offset = texel_at(gv_offset, faces).xyz;
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
     vec3 q = resolve_block_coordinate(block, occlusion ? coverage : vec3(0.0), offset);
     vec3 uvw = lpv_volume_uvw(c, q);

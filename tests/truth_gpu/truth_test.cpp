@@ -103,7 +103,7 @@ TEST_F(Truth, TheKitIsThereAndLinesUpWithTheEngine) {
 
 TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
     // Goal: 0.8-1.25 of the truth. Measured: cornell 0.89, divided 0.98, courtyard 1.02,
-    // town 1.21, plaza 1.14.
+    // town 1.19, plaza 1.14.
     for (const char* name : kScenes) {
         const truth::Score s = score(name);
         EXPECT_GE(s.energy, 0.8) << name;
@@ -113,13 +113,13 @@ TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
 
 TEST_F(Truth, TheSkyLightOfTheSkyLitCourtyardIsWithinTheGoal) {
     // The sky light's goal: 0.8-1.25 of the energy of the sky's direct light (Cycles, a uniform
-    // sky alone) and a correlation of at least 0.8. Measured: 0.96 and 0.88.
+    // sky alone) and a correlation of at least 0.8. Measured: 0.96 and 0.87.
     const truth::Score s = score("courtyard_sky");
     EXPECT_GE(s.energy, 0.8);
     EXPECT_LE(s.energy, 1.25);
     EXPECT_GE(s.correlation, 0.8);
     // The south wall: above the arcade it faces the open sky, behind the walkway it sees the sky
-    // only between the pillars (measured 1.15x of its truth).
+    // only between the pillars (measured 1.16x of its truth).
     const auto& south = s.regions.at("south_wall");
     EXPECT_GT(south.ratio(), 0.8);
     EXPECT_LT(south.ratio(), 1.25);
@@ -145,7 +145,7 @@ TEST_F(Truth, TheSecondBounceCarriesTheEnergyCyclesGivesIt) {
     // --bounces 2 against Cycles with exactly two diffuse bounces (indirect2.exr): the second
     // bounce alone, ours (two bounces less one) against the truth's (indirect2 - indirect), in
     // luminance over the surface pixels. Goal 0.7-1.4 on the Cornell box and the courtyard;
-    // measured 1.26 and 0.95 (Cycles' second bounce is 0.29 and 0.35 of its first there).
+    // measured 1.26 and 0.94 (Cycles' second bounce is 0.29 and 0.35 of its first there).
     for (const char* name : {"courtyard", "cornell"}) {
         const Loaded& l = kit(name);
         ASSERT_FALSE(l.truth.indirect2.pixels.empty()) << name << ": no indirect2.exr";
@@ -177,13 +177,13 @@ TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {
     const Loaded l{t, s};
     const truth::Score sc = truth::score(render(l), t);
     std::printf("shared cornell: energy %.3f, correlation %.3f\n", sc.energy, sc.correlation);
-    EXPECT_GE(sc.energy, 0.8);  // measured 0.97
+    EXPECT_GE(sc.energy, 0.8);  // measured 0.98
     EXPECT_LE(sc.energy, 1.25);
-    EXPECT_GE(sc.correlation, 0.8);  // measured 0.86
+    EXPECT_GE(sc.correlation, 0.8);  // measured 0.88
 }
 
 TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
-    // Goal: Cornell >= 0.85, courtyard >= 0.8, divided room >= 0.6. Measured 0.85, 0.94, 0.88;
+    // Goal: Cornell >= 0.85, courtyard >= 0.8, divided room >= 0.6. Measured 0.86, 0.94, 0.88;
     // the town 0.93 and the plaza 0.92.
     EXPECT_GE(score("cornell").correlation, 0.85);
     EXPECT_GE(score("courtyard").correlation, 0.8);
@@ -194,7 +194,7 @@ TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
 
 TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFallShort) {
     // Goal: ours / truth within 0.75-1.33 on sunlit and on shadowed pixels, each. It holds for
-    // the courtyard (measured 1.03 and 0.97) and the town (1.22, 1.21), and on the shadowed
+    // the courtyard (measured 1.04 and 0.97) and the town (1.19, 1.20), and on the shadowed
     // pixels everywhere. Sunlit pixels that are floors facing the sky, whose truth comes from
     // the few sunlit walls beside them, get less: their cells' light comes mostly from
     // themselves, and the emitter mask that keeps a floor from lighting itself also dims the
@@ -260,7 +260,8 @@ double mean_luminance(const img::Image& im) {
 TEST_F(Truth, TheIndirectLightDoesNotDependOnTheRsmSize) {
     // Goal: the energy over RSM 32^2 - 512^2 within +-5 % (flux per texel is albedo x irradiance
     // x texel area, so the injected flux does not depend on it; what moves is where the texels
-    // fall). Measured: cornell +-4.6 %, courtyard +-3.9 %.
+    // fall). Measured: cornell +-4.9 % (its 32^2 RSM resolves the sunlit patch with a few
+    // texels: 0.97 of the truth against 0.88-0.93 at 64^2-512^2), courtyard +-3.9 %.
     for (const char* name : {"cornell", "courtyard"}) {
         double lo = 1e30, hi = 0;
         for (uint32_t rsm : {32u, 64u, 128u, 256u, 512u}) {

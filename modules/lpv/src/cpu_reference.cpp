@@ -239,11 +239,9 @@ glm::vec3 resolve(const ShGrid& grid, const GvGrid& gv, glm::vec3 p, glm::vec3 n
     const shared::ResolveBlock block = shared::resolve_block(p, n, grid.origin, s, grid.n);
     glm::vec3 coverage(0.0f), offset(0.0f);
     if (occlusion) {
-        for (int a = 0; a < 3; ++a) {
-            const glm::ivec3 face(shared::resolve_face_cell(block, a));
-            coverage[a] = gv.at(face)[a];
-            offset[a] = gv.offset_at(face)[a];
-        }
+        const glm::ivec3 faces(shared::resolve_face_cell(block));
+        coverage = glm::vec3(gv.at(faces));
+        offset = glm::vec3(gv.offset_at(faces));
     }
     // A texture coordinate in texels: trilinear filtering around it, clamped to the edge.
     const glm::vec3 u = shared::resolve_block_coordinate(block, coverage, offset) - glm::vec3(0.5f);

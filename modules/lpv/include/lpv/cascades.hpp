@@ -31,7 +31,7 @@ struct CascadeGrid {
 // its town (8-24 m buildings, 40-70 m towers) got 8.9 m cells from its full bounds, 7.0 m from
 // bounds trimmed by 10 % (its towers are 13 % of its vertices; 1.39x the truth's indirect light
 // once the resolve stopped reading cells beyond blockers, which had darkened the feet of its
-// walls) and 4.2 m from this rule (1.21x; over cells 0.8-1.25x of it, median 1.16x); the kit's
+// walls) and 4.2 m from this rule (1.19x; over cells 0.8-1.25x of it, median 1.10x); the kit's
 // rooms, courtyard and plaza keep the cells of their full bounds. The results move by up to
 // 30 % when the cell size changes by 10 %, as walls fall on or between cell boundaries: a
 // property of the method that `lpv_score --cell-sweep` reports.
