@@ -35,10 +35,6 @@ struct Options {
     samples::RenderSettings render;
 };
 
-// --cell-sweep: the finest cell at these multiples of the scene's (the default's, or the one
-// given), to show how much of a score is where the walls happen to fall on the grid.
-constexpr double kSweepFactors[] = {0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2, 1.25};
-
 struct Spread {
     double min = 0, median = 0, max = 0;
 };
@@ -202,10 +198,13 @@ int main(int argc, char** argv) {
             for (const auto& [region, r] : s.regions) j["regions"][region] = region_json(r);
             if (o.cell_sweep) {
                 const float cell = renderer.lpv().cascades().at(0).cell_size;
-                std::vector<double> energy, correlation, sunlit, shadowed;
+                std::vector<double> factors, energy, correlation, sunlit, shadowed;
                 int in_band = 0;
-                for (const double f : kSweepFactors) {
-                    renderer.settings.lpv.cell_size = float(f) * cell;
+                // truth::kCellSweep times the scene's finest cell (the default's, or the one
+                // given).
+                for (const float f : truth::kCellSweep) {
+                    factors.push_back(std::round(100.0 * f) / 100.0);
+                    renderer.settings.lpv.cell_size = f * cell;
                     renderer.render(scene.cameras[0], scene.lights[0], {"indirect"});
                     const truth::Score k = truth::score(renderer.layer("indirect"), t);
                     energy.push_back(k.energy);
@@ -226,7 +225,7 @@ int main(int argc, char** argv) {
                     return nlohmann::json{{"min", x.min}, {"median", x.median}, {"max", x.max}};
                 };
                 j["cell_sweep"] = {{"cell", cell},
-                                   {"factors", kSweepFactors},
+                                   {"factors", factors},
                                    {"energy", energy},
                                    {"correlation", correlation},
                                    {"sunlit", sunlit},

@@ -234,7 +234,7 @@ TEST_F(Truth, TheThinDividerHoldsAtEveryCellSizeNearTheDefault) {
     // (correlation 0.18-0.73, energy up to 2.6x).
     const Loaded& l = kit("divided");
     const float cell = lpv::auto_cell_size(l.scene.bounds(), lpv::robust_bounds(l.scene));
-    for (const float f : {0.8f, 0.85f, 0.9f, 0.95f, 1.0f, 1.05f, 1.1f, 1.15f, 1.2f, 1.25f}) {
+    for (const float f : truth::kCellSweep) {
         const truth::Score s = truth::score(
             render(l, [&](samples::RenderSettings& r) { r.lpv.cell_size = f * cell; }), l.truth);
         const double dark = s.regions.at("divider_dark").ours / s.regions.at("lit_half").ours;

@@ -8,6 +8,7 @@
 //  - regions: the mean of ours and of the truth over each region and group of the scene.
 // Every number is NaN when our image has a non-finite pixel on a surface (nonfinite counts
 // them), so that no comparison with a range can pass on a broken image.
+#include <array>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -35,6 +36,12 @@ struct Score {
 };
 
 float luminance(const float* rgb);
+
+// The finest cells at which a scene is scored again to see how much of a score is where its
+// walls happen to fall on the grid: these multiples of its own (lpv_score --cell-sweep, and the
+// tests that must hold at every one).
+inline constexpr std::array<float, 10> kCellSweep = {0.8f,  0.85f, 0.9f,  0.95f, 1.0f,
+                                                     1.05f, 1.1f,  1.15f, 1.2f,  1.25f};
 
 // Throws eng::Error if the image's size differs from the truth's.
 Score score(const eng::img::Image& ours, const TruthScene& truth);
