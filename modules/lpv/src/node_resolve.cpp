@@ -139,9 +139,9 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                     volumes.push_back({10 + i, d.bounces[i], linear});
                 }
             }
-            std::vector<eng::rg::Binding> upsample = upsample_bindings(
-                uniforms, point, d.albedo, d.normal, d.depth, d.half_samples, d.out);
-            if (packed) upsample.back() = {8, d.packed};
+            const std::vector<eng::rg::Binding> upsample = upsample_bindings(
+                uniforms, point, d.albedo, d.normal, d.depth, d.half_samples,
+                packed ? eng::rg::Binding{8, d.packed} : eng::rg::Binding{8, d.out});
             record_at_resolution(
                 ctx, r, half, shader, volumes,
                 {packed ? "lpv/resolve_upsample.packed.comp" : "lpv/resolve_upsample.comp",

@@ -71,14 +71,16 @@ inline void record_at_resolution(eng::rg::NodeContext& ctx, VkExtent2D size, boo
 }
 
 // The bindings of resolve_upsample.comp's builds (the resolve's and the glossy reflections').
+// `out` is binding 8, what the build writes: the indirect layer, or the resolve's packed buffer
+// (LPV_UPSAMPLE_PACKED).
 inline std::vector<eng::rg::Binding> upsample_bindings(const eng::rg::UniformSlice& uniforms,
                                                        VkSampler point, eng::rg::ImageHandle albedo,
                                                        eng::rg::ImageHandle normal,
                                                        eng::rg::ImageHandle depth,
                                                        eng::rg::ImageHandle samples,
-                                                       eng::rg::ImageHandle out) {
+                                                       const eng::rg::Binding& out) {
     return {{0, uniforms},     {1, albedo, point}, {2, normal, point},
-            {3, depth, point}, {4, samples},       {8, out}};
+            {3, depth, point}, {4, samples},       out};
 }
 
 }  // namespace lpv
