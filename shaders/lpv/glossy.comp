@@ -14,8 +14,9 @@
 // propagation uses it), so the transmittance T falls where the ray meets geometry, and what it
 // loses there is the weight of that hit. The light is read once, at the hits' weighted mean (a
 // point on the blocking faces, with their mean normal N), in the finest cascade holding it:
-//  - half a cell in front of it, with the resolve's plane-weighted trilinear read (lpv_math.h,
-//    resolve_cell_coordinate), and at least half a cell in front of the reflecting surface;
+//  - half a cell in front of it, with the resolve's occlusion-aware trilinear read (lpv_math.h,
+//    resolve_block_coordinate: no weight on cells beyond the geometry volume's blockers), and
+//    at least half a cell in front of the reflecting surface;
 //  - the intensity travelling back along the ray, through the lobe's first moment;
 //  - divided by the blocking surface's projected area (the cosine between the ray and N, at
 //    least 1/4): the volumes hold intensity per unit of cross-section, so a wall seen obliquely
@@ -65,6 +66,7 @@ layout(binding = 8, rgba32ui) uniform writeonly uimage2D out_samples;
 layout(binding = 8, rgba16f) uniform image2D indirect;
 #endif
 layout(binding = 9) uniform sampler3D acc_m;
+layout(binding = 10) uniform sampler3D gv_offset;
 
 // Faces crossed: a diagonal through a cascade of the default 32^3 crosses 3 x 32, and the walk
 // rarely crosses more than two cascades before it meets geometry (a longer walk ends there, as
@@ -160,7 +162,11 @@ vec3 reflected_light(vec3 p, vec3 n, vec3 r, float g1) {
         // floor), read at least half a cell in front of that surface too: the cells behind its
         // plane hold the light of its other side.
         at += max(0.0, 0.5 * s - dot(at - p, n)) * n;
-        vec3 q = resolve_cell_coordinate(at, nh, lpv.cascade[ch].origin_cell.xyz, s, lpv_n());
+        ResolveBlock block = resolve_block(at, nh, lpv.cascade[ch].origin_cell.xyz, s, lpv_n());
+        ivec3 faces = lpv_texel(ch, ivec3(resolve_face_cell(block)));
+        bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
+        vec3 q = resolve_block_coordinate(block, occlusion ? texel_at(gv, faces).xyz : vec3(0.0),
+                                          texel_at(gv_offset, faces).xyz);
         // The share of the cell's light that its emitters facing like the hit surface sent:
         // the light of other surfaces passing by is not what this one reflects.
         vec4 mask = texture(acc_m, lpv_volume_uvw(ch, q));

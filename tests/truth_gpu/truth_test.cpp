@@ -128,7 +128,7 @@ TEST_F(Truth, TheSkyLightOfTheSkyLitCourtyardIsWithinTheGoal) {
 TEST_F(Truth, TheGallerysPolishedFloorReflectsTheWallsAsCyclesDoes) {
     // The glossy reflections' goal: a correlation of at least 0.7 with Cycles' glossy light
     // inside the reflection (the gallery's metal floor, which reflects only). Measured: 0.74,
-    // and 1.02 of its energy.
+    // and 1.02 of its energy (half-resolution resolve, the default).
     const truth::Score s = score("gallery");
     const auto& floor = s.regions.at("floor");
     EXPECT_GE(floor.correlation, 0.7);

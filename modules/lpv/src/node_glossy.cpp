@@ -1,7 +1,7 @@
 // lpv.glossy (Settings::glossy): the LPV's light along every glossy pixel's reflected view ray,
 // added to the indirect layer after the resolve (shaders/lpv/glossy.comp), at the resolve's
-// resolution (Settings::resolve). Reads the G-buffer, the accumulation and the geometry volume,
-// which the frame keeps with the volumes for this.
+// resolution (Settings::resolve). Reads the G-buffer, the accumulation and the geometry volume
+// with its blockers' positions, which the frame keeps with the volumes for this.
 #include "engine/frame/gbuffer.hpp"
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
@@ -20,7 +20,8 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
     if (!f->settings.glossy) {
         eng::fail("{}: Settings::glossy is off; turn it on before building the node", node);
     }
-    for (const std::string* name : {&io.indirect, &f->names.accum[0], &f->names.gv}) {
+    for (const std::string* name :
+         {&io.indirect, &f->names.accum[0], &f->names.gv, &f->names.gv_offset}) {
         if (!bb.has(*name)) {
             eng::fail(
                 "{}: '{}' is not on the blackboard; build the GI's resolve (stage '{}') before "
@@ -33,7 +34,7 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
     eng::frame::check_gbuffer_image(graph, io.depth, eng::frame::kDepthFormat, r, node);
     eng::frame::check_gbuffer_image(graph, io.indirect, eng::frame::kHdrFormat, r, node);
     struct Data {
-        ImageHandle albedo, normal, depth, acc[kVolumeImages], gv, indirect;
+        ImageHandle albedo, normal, depth, acc[kVolumeImages], gv, gv_offset, indirect;
         ImageHandle half_samples;  // Resolve::Half: pass 0 writes, pass 1 reads
     };
     // At the resolve's resolution: at half, the walk runs at one pixel of every 2x2 block and
@@ -49,6 +50,7 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
             }
             d.gv = b.read(bb.image(f->names.gv));
+            d.gv_offset = b.read(bb.image(f->names.gv_offset));
             if (half) {
                 d.half_samples = b.write(b.create_image(
                     f->names("glossy.half"),
@@ -73,13 +75,14 @@ void LpvModule::add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                                {6, d.acc[2], linear},
                                                {7, d.gv, point},
                                                {9, d.acc[3], linear},
+                                               {10, d.gv_offset, point},
                                                {8, half ? d.half_samples : d.indirect}};
             if (!half) walk.push_back({1, d.albedo, point});
             record_at_resolution(ctx, r, half, half ? "lpv/glossy.half.comp" : "lpv/glossy.comp",
                                  walk,
                                  {"lpv/resolve_upsample.glossy.comp",
                                   upsample_bindings(uniforms, point, d.albedo, d.normal, d.depth,
-                                                    d.half_samples, d.indirect)});
+                                                    d.half_samples, {8, d.indirect})});
         });
     bb.put(io.indirect, data.indirect);
 }
