@@ -511,3 +511,49 @@ TEST(GltfBroken, TextureIndexOutOfRange) {
 }
 
 }  // namespace
+
+// Out of glTF's ranges, a material would create light (a base colour above 1) or render wrong
+// without a word; each is refused with the material and the field named.
+TEST(GltfBroken, MaterialFactorsOutOfRange) {
+    const std::string scene =
+        R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],)"
+        R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0,"materials":[{"name":"m",)";
+    const struct {
+        const char* material;
+        const char* expected;
+    } cases[] = {
+        {R"("pbrMetallicRoughness":{"baseColorFactor":[100,-5,1,1]}}])", "baseColorFactor"},
+        {R"("pbrMetallicRoughness":{"baseColorFactor":[2,2,2,1]}}])", "not in [0, 1]"},
+        {R"("pbrMetallicRoughness":{"baseColorFactor":[0.5,0.5,0.5,1.5]}}])", "baseColorFactor"},
+        {R"("pbrMetallicRoughness":{"metallicFactor":-3}}])", "metallicFactor -3"},
+        {R"("pbrMetallicRoughness":{"roughnessFactor":1.5}}])", "roughnessFactor 1.5"},
+        {R"("alphaMode":"WHATEVER"}])", "alphaMode 'WHATEVER'"},
+        {R"("emissiveFactor":[1e30,0,0]}])", "emissiveFactor"},
+        {R"("emissiveFactor":[-1,0,0]}])", "emissiveFactor"},
+    };
+    for (const auto& c : cases) {
+        const fs::path path = write_triangle(temp_dir(), {}, scene + c.material);
+        const std::string e = load_error(path);
+        EXPECT_CONTAINS(e, "material 'm'");
+        EXPECT_CONTAINS(e, c.expected);
+    }
+    // An emissiveFactor above 1 is radiance as written (nvpro's Cornell box has 3).
+    const fs::path bright = write_triangle(temp_dir(), {}, scene + R"("emissiveFactor":[3,3,3]}])");
+    EXPECT_EQ(eng::scene::load_gltf(bright).materials.at(0).emissive, glm::vec3(3.0f));
+}
+
+// A scene that collapses to nothing in world space would render black without a word.
+TEST(GltfBroken, ASceneWithoutExtentOrAreaIsRefused) {
+    const std::string mesh =
+        R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)"
+        R"("scenes":[{"nodes":[0]}],"scene":0,)";
+    const std::string zero_scale = load_error(
+        write_triangle(temp_dir(), {}, mesh + R"("nodes":[{"mesh":0,"scale":[0,0,0]}])"));
+    EXPECT_CONTAINS(zero_scale, "m across once its nodes' transforms are applied");
+    Triangle tiny;
+    for (glm::vec3& p : tiny.positions) p *= 1e-30f;
+    EXPECT_CONTAINS(load_error(write_triangle(temp_dir(), tiny)), "m across");
+    Triangle line;
+    line.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+    EXPECT_CONTAINS(load_error(write_triangle(temp_dir(), line)), "zero area");
+}

@@ -365,6 +365,7 @@ public:
                   skipped.empty() ? std::string("no node of the scene has a mesh")
                                   : join(skipped, "; "));
         }
+        check_extent();
         return std::move(scene_);
     }
 
@@ -648,14 +649,34 @@ private:
                 if (!finite(glm::dvec3(d)) || !std::isfinite(d.w)) {
                     error("{}: baseColorFactor is not finite", where);
                 }
+                // glTF's range: a reflectance above 1 would create light, below 0 absorb it twice.
+                if (std::min({d.r, d.g, d.b, d.a}) < 0.0 || std::max({d.r, d.g, d.b, d.a}) > 1.0) {
+                    error("{}: baseColorFactor ({}, {}, {}, {}) is not in [0, 1]", where, d.r, d.g,
+                          d.b, d.a);
+                }
                 out.base_color = glm::vec4(d);
             }
             if (!std::isfinite(pbr.metallicFactor) || !std::isfinite(pbr.roughnessFactor)) {
                 error("{}: metallicFactor or roughnessFactor is not finite", where);
             }
+            for (const auto& [name, value] : {std::pair{"metallicFactor", pbr.metallicFactor},
+                                              std::pair{"roughnessFactor", pbr.roughnessFactor}}) {
+                if (value < 0.0 || value > 1.0)
+                    error("{}: {} {} is not in [0, 1]", where, name, value);
+            }
+            if (m.alphaMode != "OPAQUE" && m.alphaMode != "MASK" && m.alphaMode != "BLEND") {
+                error("{}: alphaMode '{}' is none of OPAQUE, MASK and BLEND", where, m.alphaMode);
+            }
             out.metallic = static_cast<float>(pbr.metallicFactor);
             out.roughness = static_cast<float>(pbr.roughnessFactor);
             out.emissive = factor3(m.emissiveFactor, glm::vec3(0.0f), where, "emissiveFactor");
+            // Above 1 is accepted (radiance as written: nvpro's Cornell box has 3), within what
+            // the 16-bit HDR targets hold, as with emissiveStrength below.
+            if (std::min({out.emissive.r, out.emissive.g, out.emissive.b}) < 0.0f ||
+                std::max({out.emissive.r, out.emissive.g, out.emissive.b}) > kMaxEmission) {
+                error("{}: emissiveFactor ({}, {}, {}) is not in [0, {}] (the 16-bit HDR targets)",
+                      where, out.emissive.r, out.emissive.g, out.emissive.b, kMaxEmission);
+            }
             if (auto it = m.extensions.find("KHR_materials_emissive_strength");
                 it != m.extensions.end() && it->second.IsObject() &&
                 it->second.Has("emissiveStrength") &&
@@ -901,6 +922,32 @@ private:
             roots.push_back(n);
         }
         return roots;
+    }
+
+    // The scene in world space must be something a renderer in metres can light: a node scaled
+    // by 0 or coordinates in the wrong units would render black without a word.
+    void check_extent() const {
+        const Bounds b = scene_.bounds();
+        const glm::vec3 size = b.size();
+        const float across = std::max({size.x, size.y, size.z});
+        if (!(across >= kMinSceneExtent)) {
+            error(
+                "the scene is {:.3g} m across once its nodes' transforms are applied; a scene "
+                "under {} m is not supported (a node scaled by 0, or coordinates not in metres?)",
+                across, kMinSceneExtent);
+        }
+        double area = 0.0;
+        for (size_t i = 0; i + 2 < scene_.indices.size(); i += 3) {
+            const glm::dvec3 a(scene_.vertices[scene_.indices[i]].position);
+            const glm::dvec3 e1 = glm::dvec3(scene_.vertices[scene_.indices[i + 1]].position) - a;
+            const glm::dvec3 e2 = glm::dvec3(scene_.vertices[scene_.indices[i + 2]].position) - a;
+            area += 0.5 * glm::length(glm::cross(e1, e2));
+        }
+        if (!(area > 0.0)) {
+            error(
+                "every triangle of the scene has zero area once its nodes' transforms are "
+                "applied (all its points on a line?); a scene without area is not supported");
+        }
     }
 
     void traverse() {

@@ -65,6 +65,9 @@ struct MeshInfo {
 inline constexpr float kMaxIrradiance = 1.0e5f;
 // The most emitted radiance a material may have, W/(m^2 sr): a 16-bit float's largest value.
 inline constexpr float kMaxEmission = 65504.0f;
+// The smallest scene a loader accepts, metres across its largest side: the LPV's smallest cell
+// (Settings::cell_size) is 1e-4 m.
+inline constexpr float kMinSceneExtent = 1.0e-4f;
 
 struct DirectionalLight {
     std::string name;
