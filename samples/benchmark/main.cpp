@@ -166,15 +166,12 @@ struct Bench {
     }
 };
 
-std::vector<int> parse_ints(const std::string& option, const std::string& value) {
+// A table's rows, each within what the engine accepts for it (lpv::validate, the GI options).
+std::vector<int> parse_ints(const std::string& option, const std::string& value, uint32_t min,
+                            uint32_t max) {
     std::vector<int> out;
-    size_t start = 0;
-    while (start < value.size()) {
-        const size_t comma = value.find(',', start);
-        out.push_back(
-            int(samples::Cli::to_uint(option, value.substr(start, comma - start), 1, 4096)));
-        if (comma == std::string::npos) break;
-        start = comma + 1;
+    for (const std::string& item : samples::Cli::to_list(option, value)) {
+        out.push_back(int(samples::Cli::to_uint(option, item, min, max)));
     }
     return out;
 }
@@ -716,12 +713,16 @@ int main(int argc, char** argv) {
         });
         cli.option("--scene", "NAME|FILE", "scene [atrium]",
                    [&](const std::string& v) { o.scene = v; });
-        cli.option("--rsm-sizes", "LIST", "table 1 rows [32,64,128,256,512]",
-                   [&](const std::string& v) { o.rsm_sizes = parse_ints("--rsm-sizes", v); });
+        cli.option(
+            "--rsm-sizes", "LIST", "table 1 rows [32,64,128,256,512]",
+            [&](const std::string& v) { o.rsm_sizes = parse_ints("--rsm-sizes", v, 4, 2048); });
         cli.option("--propagations", "LIST", "table 2 rows [1,2,4,8,16,32]",
-                   [&](const std::string& v) { o.propagations = parse_ints("--propagations", v); });
-        cli.option("--lpv-sizes", "LIST", "table 3 rows [8,16,32,64]",
-                   [&](const std::string& v) { o.lpv_sizes = parse_ints("--lpv-sizes", v); });
+                   [&](const std::string& v) {
+                       o.propagations = parse_ints("--propagations", v, 0, 256);
+                   });
+        cli.option("--lpv-sizes", "LIST", "table 3 rows [8,16,32,64]", [&](const std::string& v) {
+            o.lpv_sizes = parse_ints("--lpv-sizes", v, 4, 128);
+        });
         cli.option("--device", "NAME", "device whose name contains NAME",
                    [&](const std::string& v) { o.device = v; });
         cli.flag("--validation", "run under the Vulkan validation layers",

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <sys/wait.h>
+
 #include "engine/util/error.hpp"
 
 namespace bench {
@@ -86,10 +88,13 @@ bool plot(const std::filesystem::path& stem, const Plot& p) {
     while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
     const int status = ::pclose(pipe);
     if (status != 0) {
-        std::fprintf(
-            stderr,
-            "lpv_bench: gnuplot failed for %s (install gnuplot-nox; bash .ci/setup does):\n%s",
-            gp_path.c_str(), output.c_str());
+        // The shell's 127: no gnuplot at all; anything else is gnuplot's own complaint (a table
+        // without a finite value has no range to plot).
+        const bool missing = WIFEXITED(status) && WEXITSTATUS(status) == 127;
+        std::fprintf(stderr, "\nlpv_bench: gnuplot failed for %s%s:\n%s", gp_path.c_str(),
+                     missing ? " (it is not installed: install gnuplot-nox; bash .ci/setup does)"
+                             : " (its table may have no finite value to plot)",
+                     output.c_str());
         return false;
     }
     return true;

@@ -62,20 +62,6 @@ struct Options {
     samples::RenderSettings render;
 };
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    size_t start = 0;
-    while (start <= s.size()) {
-        const size_t comma = s.find(',', start);
-        const std::string part =
-            s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (!part.empty()) out.push_back(part);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-    }
-    return out;
-}
-
 Cli make_cli(Options& o) {
     std::string scenes;
     for (const auto& n : eng::scene::builtin_scene_names())
@@ -98,11 +84,18 @@ Cli make_cli(Options& o) {
                "sun angles in degrees, elevation 0 to 90 (azimuth 0 travels towards -Z)",
                [&](const std::string& v) {
                    o.sun_angles = Cli::to_floats("--sun", v, 2);
-                   if ((*o.sun_angles)[0] < 0.0f || (*o.sun_angles)[0] > 90.0f) {
+                   const float elevation = (*o.sun_angles)[0];
+                   if (elevation < 0.0f) {
                        eng::fail(
                            "--sun: elevation {} is not in [0, 90]: below the horizon the sun "
                            "would shine up through the ground",
-                           (*o.sun_angles)[0]);
+                           elevation);
+                   }
+                   if (elevation > 90.0f) {
+                       eng::fail(
+                           "--sun: elevation {} is not in [0, 90]: 90 is the zenith; for a sun "
+                           "past it, give elevation {} and the azimuth turned by 180",
+                           elevation, 180.0f - elevation);
                    }
                });
     cli.option("--sun-dir", "X,Y,Z", "sun direction of travel, downwards (Y <= 0; normalised)",
@@ -148,14 +141,11 @@ Cli make_cli(Options& o) {
         "layers written: final, ldr, direct, indirect, albedo, normal, depth, any blackboard "
         "image (lpv.rsm.flux), or none [final,ldr,direct,indirect,albedo,normal]",
         [&](const std::string& v) {
-            o.layers = v == "none" ? std::vector<std::string>{} : split(v);
+            o.layers = v == "none" ? std::vector<std::string>{} : Cli::to_list("--layers", v);
             o.layers_given = true;
-            for (size_t i = 0; i < o.layers.size(); ++i) {
-                samples::layer_resource(o.layers[i]);  // validates
-                if (std::find(o.layers.begin(), o.layers.begin() + long(i), o.layers[i]) !=
-                    o.layers.begin() + long(i)) {
-                    eng::fail("--layers: '{}' is listed twice", o.layers[i]);
-                }
+            for (const std::string& layer : o.layers) {
+                if (layer == "none") eng::fail("--layers: 'none' cannot be listed with others");
+                samples::layer_resource(layer);  // validates
             }
         });
     cli.option("--exposure", "X", "exposure multiplier before the tone curve [1]",
@@ -353,12 +343,7 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
             const eng::img::Mean m = eng::img::mean(renderer.layer(layer));
             fmt::print("  {:<9} {:.4g} {:.4g} {:.4g}\n", layer, m.r, m.g, m.b);
         }
-        const std::vector<std::string> bad = samples::non_finite_layers(renderer, o.layers);
-        if (!bad.empty()) {
-            std::string list;
-            for (const auto& b : bad) list += (list.empty() ? "" : ", ") + b;
-            eng::fail("the frame has NaN or infinite pixels in {}", list);
-        }
+        samples::check_finite_layers(renderer, o.layers);
     }
     if (context.validation_enabled()) {
         fmt::print("validation: {} errors, {} warnings\n", context.validation().errors(),
@@ -610,6 +595,9 @@ int main(int argc, char** argv) {
         }
         lpv::validate(o.render.lpv);
         if (!o.render.gi) {
+            if (o.layers_given && std::ranges::count(o.layers, std::string("indirect")) > 0) {
+                eng::fail("--layers indirect: the GI is off (--gi off), so there is none");
+            }
             std::erase(o.layers, std::string("indirect"));
         }
         const bool window = o.mode == Mode::Window ||
@@ -618,6 +606,7 @@ int main(int argc, char** argv) {
         eng::scene::LoadOptions load;
         load.allow_external_uris = o.allow_external_uris;
         eng::scene::Scene scene = samples::load_scene(o.scene, load);
+        samples::check_cell_size(o.render, scene);
         return window ? run_window(o, scene) : run_headless(o, scene);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "lpv_scenes: error: %s\n", e.what());

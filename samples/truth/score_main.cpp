@@ -15,6 +15,7 @@
 #include "engine/vk/context.hpp"
 #include "samples/cli.hpp"
 #include "samples/gi_options.hpp"
+#include "samples/output.hpp"
 #include "samples/renderer.hpp"
 #include "truth/kit.hpp"
 #include "truth/score.hpp"
@@ -53,26 +54,34 @@ std::string spread_text(const Spread& s) {
     return fmt::format("{:.2f}/{:.2f}/{:.2f}", s.min, s.median, s.max);
 }
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    size_t start = 0;
-    while (start <= s.size()) {
-        const size_t comma = s.find(',', start);
-        const std::string part =
-            s.substr(start, comma == std::string::npos ? comma : comma - start);
-        if (!part.empty()) out.push_back(part);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-    }
-    return out;
-}
-
+// A kit scene by name, or a folder: the kit's layout (scene.json) or the shared one
+// (scene_info.json beside a .gltf, truth/ with its EXRs).
 truth::TruthScene load(const Options& o, const std::string& scene) {
-    if (fs::is_directory(scene)) {
-        return fs::is_regular_file(fs::path(scene) / "scene.json")
-                   ? truth::load_scene(fs::path(scene).parent_path(),
-                                       fs::path(scene).filename().string())
-                   : truth::load_shared_scene(scene);
+    const fs::path folder = fs::path(scene).lexically_normal();
+    if (fs::is_directory(folder)) {
+        if (fs::is_regular_file(folder / "scene.json")) {
+            const fs::path name =
+                folder.has_filename() ? folder.filename() : folder.parent_path().filename();
+            return truth::load_scene(
+                folder.has_filename() ? folder.parent_path() : folder.parent_path().parent_path(),
+                name.string());
+        }
+        if (fs::is_regular_file(folder / "scene_info.json"))
+            return truth::load_shared_scene(folder);
+        eng::fail(
+            "--scenes {}: the folder holds neither a kit scene (scene.json) nor a truth in the "
+            "shared layout (scene_info.json)",
+            scene);
+    }
+    if (fs::exists(folder)) {
+        eng::fail("--scenes {}: is a file; give a kit scene's name or a truth's folder", scene);
+    }
+    const std::vector<std::string> names = truth::scene_names(o.kit);
+    if (std::find(names.begin(), names.end(), scene) == names.end()) {
+        std::string list;
+        for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+        eng::fail("--scenes {}: no such scene in the kit {} (it has: {}) and no such folder", scene,
+                  o.kit.string(), list.empty() ? "none" : list);
     }
     return truth::load_scene(o.kit, scene);
 }
@@ -100,7 +109,7 @@ int main(int argc, char** argv) {
                    [&](const std::string& v) { o.kit = v; });
         cli.option("--scenes", "LIST",
                    "kit scene names or folders of truths in the shared layout [every kit scene]",
-                   [&](const std::string& v) { o.scenes = split(v); });
+                   [&](const std::string& v) { o.scenes = samples::Cli::to_list("--scenes", v); });
         cli.option("--out", "FOLDER", "side-by-side images and our EXRs [out/score]",
                    [&](const std::string& v) { o.out = v; });
         cli.option("--json", "FILE", "also write the scores as JSON",
@@ -121,10 +130,14 @@ int main(int argc, char** argv) {
                  [&] { o.validation = true; });
         if (!cli.parse(argc, argv)) return 0;
         if (o.scenes.empty()) o.scenes = truth::scene_names(o.kit);
-        if (o.scenes.empty()) eng::fail("lpv_score: the kit {} has no scenes", o.kit.string());
+        if (o.scenes.empty()) eng::fail("the kit {} has no scenes", o.kit.string());
         if (o.cell_sweep && !o.images.empty()) {
-            eng::fail("lpv_score: --cell-sweep renders, --images scores what is given; use one");
+            eng::fail("--cell-sweep renders, --images scores what is given; use one");
         }
+        // Before any rendering: a run of minutes must not end on an unwritable path.
+        samples::prepare_folder(o.out, "--out");
+        if (!o.json.empty()) samples::prepare_file(o.json, "--json");
+        for (const std::string& name : o.scenes) load(o, name);
 
         eng::vk::ContextDesc desc;
         desc.app_name = "lpv_score";
@@ -149,13 +162,14 @@ int main(int argc, char** argv) {
                 }
                 t.indirect = t.indirect2;
             } else if (o.render.lpv.bounces > 2) {
-                eng::fail("lpv_score: the kit has truths of one and two bounces, not {}",
+                eng::fail("--bounces {}: the kit has truths of one and two bounces only",
                           o.render.lpv.bounces);
             }
             const eng::scene::Scene scene = eng::scene::load_gltf(t.gltf);
             if (scene.cameras.empty() || scene.lights.empty()) {
-                eng::fail("lpv_score: {} needs a camera and a sun", t.gltf.string());
+                eng::fail("{} needs a camera and a sun", t.gltf.string());
             }
+            samples::check_cell_size(o.render, scene);
             samples::Renderer renderer(context, scene);
             renderer.settings = o.render;
             renderer.settings.width = t.width();
@@ -166,10 +180,15 @@ int main(int argc, char** argv) {
             }
             if (t.glossy) renderer.settings.lpv.glossy = true;  // metals: scored with reflections
             renderer.render(scene.cameras[0], scene.lights[0], {"indirect", "direct"});
+            samples::check_finite_layers(renderer, {"indirect", "direct"});
             const eng::img::Image ours =
                 o.images.empty() ? renderer.layer("indirect")
                                  : eng::img::read_exr(o.images / (t.name + ".indirect.exr"));
             const truth::Score s = truth::score(ours, t);
+            if (s.nonfinite > 0) {  // --images: another renderer's
+                eng::fail("{}: {} pixels of {} are NaN or infinite; nothing to score", t.name,
+                          s.nonfinite, (o.images / (t.name + ".indirect.exr")).string());
+            }
             // The direct light is scored too: it tells whether our frame lines up with the
             // truth's at all (camera, units), before anything is read into the indirect numbers.
             const truth::Score d = truth::score(renderer.layer("direct"), [&] {
@@ -206,6 +225,7 @@ int main(int argc, char** argv) {
                     factors.push_back(std::round(100.0 * f) / 100.0);
                     renderer.settings.lpv.cell_size = f * cell;
                     renderer.render(scene.cameras[0], scene.lights[0], {"indirect"});
+                    samples::check_finite_layers(renderer, {"indirect"});
                     const truth::Score k = truth::score(renderer.layer("indirect"), t);
                     energy.push_back(k.energy);
                     correlation.push_back(k.correlation);
@@ -236,16 +256,16 @@ int main(int argc, char** argv) {
             }
             all[t.name] = j;
         }
-        if (all.empty()) eng::fail("lpv_score: no scene was scored");
+        if (all.empty()) eng::fail("no scene was scored");
         fmt::print("images: {}\n", o.out.string());
         if (!o.json.empty()) {
             std::ofstream f(o.json);
-            if (!f) eng::fail("lpv_score: cannot write {}", o.json.string());
+            if (!f) eng::fail("--json {}: cannot be written", o.json.string());
             f << all.dump(2) << "\n";
         }
         return 0;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "lpv_score: %s\n", e.what());
+        std::fprintf(stderr, "lpv_score: error: %s\n", e.what());
         return 1;
     }
 }

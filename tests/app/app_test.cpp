@@ -88,6 +88,21 @@ TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
         {"--layers final,final", {"--layers", "'final' is listed twice"}},
         {"--screenshot x.png", {"--screenshot", "needs a window"}},
         {"--propagator magic", {"propagator 'magic'", "compute-scatter-slots"}},
+        // A forgotten value is not taken from the next option.
+        {"--out --validation", {"option --out needs a value", "got the option '--validation'"}},
+        {"--layers ''", {"option --layers needs a value", "got ''"}},
+        {"--layers final,,ldr", {"--layers", "an empty item"}},
+        {"--layers none,final", {"'none' cannot be listed with others"}},
+        // Numbers out of range say so, whatever their size or sign.
+        {"--width -1", {"--width = -1 is out of range"}},
+        {"--fov 1e40", {"--fov = 1e40 is out of range"}},
+        {"--grid 99999999999999999999999", {"--grid", "is out of range"}},
+        {"--fov nan", {"--fov expects a finite number"}},
+        {"--camera 1,2,3,4,5,6,", {"--camera expects 6 comma-separated numbers"}},
+        {"--sun 91,0", {"--sun", "90 is the zenith"}},
+        {"--gi off --layers indirect", {"--layers indirect", "--gi off"}},
+        {"--cell-size 50", {"--cell-size 50", "under 2 cells", "leave the option out"}},
+        {"--sky-light on --sky-radiance 1e6,0,0", {"--sky-radiance 1e6,0,0", "16-bit"}},
     };
     for (const auto& c : cases) {
         const ProcessResult r = run_command(run + c.arguments);
@@ -100,6 +115,68 @@ TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
         // Refused up front: nothing rendered, not even the device opened.
         EXPECT_EQ(r.output.find("frame 1/"), std::string::npos) << c.arguments << r.output;
     }
+}
+
+TEST(App, CellsTooFineForTheSceneAreWarnedOf) {
+    // Four cascades of 32 cells of 0.5 mm cover 12.8 cm; the built-in Cornell box is 57 cm across.
+    const ProcessResult r = run_command(std::string(LPV_SCENES_EXE) +
+                                        " --headless --scene cornell --width 32 --height 24" +
+                                        " --frames 1 --layers none --cell-size 0.0005");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: --cell-size 0.0005: the coarsest cascade is 0.128 m wide"),
+              std::string::npos)
+        << r.output;
+}
+
+TEST(App, AFrameThatOverflowsItsTargetsIsAnErrorThatSaysWhatToLower) {
+    // The brightest sun allowed and ten times the indirect light: the frame's f16 layers overflow.
+    const ProcessResult r = run_command(
+        std::string(LPV_SCENES_EXE) +
+        " --headless --width 64 --height 48 --frames 1 --layers indirect --sun-irradiance 100000"
+        " --gi-intensity 10 --out " +
+        (output_dir() / "overflow").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    for (const char* text : {"NaN or infinite pixels in indirect", "16-bit", "--gi-intensity"}) {
+        EXPECT_NE(r.output.find(text), std::string::npos) << "missing '" << text << "' in:\n"
+                                                          << r.output;
+    }
+}
+
+TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
+    const auto dir = output_dir() / "score_bad";
+    std::filesystem::create_directories(dir);
+    const std::string file = (dir / "a_file").string();
+    std::ofstream(file) << "x";
+    const std::string run = std::string(LPV_SCORE_EXE) + " --scenes cornell --rsm 16 --grid 16 ";
+    const struct {
+        std::string arguments;
+        std::vector<std::string> expected;
+    } cases[] = {
+        {"--out /proc/x", {"--out /proc/x", "cannot create the folder"}},
+        {"--json " + dir.string(), {"--json", "is a folder, not a file"}},
+        {"--json " + dir.string() + "/missing/x.json", {"--json", "does not exist"}},
+        {"--scenes nosuch", {"--scenes nosuch: no such scene in the kit", "cornell", "town"}},
+        {"--scenes " + file, {"is a file; give a kit scene's name"}},
+        {"--scenes " + dir.string(), {"holds neither a kit scene"}},
+        {"--scenes cornell,cornell", {"--scenes: 'cornell' is listed twice"}},
+        {"--scenes ''", {"option --scenes needs a value"}},
+    };
+    for (const auto& c : cases) {
+        const ProcessResult r = run_command(run + c.arguments);
+        EXPECT_EQ(r.status, 1) << c.arguments << ":\n" << r.output;
+        EXPECT_EQ(r.output.find("lpv_score: lpv_score"), std::string::npos) << r.output;
+        for (const std::string& text : c.expected) {
+            EXPECT_NE(r.output.find(text), std::string::npos)
+                << c.arguments << ": missing '" << text << "' in:\n"
+                << r.output;
+        }
+        EXPECT_EQ(r.output.find("device:"), std::string::npos) << c.arguments << r.output;
+    }
+    // A frame that overflows is an error, not NaN scores and success.
+    const ProcessResult nan =
+        run_command(run + "--gi-intensity 1000000 --out " + (dir / "images").string());
+    EXPECT_EQ(nan.status, 1) << nan.output;
+    EXPECT_NE(nan.output.find("NaN or infinite pixels"), std::string::npos) << nan.output;
 }
 
 TEST(App, TheLoadersWarningsArePrinted) {

@@ -575,17 +575,14 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);
     u.fog = glm::vec4(settings.fog, f->volume_scale, 0.0f, 0.0f);
     if (settings.sky_light) {
-        // An open floor under the brightest sky allowed gets the brightest sun's irradiance
-        // (eng::scene::kMaxIrradiance): what the 16-bit float frame holds.
         const glm::vec3 sky = inputs.sky_radiance;
-        const float max_radiance = eng::scene::kMaxIrradiance / 3.14159265f;
         if (!std::isfinite(sky.r) || !std::isfinite(sky.g) || !std::isfinite(sky.b) ||
             std::min({sky.r, sky.g, sky.b}) < 0.0f ||
-            std::max({sky.r, sky.g, sky.b}) > max_radiance) {
+            std::max({sky.r, sky.g, sky.b}) > kMaxSkyRadiance) {
             eng::fail(
                 "LPV '{}': the sky's radiance ({}, {}, {}) W/(m^2 sr) must be finite, not "
-                "negative and at most {:.0f} (FrameInputs::sky_radiance)",
-                instance_.name, sky.r, sky.g, sky.b, max_radiance);
+                "negative and at most {} (FrameInputs::sky_radiance, lpv::kMaxSkyRadiance)",
+                instance_.name, sky.r, sky.g, sky.b, kMaxSkyRadiance);
         }
         u.sky = glm::vec4(sky / f->volume_scale, 0.0f);
         f->sky = sky_uniforms(f->cascades, bounds, settings.grid);

@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "engine/util/error.hpp"
@@ -73,7 +77,17 @@ bool Cli::parse(int argc, char** argv) {
         if (!has_value) {
             if (i + 1 >= argc) eng::fail("option {} needs a value ({})", arg, entry->value_name);
             value = argv[++i];
+            // "--out --validation": the value was forgotten, not a folder named --validation.
+            // A value that really starts with "--" can be given as --out=--name.
+            if (value.rfind("--", 0) == 0) {
+                eng::fail(
+                    "option {} needs a value ({}), got the option '{}' (write {}=VALUE "
+                    "for a value that starts with --)",
+                    arg, entry->value_name, value, arg);
+            }
         }
+        if (value.empty())
+            eng::fail("option {} needs a value ({}), got ''", arg, entry->value_name);
         entry->apply(value);
     }
     return true;
@@ -83,7 +97,14 @@ uint32_t Cli::to_uint(const std::string& option, const std::string& value, uint3
                       uint32_t max) {
     uint64_t v = 0;
     const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-    if (ec != std::errc() || end != value.data() + value.size()) {
+    const bool whole = end == value.data() + value.size();
+    // A negative or too large whole number is a number out of range, not "not a number".
+    const bool negative = value.size() > 1 && value[0] == '-' &&
+                          value.find_first_not_of("0123456789", 1) == std::string::npos;
+    if (negative || (whole && ec == std::errc::result_out_of_range)) {
+        eng::fail("{} = {} is out of range [{}, {}]", option, value, min, max);
+    }
+    if (ec != std::errc() || !whole) {
         eng::fail("{} expects a whole number, got '{}'", option, value);
     }
     if (v < min || v > max) eng::fail("{} = {} is out of range [{}, {}]", option, value, min, max);
@@ -91,13 +112,20 @@ uint32_t Cli::to_uint(const std::string& option, const std::string& value, uint3
 }
 
 float Cli::to_float(const std::string& option, const std::string& value, float min, float max) {
-    std::istringstream in(value);
-    float v = 0;
-    in >> v;
-    if (!in || !in.eof() || !std::isfinite(v))
-        eng::fail("{} expects a number, got '{}'", option, value);
-    if (v < min || v > max) eng::fail("{} = {} is out of range [{}, {}]", option, value, min, max);
-    return v;
+    // Parsed as a double, so that 1e40 is a number out of range rather than not a number.
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(value.c_str(), &end);
+    const bool whole = !value.empty() && !std::isspace(static_cast<unsigned char>(value[0])) &&
+                       end == value.c_str() + value.size();
+    if (!whole) eng::fail("{} expects a number, got '{}'", option, value);
+    if (std::isnan(v) || (std::isinf(v) && errno != ERANGE)) {
+        eng::fail("{} expects a finite number, got '{}'", option, value);
+    }
+    if (!(v >= double(min) && v <= double(max))) {
+        eng::fail("{} = {} is out of range [{}, {}]", option, value, min, max);
+    }
+    return static_cast<float>(v);
 }
 
 std::vector<float> Cli::to_floats(const std::string& option, const std::string& value,
@@ -106,16 +134,39 @@ std::vector<float> Cli::to_floats(const std::string& option, const std::string& 
     std::stringstream in(value);
     std::string part;
     while (std::getline(in, part, ',')) out.push_back(to_float(option, part, -1e9f, 1e9f));
-    if (out.size() != count) {
+    // getline drops a trailing empty field: "1,2,3," is as wrong as ",1,2,3".
+    if (out.size() != count || (!value.empty() && value.back() == ',')) {
         eng::fail("{} expects {} comma-separated numbers, got '{}'", option, count, value);
     }
     return out;
 }
 
-bool Cli::to_bool(const std::string& option, const std::string& value) {
+bool Cli::to_bool(const std::string& option, const std::string& raw) {
+    std::string value = raw;
+    for (char& c : value) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (value == "on" || value == "1" || value == "true" || value == "yes") return true;
     if (value == "off" || value == "0" || value == "false" || value == "no") return false;
-    eng::fail("{} expects on or off, got '{}'", option, value);
+    eng::fail("{} expects on or off, got '{}'", option, raw);
+}
+
+std::vector<std::string> Cli::to_list(const std::string& option, const std::string& value) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (true) {
+        const size_t comma = value.find(',', start);
+        std::string item =
+            value.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (item.empty()) {
+            eng::fail("{} '{}': an empty item in the comma-separated list", option, value);
+        }
+        if (std::find(out.begin(), out.end(), item) != out.end()) {
+            eng::fail("{}: '{}' is listed twice", option, item);
+        }
+        out.push_back(std::move(item));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
 }
 
 }  // namespace samples

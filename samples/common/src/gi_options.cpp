@@ -1,10 +1,13 @@
 #include "samples/gi_options.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <initializer_list>
 #include <string>
 #include <utility>
 
 #include "engine/util/error.hpp"
+#include "lpv/cascades.hpp"
 
 namespace samples {
 
@@ -92,8 +95,16 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "the sky's radiance in W/(m^2 sr) (with --sky-light on) [pale blue, 0.05x the "
                "sun's irradiance]",
                [&](const std::string& v) {
-                   // The range is checked where the frame is set up (FrameInputs::sky_radiance).
                    const std::vector<float> c = Cli::to_floats("--sky-radiance", v, 3);
+                   for (const float x : c) {
+                       if (!(x >= 0.0f && x <= lpv::kMaxSkyRadiance)) {
+                           eng::fail(
+                               "--sky-radiance {}: each channel must be in [0, {}] W/(m^2 sr) "
+                               "(an open floor under that sky gets the brightest sun's "
+                               "irradiance, which the 16-bit frame holds)",
+                               v, lpv::kMaxSkyRadiance);
+                       }
+                   }
                    r.sky_radiance = glm::vec3(c[0], c[1], c[2]);
                });
     cli.option("--fog", "DENSITY",
@@ -125,6 +136,29 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
                "adds of compute injection, voxelization and scatter: float atomics where the "
                "device has them, or fixed point [auto]",
                [&](const std::string& v) { r.lpv.atomics = lpv::parse_atomics(v); });
+}
+
+void check_cell_size(const RenderSettings& render, const eng::scene::Scene& scene) {
+    const float cell = render.lpv.cell_size;
+    if (!(cell > 0.0f)) return;  // the scene's own
+    const eng::scene::Bounds bounds = scene.bounds();
+    const glm::vec3 size = bounds.size();
+    const float across = std::max({size.x, size.y, size.z});
+    if (cell * 2.0f > across) {
+        eng::fail(
+            "--cell-size {}: the scene is {:.3g} m across, under 2 cells, and the LPV cannot "
+            "move light within it; choose at most {:.3g}, or leave the option out for the "
+            "scene's own ({:.3g} m)",
+            cell, across, 0.5f * across, lpv::auto_cell_size(bounds, lpv::robust_bounds(scene)));
+    }
+    const float coarsest = cell * float(1u << (render.lpv.cascades - 1)) * float(render.lpv.grid);
+    if (coarsest < across) {
+        std::fprintf(stderr,
+                     "warning: --cell-size %g: the coarsest cascade is %.3g m wide around the "
+                     "camera and the scene %.3g m across: what lies beyond it gets no indirect "
+                     "light\n",
+                     double(cell), double(coarsest), double(across));
+    }
 }
 
 }  // namespace samples

@@ -42,9 +42,8 @@ void prepare_file(const fs::path& file, const std::string& option) {
     if (!out) eng::fail("{} {}: cannot be written", option, file.string());
 }
 
-std::vector<std::string> non_finite_layers(const Renderer& renderer,
-                                           const std::vector<std::string>& layers) {
-    std::vector<std::string> bad;
+void check_finite_layers(const Renderer& renderer, const std::vector<std::string>& layers) {
+    std::string bad;
     for (const std::string& layer : layers) {
         const eng::img::Image image = renderer.layer(layer);
         size_t count = 0;
@@ -54,9 +53,14 @@ std::vector<std::string> non_finite_layers(const Renderer& renderer,
                 ++count;
             }
         }
-        if (count > 0) bad.push_back(fmt::format("{} ({} pixels)", layer, count));
+        if (count > 0)
+            bad += fmt::format("{}{} ({} pixels)", bad.empty() ? "" : ", ", layer, count);
     }
-    return bad;
+    if (bad.empty()) return;
+    eng::fail(
+        "the frame has NaN or infinite pixels in {}: its light overflowed the 16-bit float "
+        "targets (largest 65504); lower --sun-irradiance, --gi-intensity or --sky-radiance",
+        bad);
 }
 
 eng::img::PngOptions png_options(const std::string& layer, const direct::ToneMapSettings& t) {

@@ -25,6 +25,15 @@ eng::scene::Scene load_scene(const std::string& name, const eng::scene::LoadOpti
         for (const std::string& w : scene.warnings) {
             std::fprintf(stderr, "warning: %s: %s\n", p.string().c_str(), w.c_str());
         }
+        // The loader keeps Material::emissive for a host's renderer; this one does not draw it.
+        for (const eng::scene::Material& m : scene.materials) {
+            if (m.emissive != glm::vec3(0.0f)) {
+                std::fprintf(stderr,
+                             "warning: %s: material '%s' is emissive; these samples do not draw "
+                             "emission (the scene is lit by its sun only)\n",
+                             p.string().c_str(), m.name.c_str());
+            }
+        }
         return scene;
     }
     return eng::scene::make_builtin_scene(name);  // throws, listing the built-in names

@@ -73,25 +73,35 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
     std::ifstream in(info_path);
     if (!in) eng::fail("truth kit: {} is missing; {}", info_path.string(), kRegenerate);
     nlohmann::json info;
+    // The field being read, for the error: nlohmann's own message names no field.
+    std::string field = "the file";
+    const auto at = [&](const std::string& pointer) -> const nlohmann::json& {
+        field = pointer;
+        return info.at(nlohmann::json::json_pointer(pointer));
+    };
     try {
         info = nlohmann::json::parse(in);
-        for (const auto& [region, id] : info.at("regions").items())
+        for (const auto& [region, id] : at("/regions").items()) {
+            field = "/regions/" + region;
             s.regions[region] = id.get<int>();
-        for (const auto& [group, list] : info.at("groups").items()) {
+        }
+        for (const auto& [group, list] : at("/groups").items()) {
+            field = "/groups/" + group;
             s.groups[group] = list.get<std::vector<std::string>>();
         }
-        s.sun_irradiance = info.at("sun").at("irradiance_W_per_m2").get<float>();
+        s.sun_irradiance = at("/sun/irradiance_W_per_m2").get<float>();
         if (info.contains("sky") && !info.at("sky").is_null()) {
-            const auto c = info.at("sky").at("radiance_W_per_m2_sr").get<std::vector<float>>();
+            const auto c = at("/sky/radiance_W_per_m2_sr").get<std::vector<float>>();
             if (c.size() != 3)
                 eng::fail("truth kit: {}: sky radiance needs 3 channels", info_path.string());
             s.sky = glm::vec3(c[0], c[1], c[2]);
         }
+        field = "/glossy";
         s.glossy = info.value("glossy", false);
-        s.gltf = s.folder / info.at("files").at("gltf").get<std::string>();
+        s.gltf = s.folder / at("/files/gltf").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
-        eng::fail("truth kit: {} is not a valid scene description ({}); {}", info_path.string(),
-                  e.what(), kRegenerate);
+        eng::fail("truth kit: {} is not a valid scene description: at {}, {}; {}",
+                  info_path.string(), field, e.what(), kRegenerate);
     }
     if (!fs::is_regular_file(s.gltf)) {
         eng::fail("truth kit: {} is missing; {}", s.gltf.string(), kRegenerate);

@@ -67,6 +67,10 @@
 namespace lpv {
 
 inline constexpr const char* kDefaultInstance = "lpv";
+// The brightest sky FrameInputs::sky_radiance may have, W/(m^2 sr): an open floor under it gets
+// the brightest sun's irradiance (eng::scene::kMaxIrradiance, pi times this), which the 16-bit
+// float frame holds.
+inline constexpr float kMaxSkyRadiance = eng::scene::kMaxIrradiance / 3.14159265f;
 
 // The node and blackboard names of one GI instance: "<instance>.rsm", "<instance>.rsm.flux", ...
 struct Names {
@@ -129,7 +133,7 @@ struct FrameInputs {
     eng::scene::CameraMatrices camera;
     eng::scene::DirectionalLight sun;
     // Radiance of a uniform sky, W/(m^2 sr) per channel: what Settings::sky_light lights with.
-    // Read by the resolve only: changing it rebuilds nothing.
+    // Read by the resolve only: changing it rebuilds nothing. At most kMaxSkyRadiance.
     glm::vec3 sky_radiance{0.0f};
     VkExtent2D resolution{0, 0};  // of the G-buffer
     // Cascade placement; empty: centred on the camera (tests place them explicitly).

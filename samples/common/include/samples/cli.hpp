@@ -30,6 +30,8 @@ public:
     static std::vector<float> to_floats(const std::string& option, const std::string& value,
                                         size_t count);
     static bool to_bool(const std::string& option, const std::string& value);
+    // A comma-separated list: no empty item, none twice.
+    static std::vector<std::string> to_list(const std::string& option, const std::string& value);
 
 private:
     struct Entry {

@@ -26,10 +26,9 @@ std::vector<WrittenFile> write_layers(const Renderer& renderer,
 void prepare_folder(const std::filesystem::path& folder, const std::string& option);
 void prepare_file(const std::filesystem::path& file, const std::string& option);
 
-// The layers in `layers` that hold NaN or infinite pixels, as "layer (N pixels)": a frame that
-// overflowed must not pass as an image.
-std::vector<std::string> non_finite_layers(const Renderer& renderer,
-                                           const std::vector<std::string>& layers);
+// Throws eng::Error naming the layers in `layers` that hold NaN or infinite pixels ("layer (N
+// pixels)") and what overflows them: a frame that overflowed must not pass as an image.
+void check_finite_layers(const Renderer& renderer, const std::vector<std::string>& layers);
 
 // PNG encoding of a layer given the frame's tone mapping.
 eng::img::PngOptions png_options(const std::string& layer, const direct::ToneMapSettings& tonemap);
