@@ -256,6 +256,21 @@ TEST(GltfHostile, UrisMayNotLeaveTheAssetsFolder) {
     EXPECT_CONTAINS(load_error(gltf), "outside the asset's folder");
 }
 
+TEST(GltfHostile, AUrlIsRefusedAsAUrlNotAMissingFile) {
+    const fs::path dir = temp_dir();
+    GltfWriter w = triangle();
+    const std::string rest = mesh_json() + "," + kOneNode;
+    for (const char* uri : {"http://example.com/x.bin", "file:///etc/passwd"}) {
+        const fs::path gltf = dir / "url.gltf";
+        eng::test::write_text(gltf, w.json(rest, uri));
+        const std::string e = load_error(gltf);
+        EXPECT_CONTAINS(e, std::string("the URI '") + uri + "' is a URL") << e;
+        LoadOptions allow;  // not even with external files allowed
+        allow.allow_external_uris = true;
+        EXPECT_CONTAINS(error_of([&] { eng::scene::load_gltf(gltf, allow); }), "is a URL");
+    }
+}
+
 TEST(GltfHostile, TheWorkingDirectoryIsNotSearchedForAMissingFile) {
     // tinygltf retries a URI from the working directory; the loader must not.
     const fs::path dir = temp_dir();

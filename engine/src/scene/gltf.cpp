@@ -156,6 +156,20 @@ struct UriReader {
         const std::string uri =
             path.starts_with(self.base_dir + "/") ? path.substr(self.base_dir.size() + 1) : path;
         const fs::path file(path);
+        // tinygltf joins a URL to the folder like a relative path ("<folder>/http://...").
+        if (const size_t scheme = uri.find("://");
+            scheme != std::string::npos && scheme > 0 &&
+            std::all_of(uri.begin(), uri.begin() + long(scheme), [](char c) {
+                return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' ||
+                       c == '.';
+            })) {
+            self.fatal = fmt::format(
+                "the URI '{}' is a URL; only files next to the asset (relative paths) and data: "
+                "URIs are supported",
+                uri);
+            *err = *self.fatal;
+            return false;
+        }
         if (!self.allow_external) {
             std::error_code ec;
             fs::path resolved = fs::weakly_canonical(file, ec);
