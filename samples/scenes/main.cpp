@@ -589,6 +589,8 @@ int main(int argc, char** argv) {
         Options o;
         Cli cli = make_cli(o);
         if (!cli.parse(argc, argv)) return 0;
+        cli.exclusive("--headless", "--window");
+        cli.exclusive("--sun", "--sun-dir");
         if (o.list_devices) {
             list_devices();
             return 0;
@@ -603,6 +605,11 @@ int main(int argc, char** argv) {
         const bool window = o.mode == Mode::Window ||
                             (o.mode == Mode::Auto && eng::platform::Window::display_available());
         check_options(o, window);
+        // In a window the sky light can be turned on later (L); headless, the radiance is lost.
+        if (!window && cli.given("--sky-radiance") && !o.render.lpv.sky_light) {
+            eng::fail(
+                "--sky-radiance sets the sky light's radiance, which is off; add --sky-light on");
+        }
         eng::scene::LoadOptions load;
         load.allow_external_uris = o.allow_external_uris;
         eng::scene::Scene scene = samples::load_scene(o.scene, load);

@@ -101,6 +101,9 @@ TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
         {"--camera 1,2,3,4,5,6,", {"--camera expects 6 comma-separated numbers"}},
         {"--sun 91,0", {"--sun", "90 is the zenith"}},
         {"--gi off --layers indirect", {"--layers indirect", "--gi off"}},
+        {"--sun 30,0 --sun-dir 0,-1,0", {"--sun and --sun-dir cannot both be given"}},
+        {"--window", {"--headless and --window cannot both be given"}},
+        {"--sky-radiance 1,1,1", {"--sky-radiance", "add --sky-light on"}},
         {"--cell-size 50", {"--cell-size 50", "under 2 cells", "leave the option out"}},
         {"--sky-light on --sky-radiance 1e6,0,0", {"--sky-radiance 1e6,0,0", "16-bit"}},
     };

@@ -51,6 +51,7 @@ std::string Cli::help() const {
 }
 
 bool Cli::parse(int argc, char** argv) {
+    given_.clear();
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
         std::string value;
@@ -69,6 +70,7 @@ bool Cli::parse(int argc, char** argv) {
             if (!e.is_section && e.name == arg) entry = &e;
         }
         if (!entry) eng::fail("unknown option '{}' (see --help)", arg);
+        given_.push_back(arg);
         if (entry->is_flag) {
             if (has_value) eng::fail("option {} takes no value", arg);
             entry->apply("");
@@ -91,6 +93,14 @@ bool Cli::parse(int argc, char** argv) {
         entry->apply(value);
     }
     return true;
+}
+
+bool Cli::given(const std::string& name) const {
+    return std::find(given_.begin(), given_.end(), name) != given_.end();
+}
+
+void Cli::exclusive(const std::string& a, const std::string& b) const {
+    if (given(a) && given(b)) eng::fail("{} and {} cannot both be given; choose one", a, b);
 }
 
 uint32_t Cli::to_uint(const std::string& option, const std::string& value, uint32_t min,

@@ -20,6 +20,10 @@ public:
 
     // Returns false when --help was given (help printed). Throws eng::Error on a bad option.
     bool parse(int argc, char** argv);
+    // Whether the last parse met option `name`.
+    bool given(const std::string& name) const;
+    // Throws eng::Error where both options were given: they say the same thing two ways.
+    void exclusive(const std::string& a, const std::string& b) const;
     std::string help() const;
 
     // Value parsers that name the option in their errors.
@@ -42,6 +46,7 @@ private:
     };
     std::string program_, summary_;
     std::vector<Entry> entries_;
+    std::vector<std::string> given_;
 };
 
 }  // namespace samples
