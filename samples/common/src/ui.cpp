@@ -17,7 +17,10 @@ void TimingHistory::add(const std::vector<NodeTime>& timings) {
         }
     }
     // Every node seen gets this frame's time (0 where it did not run).
-    for (auto& [name, v] : times_) {
+    for (auto& entry : times_) {
+        // Not a structured binding: clang before 16 cannot capture one in a lambda.
+        const std::string& name = entry.first;
+        std::vector<float>& v = entry.second;
         const auto it = std::find_if(timings.begin(), timings.end(),
                                      [&](const NodeTime& t) { return t.name == name; });
         v.push_back(it == timings.end() ? 0.0f : float(it->ms));
