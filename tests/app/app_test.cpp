@@ -65,6 +65,16 @@ TEST(App, BadInputGetsAClearError) {
         run_command(std::string(LPV_SCENES_EXE) + " --headless --scene sponza");
     EXPECT_EQ(name.status, 1);
     EXPECT_NE(name.output.find("atrium"), std::string::npos) << name.output;
+    // A blackboard image that the frame does not make: the error lists those it does.
+    const ProcessResult layer =
+        run_command(std::string(LPV_SCENES_EXE) +
+                    " --headless --scene cornell --width 32 --height 24 --frames 1 --out " +
+                    (output_dir() / "no_layer").string() + " --layers lpv.nothere");
+    EXPECT_EQ(layer.status, 1);
+    for (const char* text : {"layer 'lpv.nothere'", "its blackboard has:", "lpv.rsm.flux"}) {
+        EXPECT_NE(layer.output.find(text), std::string::npos) << "missing '" << text << "' in:\n"
+                                                              << layer.output;
+    }
 }
 
 TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {

@@ -153,8 +153,12 @@ void Renderer::render(const eng::scene::Camera& camera, const eng::scene::Direct
     for (const std::string& layer : capture) {
         const char* resource = layer_resource(layer);
         if (!graph->blackboard().has(resource)) {
-            eng::fail("layer '{}' ({}) is not produced by this frame (is GI off?)", layer,
-                      resource);
+            std::string names;
+            for (const std::string& n : graph->blackboard().names()) {
+                names += (names.empty() ? "" : ", ") + n;
+            }
+            eng::fail("layer '{}' ({}) is not produced by this frame{}; its blackboard has: {}",
+                      layer, resource, settings.gi ? "" : " (the GI is off)", names);
         }
         const eng::rg::ImageHandle h = graph->blackboard().image(resource);
         const eng::rg::ImageInfo& info = graph->resource(h.index).image;
