@@ -56,6 +56,23 @@ TEST(Context, TheDeviceCanBeChosenByEnvironment) {
     EXPECT_NE(m.find("no-such-gpu-9000"), std::string::npos) << m;
 }
 
+TEST(Context, AnUnreadableValidationSwitchIsAnError) {
+    // ENGINE_VALIDATION=maybe used to mean on; now only the usual spellings mean anything.
+    const char* before = std::getenv("ENGINE_VALIDATION");
+    const std::string saved = before ? before : "";
+    ::setenv("ENGINE_VALIDATION", "maybe", 1);
+    const std::string m = error_of([] { vk::Context c(vk::ContextDesc{}); });
+    ::setenv("ENGINE_VALIDATION", "OFF", 1);
+    EXPECT_FALSE(vk::Context(vk::ContextDesc{}).validation_enabled());
+    if (before) {
+        ::setenv("ENGINE_VALIDATION", saved.c_str(), 1);
+    } else {
+        ::unsetenv("ENGINE_VALIDATION");
+    }
+    EXPECT_NE(m.find("ENGINE_VALIDATION=maybe"), std::string::npos) << m;
+    EXPECT_NE(m.find("expected 1 or 0"), std::string::npos) << m;
+}
+
 TEST(Context, AMissingRequirementIsNamed) {
     vk::ContextDesc desc;
     desc.requirements.require_extension("VK_NV_imaginary_extension");

@@ -55,9 +55,15 @@ void pin_vulkan_libraries_for_leak_checks() {
 #endif
 }
 
+// An on/off environment variable: unset or empty is off; anything but the usual spellings is an
+// error (ENGINE_VALIDATION=maybe must not quietly mean on).
 bool env_flag(const char* name) {
     const char* v = std::getenv(name);
-    return v && *v && std::strcmp(v, "0") != 0 && lower(v) != "off" && lower(v) != "false";
+    if (!v || !*v) return false;
+    const std::string s = lower(v);
+    if (s == "1" || s == "on" || s == "true" || s == "yes") return true;
+    if (s == "0" || s == "off" || s == "false" || s == "no") return false;
+    fail("{}={}: expected 1 or 0 (on/off, true/false, yes/no)", name, v);
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
