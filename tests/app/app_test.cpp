@@ -31,6 +31,35 @@ ProcessResult run_command(const std::string& command) {
     return r;
 }
 
+// Expects `output` to hold every one of `texts`.
+void expect_all(const ProcessResult& r, const std::vector<std::string>& texts,
+                const std::string& what) {
+    for (const std::string& text : texts) {
+        EXPECT_NE(r.output.find(text), std::string::npos)
+            << what << ": missing '" << text << "' in:\n"
+            << r.output;
+    }
+}
+
+// A command line refused (status 1) with an error holding the expected words, before the
+// program opens a device: its output has none of `not_before`.
+struct Refusal {
+    std::string arguments;
+    std::vector<std::string> expected;
+};
+
+void expect_refused(const std::string& run, const std::vector<Refusal>& cases,
+                    const std::vector<std::string>& not_before) {
+    for (const Refusal& c : cases) {
+        const ProcessResult r = run_command(run + c.arguments);
+        EXPECT_EQ(r.status, 1) << c.arguments << ":\n" << r.output;
+        expect_all(r, c.expected, c.arguments);
+        for (const std::string& text : not_before) {
+            EXPECT_EQ(r.output.find(text), std::string::npos) << c.arguments << r.output;
+        }
+    }
+}
+
 TEST(App, HeadlessRunWritesImagesAndPrintsNodeTimings) {
     const auto out = output_dir() / "headless";
     std::filesystem::remove_all(out);
@@ -71,10 +100,7 @@ TEST(App, BadInputGetsAClearError) {
                     " --headless --scene cornell --width 32 --height 24 --frames 1 --out " +
                     (output_dir() / "no_layer").string() + " --layers lpv.nothere");
     EXPECT_EQ(layer.status, 1);
-    for (const char* text : {"layer 'lpv.nothere'", "its blackboard has:", "lpv.rsm.flux"}) {
-        EXPECT_NE(layer.output.find(text), std::string::npos) << "missing '" << text << "' in:\n"
-                                                              << layer.output;
-    }
+    expect_all(layer, {"layer 'lpv.nothere'", "its blackboard has:", "lpv.rsm.flux"}, "a layer");
 }
 
 TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
@@ -84,50 +110,40 @@ TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
     const std::string file = (dir / "a_file").string();
     std::ofstream(file) << "x";
     const std::string run = std::string(LPV_SCENES_EXE) + " --headless --scene cornell ";
-    const struct {
-        std::string arguments;
-        std::vector<std::string> expected;
-    } cases[] = {
-        {"--sun -90,0", {"--sun", "below the horizon"}},
-        {"--sun-dir 0,1,0", {"--sun-dir", "upwards"}},
-        {"--sun-irradiance 1e7", {"--sun-irradiance", "out of range"}},
-        {"--out " + file, {"--out " + file, "is a file, not a folder"}},
-        {"--out /proc/lpv_out", {"--out /proc/lpv_out", "cannot create the folder"}},
-        {"--graph-dot /proc/x.dot", {"--graph-dot /proc/x.dot", "cannot be written"}},
-        {"--graph-dot " + dir.string() + "/missing/x.dot", {"--graph-dot", "does not exist"}},
-        {"--layers final,final", {"--layers", "'final' is listed twice"}},
-        {"--screenshot x.png", {"--screenshot", "needs a window"}},
-        {"--propagator magic", {"propagator 'magic'", "compute-scatter-slots"}},
-        // A forgotten value is not taken from the next option.
-        {"--out --validation", {"option --out needs a value", "got the option '--validation'"}},
-        {"--layers ''", {"option --layers needs a value", "got ''"}},
-        {"--layers final,,ldr", {"--layers", "an empty item"}},
-        {"--layers none,final", {"'none' cannot be listed with others"}},
-        // Numbers out of range say so, whatever their size or sign.
-        {"--width -1", {"--width = -1 is out of range"}},
-        {"--fov 1e40", {"--fov = 1e40 is out of range"}},
-        {"--grid 99999999999999999999999", {"--grid", "is out of range"}},
-        {"--fov nan", {"--fov expects a finite number"}},
-        {"--camera 1,2,3,4,5,6,", {"--camera expects 6 comma-separated numbers"}},
-        {"--sun 91,0", {"--sun", "90 is the zenith"}},
-        {"--gi off --layers indirect", {"--layers indirect", "--gi off"}},
-        {"--sun 30,0 --sun-dir 0,-1,0", {"--sun and --sun-dir cannot both be given"}},
-        {"--window", {"--headless and --window cannot both be given"}},
-        {"--sky-radiance 1,1,1", {"--sky-radiance", "add --sky-light on"}},
-        {"--cell-size 50", {"--cell-size 50", "under 2 cells", "leave the option out"}},
-        {"--sky-light on --sky-radiance 1e6,0,0", {"--sky-radiance 1e6,0,0", "16-bit"}},
-    };
-    for (const auto& c : cases) {
-        const ProcessResult r = run_command(run + c.arguments);
-        EXPECT_EQ(r.status, 1) << c.arguments << ":\n" << r.output;
-        for (const std::string& text : c.expected) {
-            EXPECT_NE(r.output.find(text), std::string::npos)
-                << c.arguments << ": missing '" << text << "' in:\n"
-                << r.output;
-        }
-        // Refused up front: nothing rendered, not even the device opened.
-        EXPECT_EQ(r.output.find("frame 1/"), std::string::npos) << c.arguments << r.output;
-    }
+    // Refused up front: nothing rendered, not even the device opened.
+    expect_refused(
+        run,
+        {
+            {"--sun -90,0", {"--sun", "below the horizon"}},
+            {"--sun-dir 0,1,0", {"--sun-dir", "upwards"}},
+            {"--sun-irradiance 1e7", {"--sun-irradiance", "out of range"}},
+            {"--out " + file, {"--out " + file, "is a file, not a folder"}},
+            {"--out /proc/lpv_out", {"--out /proc/lpv_out", "cannot create the folder"}},
+            {"--graph-dot /proc/x.dot", {"--graph-dot /proc/x.dot", "cannot be written"}},
+            {"--graph-dot " + dir.string() + "/missing/x.dot", {"--graph-dot", "does not exist"}},
+            {"--layers final,final", {"--layers", "'final' is listed twice"}},
+            {"--screenshot x.png", {"--screenshot", "needs a window"}},
+            {"--propagator magic", {"propagator 'magic'", "compute-scatter-slots"}},
+            // A forgotten value is not taken from the next option.
+            {"--out --validation", {"option --out needs a value", "got the option '--validation'"}},
+            {"--layers ''", {"option --layers needs a value", "got ''"}},
+            {"--layers final,,ldr", {"--layers", "an empty item"}},
+            {"--layers none,final", {"'none' cannot be listed with others"}},
+            // Numbers out of range say so, whatever their size or sign.
+            {"--width -1", {"--width = -1 is out of range"}},
+            {"--fov 1e40", {"--fov = 1e40 is out of range"}},
+            {"--grid 99999999999999999999999", {"--grid", "is out of range"}},
+            {"--fov nan", {"--fov expects a finite number"}},
+            {"--camera 1,2,3,4,5,6,", {"--camera expects 6 comma-separated numbers"}},
+            {"--sun 91,0", {"--sun", "90 is the zenith"}},
+            {"--gi off --layers indirect", {"--layers indirect", "--gi off"}},
+            {"--sun 30,0 --sun-dir 0,-1,0", {"--sun and --sun-dir cannot both be given"}},
+            {"--window", {"--headless and --window cannot both be given"}},
+            {"--sky-radiance 1,1,1", {"--sky-radiance", "add --sky-light on"}},
+            {"--cell-size 50", {"--cell-size 50", "under 2 cells", "leave the option out"}},
+            {"--sky-light on --sky-radiance 1e6,0,0", {"--sky-radiance 1e6,0,0", "16-bit"}},
+        },
+        {"frame 1/"});
 }
 
 TEST(App, CellsTooFineForTheSceneAreWarnedOf) {
@@ -149,10 +165,7 @@ TEST(App, AFrameThatOverflowsItsTargetsIsAnErrorThatSaysWhatToLower) {
         " --gi-intensity 10 --out " +
         (output_dir() / "overflow").string());
     EXPECT_EQ(r.status, 1) << r.output;
-    for (const char* text : {"NaN or infinite pixels in indirect", "16-bit", "--gi-intensity"}) {
-        EXPECT_NE(r.output.find(text), std::string::npos) << "missing '" << text << "' in:\n"
-                                                          << r.output;
-    }
+    expect_all(r, {"NaN or infinite pixels in indirect", "16-bit", "--gi-intensity"}, "overflow");
 }
 
 TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
@@ -161,30 +174,20 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     const std::string file = (dir / "a_file").string();
     std::ofstream(file) << "x";
     const std::string run = std::string(LPV_SCORE_EXE) + " --scenes cornell --rsm 16 --grid 16 ";
-    const struct {
-        std::string arguments;
-        std::vector<std::string> expected;
-    } cases[] = {
-        {"--out /proc/x", {"--out /proc/x", "cannot create the folder"}},
-        {"--json " + dir.string(), {"--json", "is a folder, not a file"}},
-        {"--json " + dir.string() + "/missing/x.json", {"--json", "does not exist"}},
-        {"--scenes nosuch", {"--scenes nosuch: no such scene in the kit", "cornell", "town"}},
-        {"--scenes " + file, {"is a file; give a kit scene's name"}},
-        {"--scenes " + dir.string(), {"holds neither a kit scene"}},
-        {"--scenes cornell,cornell", {"--scenes: 'cornell' is listed twice"}},
-        {"--scenes ''", {"option --scenes needs a value"}},
-    };
-    for (const auto& c : cases) {
-        const ProcessResult r = run_command(run + c.arguments);
-        EXPECT_EQ(r.status, 1) << c.arguments << ":\n" << r.output;
-        EXPECT_EQ(r.output.find("lpv_score: lpv_score"), std::string::npos) << r.output;
-        for (const std::string& text : c.expected) {
-            EXPECT_NE(r.output.find(text), std::string::npos)
-                << c.arguments << ": missing '" << text << "' in:\n"
-                << r.output;
-        }
-        EXPECT_EQ(r.output.find("device:"), std::string::npos) << c.arguments << r.output;
-    }
+    // Before the device opens ("device: ..."), and with one program name, not two.
+    expect_refused(
+        run,
+        {
+            {"--out /proc/x", {"--out /proc/x", "cannot create the folder"}},
+            {"--json " + dir.string(), {"--json", "is a folder, not a file"}},
+            {"--json " + dir.string() + "/missing/x.json", {"--json", "does not exist"}},
+            {"--scenes nosuch", {"--scenes nosuch: no such scene in the kit", "cornell", "town"}},
+            {"--scenes " + file, {"is a file; give a kit scene's name"}},
+            {"--scenes " + dir.string(), {"holds neither a kit scene"}},
+            {"--scenes cornell,cornell", {"--scenes: 'cornell' is listed twice"}},
+            {"--scenes ''", {"option --scenes needs a value"}},
+        },
+        {"device:", "lpv_score: lpv_score"});
     // A frame that overflows is an error, not NaN scores and success.
     const ProcessResult nan =
         run_command(run + "--gi-intensity 1000000 --out " + (dir / "images").string());
