@@ -41,6 +41,21 @@ void expect_all(const ProcessResult& r, const std::vector<std::string>& texts,
     }
 }
 
+// A fresh folder under the test output, holding one file ("a_file"): output paths to refuse.
+struct Scratch {
+    std::filesystem::path dir;
+    std::string file;
+};
+
+Scratch scratch(const std::string& name) {
+    Scratch s{output_dir() / name, ""};
+    std::filesystem::remove_all(s.dir);
+    std::filesystem::create_directories(s.dir);
+    s.file = (s.dir / "a_file").string();
+    std::ofstream(s.file) << "x";
+    return s;
+}
+
 // A command line refused (status 1) with an error holding the expected words, before the
 // program opens a device: its output has none of `not_before`.
 struct Refusal {
@@ -104,11 +119,7 @@ TEST(App, BadInputGetsAClearError) {
 }
 
 TEST(App, BadOptionsAreRefusedBeforeTheFirstFrame) {
-    const auto dir = output_dir() / "bad_options";
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    const std::string file = (dir / "a_file").string();
-    std::ofstream(file) << "x";
+    const auto [dir, file] = scratch("bad_options");
     const std::string run = std::string(LPV_SCENES_EXE) + " --headless --scene cornell ";
     // Refused up front: nothing rendered, not even the device opened.
     expect_refused(
@@ -169,10 +180,7 @@ TEST(App, AFrameThatOverflowsItsTargetsIsAnErrorThatSaysWhatToLower) {
 }
 
 TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
-    const auto dir = output_dir() / "score_bad";
-    std::filesystem::create_directories(dir);
-    const std::string file = (dir / "a_file").string();
-    std::ofstream(file) << "x";
+    const auto [dir, file] = scratch("score_bad");
     const std::string run = std::string(LPV_SCORE_EXE) + " --scenes cornell --rsm 16 --grid 16 ";
     // Before the device opens ("device: ..."), and with one program name, not two.
     expect_refused(
