@@ -11,6 +11,10 @@ layout(binding = 2) uniform sampler2D gbuffer_normal;
 layout(binding = 3) uniform sampler2D gbuffer_depth;
 layout(binding = 4) uniform sampler2DArrayShadow shadow_map;
 layout(binding = 5, rgba16f) uniform writeonly image2D out_direct;
+#ifdef DIRECT_EMISSION
+// What the surface emits (gbuffer.frag): radiance towards the camera, added to the sun's.
+layout(binding = 6) uniform sampler2D gbuffer_emission;
+#endif
 
 const float PI = 3.14159265358979;
 
@@ -92,5 +96,8 @@ void main() {
     vec3 specular = f0 * (1.0 - roughness) * (shininess + 8.0) / (8.0 * PI) *
                     pow(max(dot(n, h), 0.0), max(shininess, 1.0));
     vec3 radiance = (diffuse + specular) * frame.sun_irradiance.rgb * n_dot_l * visibility;
+#ifdef DIRECT_EMISSION
+    radiance += texel_at(gbuffer_emission, p).rgb;
+#endif
     imageStore(out_direct, p, vec4(radiance, 1.0));
 }

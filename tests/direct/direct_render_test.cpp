@@ -1,7 +1,9 @@
 // Direct lighting on the device against the CPU reference tracer and the Cycles truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/image/image_files.hpp"
 #include "engine/scene/builtin.hpp"
@@ -103,6 +105,42 @@ TEST_F(DirectRender, TheBlenderCornellBoxMatchesCyclesDirectLight) {
     EXPECT_NEAR(a.g / t.g, 1.0, 0.05);
     EXPECT_NEAR(a.b / t.b, 1.0, 0.05);
     EXPECT_TRUE(images_match(actual, truth, 0.05f, 0.03, "blender_cornell_direct"));
+}
+
+TEST_F(DirectRender, AnEmissiveMaterialAddsItsRadianceWhereverItIsSeen) {
+    // The Cornell box's red wall made to emit: its pixels gain exactly the emitted radiance
+    // (glTF emissiveFactor, W/(m^2 sr)), every other pixel stays as it was.
+    const scene::Scene plain = scene::cornell_box();
+    scene::Scene glowing = plain;
+    const auto red = std::find_if(glowing.materials.begin(), glowing.materials.end(),
+                                  [](const scene::Material& m) { return m.name == "cornell_red"; });
+    ASSERT_NE(red, glowing.materials.end());
+    const glm::vec3 emission(2.0f, 0.5f, 0.25f);
+    red->emissive = emission;
+    const uint32_t w = 160, h = 120;
+    const img::Image before = render_direct(context(), plain, w, h);
+    const img::Image after = render_direct(context(), glowing, w, h);
+    size_t emitting = 0, unchanged = 0, other = 0;
+    for (uint32_t y = 0; y < h; ++y) {
+        for (uint32_t x = 0; x < w; ++x) {
+            const glm::vec3 d =
+                glm::vec3(after.at(x, y)[0], after.at(x, y)[1], after.at(x, y)[2]) -
+                glm::vec3(before.at(x, y)[0], before.at(x, y)[1], before.at(x, y)[2]);
+            // Both layers are half floats: a sum near 2 is stored to about 1e-3.
+            if (glm::all(glm::lessThan(glm::abs(d - emission), glm::vec3(4e-3f)))) {
+                ++emitting;
+            } else if (glm::all(glm::equal(d, glm::vec3(0.0f)))) {
+                ++unchanged;
+            } else {
+                ++other;  // NaN lands here too
+            }
+        }
+    }
+    std::printf("emissive wall: %zu pixels gained its radiance, %zu unchanged, %zu other\n",
+                emitting, unchanged, other);
+    EXPECT_GT(emitting, size_t(w * h / 20)) << "the red wall fills a tenth of the view";
+    EXPECT_GT(unchanged, size_t(w * h / 2));
+    EXPECT_EQ(other, 0u);
 }
 
 }  // namespace

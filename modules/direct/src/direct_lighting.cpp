@@ -1,5 +1,7 @@
 #include "direct/direct_lighting.hpp"
 
+#include <algorithm>
+
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 
@@ -158,10 +160,22 @@ void DirectLightingModule::add_shadows(RenderGraph& graph) {
     graph.blackboard().put(names::kShadowMap, data.map);
 }
 
+namespace {
+
+// Whether any material of the scene emits: only then do the G-buffer and the shading carry the
+// emission (builds of their own, so that other scenes pay nothing).
+bool has_emission(const eng::scene::Scene& scene) {
+    return std::any_of(scene.materials.begin(), scene.materials.end(),
+                       [](const eng::scene::Material& m) { return m.emissive != glm::vec3(0.0f); });
+}
+
+}  // namespace
+
 void DirectLightingModule::add_gbuffer(RenderGraph& graph) {
     const VkExtent2D r = frame_.resolution;
+    const bool emission = has_emission(scene().scene());
     struct Data {
-        ImageHandle albedo, normal, depth;
+        ImageHandle albedo, normal, depth, emission;
     };
     const Data& data = graph.add_graphics_node<Data>(
         "direct.gbuffer",
@@ -174,14 +188,20 @@ void DirectLightingModule::add_gbuffer(RenderGraph& graph) {
                 b.color(b.create_image(names::kNormal,
                                        ImageInfo::image_2d(kNormalFormat, r.width, r.height)),
                         Attachment::cleared());
+            if (emission) {
+                d.emission =
+                    b.color(b.create_image(names::kEmission,
+                                           ImageInfo::image_2d(kHdrFormat, r.width, r.height)),
+                            Attachment::cleared());
+            }
             d.depth = b.depth(
                 b.create_image(names::kDepth, ImageInfo::image_2d(kDepthFormat, r.width, r.height)),
                 Attachment::cleared_depth(1.0f));
         },
-        [u = uniforms_, scene = &scene()](const Data&, NodeContext& ctx) {
+        [u = uniforms_, scene = &scene(), emission](const Data&, NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "direct/gbuffer.vert";
-            desc.fragment = "direct/gbuffer.frag";
+            desc.fragment = emission ? "direct/gbuffer.emission.frag" : "direct/gbuffer.frag";
             desc.vertex_input = eng::scene::GpuScene::vertex_input();
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
@@ -191,26 +211,32 @@ void DirectLightingModule::add_gbuffer(RenderGraph& graph) {
             s.draw(ctx, [&](const eng::scene::Draw&, const eng::scene::Material& m) {
                 ctx.push_bindings(
                     {Binding::texture(1, s.texture(m.base_color_texture), s.sampler())});
+                // gbuffer.frag's push constants (std430: the emission at offset 32).
                 struct {
                     glm::vec4 base_color;
-                    float roughness, metallic;
+                    float roughness, metallic, pad[2];
+                    glm::vec4 emissive;
                 } push{glm::vec4(glm::vec3(m.base_color) * (1.0f - m.transmission), m.base_color.a),
                        m.roughness,
-                       m.metallic};  // what passes a translucent sheet is not reflected
+                       m.metallic,  // what passes a translucent sheet is not reflected
+                       {0.0f, 0.0f},
+                       glm::vec4(m.emissive, 0.0f)};
                 ctx.push(push);
             });
         });
     graph.blackboard().put(names::kAlbedo, data.albedo);
     graph.blackboard().put(names::kNormal, data.normal);
     graph.blackboard().put(names::kDepth, data.depth);
+    if (emission) graph.blackboard().put(names::kEmission, data.emission);
 }
 
 void DirectLightingModule::add_shade(RenderGraph& graph) {
     const VkExtent2D r = frame_.resolution;
     struct Data {
-        ImageHandle albedo, normal, depth, shadow, out;
+        ImageHandle albedo, normal, depth, shadow, emission, out;
     };
     auto& bb = graph.blackboard();
+    const bool emission = bb.has(names::kEmission);
     const Data& data = graph.add_compute_node<Data>(
         "direct.shade",
         [&](NodeBuilder& b, Data& d) {
@@ -218,16 +244,21 @@ void DirectLightingModule::add_shade(RenderGraph& graph) {
             d.normal = b.read(bb.image(names::kNormal));
             d.depth = b.read(bb.image(names::kDepth));
             d.shadow = b.read(bb.image(names::kShadowMap));
+            if (emission) d.emission = b.read(bb.image(names::kEmission));
             d.out = b.write(
                 b.create_image(names::kDirect, ImageInfo::image_2d(kHdrFormat, r.width, r.height)));
         },
-        [this, r, u = uniforms_](const Data& d, NodeContext& ctx) {
-            ctx.bind(ctx.compute_pipeline("direct/shade.comp"), {{0, ctx.uniform(u)},
-                                                                 {1, d.albedo, point_.handle()},
-                                                                 {2, d.normal, point_.handle()},
-                                                                 {3, d.depth, point_.handle()},
-                                                                 {4, d.shadow, shadow_.handle()},
-                                                                 {5, d.out}});
+        [this, r, u = uniforms_, emission](const Data& d, NodeContext& ctx) {
+            std::vector<Binding> bindings{{0, ctx.uniform(u)},
+                                          {1, d.albedo, point_.handle()},
+                                          {2, d.normal, point_.handle()},
+                                          {3, d.depth, point_.handle()},
+                                          {4, d.shadow, shadow_.handle()},
+                                          {5, d.out}};
+            if (emission) bindings.push_back({6, d.emission, point_.handle()});
+            ctx.bind(
+                ctx.compute_pipeline(emission ? "direct/shade.emission.comp" : "direct/shade.comp"),
+                bindings);
             ctx.dispatch_threads(r.width, r.height);
         });
     bb.put(names::kDirect, data.out);

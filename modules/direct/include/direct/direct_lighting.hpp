@@ -36,6 +36,9 @@ inline constexpr const char* kNormal = eng::frame::kNormal;
 inline constexpr const char* kDepth = eng::frame::kDepth;
 inline constexpr const char* kDirect = eng::frame::kDirect;
 inline constexpr const char* kIndirect = eng::frame::kIndirect;
+// Emitted radiance (glTF emissiveFactor x emissiveStrength) of what the camera sees: the direct
+// module's own G-buffer target, written only for a scene with an emissive material.
+inline constexpr const char* kEmission = "gbuffer.emission";
 inline constexpr const char* kFrameHdr = "frame.hdr";
 inline constexpr const char* kFrameTarget = "frame.target";
 inline constexpr const char* kFrameLdr = "frame.ldr";
