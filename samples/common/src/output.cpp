@@ -59,7 +59,8 @@ void check_finite_layers(const Renderer& renderer, const std::vector<std::string
     if (bad.empty()) return;
     eng::fail(
         "the frame has NaN or infinite pixels in {}: its light overflowed the 16-bit float "
-        "targets (largest 65504); lower --sun-irradiance, --gi-intensity or --sky-radiance",
+        "targets (largest 65504); lower --sun-irradiance, --gi-intensity or --sky-radiance (or "
+        "the scene's emission)",
         bad);
 }
 
