@@ -12,3 +12,12 @@ add_test(NAME ab_script_refuses_an_unknown_base
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(ab_script_refuses_an_unknown_base PROPERTIES LABELS "unit;bench"
                      PASS_REGULAR_EXPRESSION "'no-such-ref-0d1f' is not a commit of this repository")
+# lpv_bench's table rows take the engine's limits, refused by name before any device opens.
+add_test(NAME bench_refuses_a_grid_the_engine_does_not_take
+         COMMAND lpv_bench --lpv-sizes 8,3 --out ${CMAKE_CURRENT_BINARY_DIR}/refused)
+set_tests_properties(bench_refuses_a_grid_the_engine_does_not_take PROPERTIES LABELS "unit;bench"
+                     PASS_REGULAR_EXPRESSION "--lpv-sizes = 3 is out of range \\[4, 128\\]")
+add_test(NAME bench_refuses_an_empty_table_row
+         COMMAND lpv_bench --rsm-sizes 32,,64 --out ${CMAKE_CURRENT_BINARY_DIR}/refused)
+set_tests_properties(bench_refuses_an_empty_table_row PROPERTIES LABELS "unit;bench"
+                     PASS_REGULAR_EXPRESSION "--rsm-sizes '32,,64': an empty item")
