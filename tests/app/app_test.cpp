@@ -181,6 +181,11 @@ TEST(App, AFrameThatOverflowsItsTargetsIsAnErrorThatSaysWhatToLower) {
 
 TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     const auto [dir, file] = scratch("score_bad");
+    // A kit scene whose description has a field of the wrong type.
+    std::filesystem::create_directories(dir / "kit" / "bad");
+    std::ofstream(dir / "kit" / "bad" / "scene.json")
+        << R"({"regions":{},"groups":{},"sun":{"irradiance_W_per_m2":"strong"},)"
+        << R"("files":{"gltf":"bad.gltf"}})";
     const std::string run = std::string(LPV_SCORE_EXE) + " --scenes cornell --rsm 16 --grid 16 ";
     // Before the device opens ("device: ..."), and with one program name, not two.
     expect_refused(
@@ -194,6 +199,8 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
             {"--scenes " + dir.string(), {"holds neither a kit scene"}},
             {"--scenes cornell,cornell", {"--scenes: 'cornell' is listed twice"}},
             {"--scenes ''", {"option --scenes needs a value"}},
+            {"--kit " + (dir / "kit").string() + " --scenes bad",
+             {"scene.json is not a valid scene description: at /sun/irradiance_W_per_m2"}},
         },
         {"device:", "lpv_score: lpv_score"});
     // A frame that overflows is an error, not NaN scores and success.
