@@ -6,6 +6,8 @@ engine_add_test(vk_tests LABELS gpu SOURCES
     timestamps_test.cpp
     allocator_test.cpp
     persistent_test.cpp)
+# The build's SPIR-V files (EngineShaders.cmake), for tests that spoil a copy of one.
+target_compile_definitions(vk_tests PRIVATE ENGINE_BUILT_SHADERS="${ENGINE_SHADER_OUTPUT_DIR}")
 
 # Windowed mode needs a display: ctest runs it under a virtual X server.
 find_program(XVFB_RUN xvfb-run)

@@ -1,9 +1,11 @@
 // Compute nodes on the device, with results read back to the host.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <span>
 
 #include "engine/graph/executor.hpp"
@@ -482,6 +484,39 @@ TEST_F(Compute, AMissingShaderNamesTheFoldersSearched) {
         const std::string m = e.what();
         EXPECT_NE(m.find("tests/does_not_exist.comp.spv"), std::string::npos) << m;
         EXPECT_NE(m.find("ENGINE_SHADER_PATH"), std::string::npos) << m;
+    }
+}
+
+TEST_F(Compute, ASpoiledShaderFileIsAnErrorNamingItNotACrash) {
+    // ENGINE_SHADER_PATH folders take precedence over the embedded shaders: a file cut at an
+    // instruction boundary parses, and lavapipe crashed reading past its end.
+    const std::filesystem::path built = std::filesystem::path(ENGINE_BUILT_SHADERS) / "tests";
+    std::ifstream in(built / "sum.comp.spv", std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_GT(bytes.size(), 100u);
+    const std::filesystem::path dir = output_dir() / "spoiled_shaders";
+    std::filesystem::create_directories(dir / "tests");
+    // The first instructions whole (header, capabilities, the entry point...), no function end.
+    size_t cut = 20;
+    while (cut + 4 <= bytes.size() / 2) {
+        uint32_t word = 0;
+        std::memcpy(&word, bytes.data() + cut, 4);
+        cut += 4 * std::max<uint32_t>(word >> 16, 1);
+    }
+    for (const auto& [name, size] :
+         {std::pair{std::string("truncated"), cut}, std::pair{std::string("empty"), size_t(0)}}) {
+        std::ofstream(dir / "tests" / "sum.comp.spv", std::ios::binary)
+            .write(bytes.data(), std::streamsize(size));
+        vk::ShaderLibrary library(context(), {dir});
+        std::string m;
+        try {
+            library.get("tests/sum.comp");
+        } catch (const Error& e) {
+            m = e.what();
+        }
+        EXPECT_NE(m.find((dir / "tests" / "sum.comp.spv").string()), std::string::npos) << m;
+        EXPECT_NE(m.find(name == "empty" ? "is empty" : "truncated SPIR-V"), std::string::npos)
+            << name << ": " << m;
     }
 }
 

@@ -31,6 +31,8 @@ enum : uint32_t {
     OpTypeStruct = 30,
     OpTypePointer = 32,
     OpConstant = 43,
+    OpFunction = 54,
+    OpFunctionEnd = 56,
     OpVariable = 59,
     OpDecorate = 71,
     OpMemberDecorate = 72,
@@ -120,11 +122,21 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
         return s;
     };
 
+    // A module cut at an instruction boundary still parses: every function must end, or the
+    // driver reads past the code (lavapipe crashed on half a resolve shader).
+    int open_functions = 0, functions = 0;
     for (size_t i = 5; i < words.size();) {
         const uint32_t count = words[i] >> 16;
         const uint32_t op = words[i] & 0xffff;
         if (count == 0 || i + count > words.size()) fail("'{}': truncated SPIR-V", what);
         const uint32_t* w = &words[i];
+        if (op == OpFunction) {
+            if (open_functions++ > 0)
+                fail("'{}': invalid SPIR-V (a function inside a function)", what);
+            ++functions;
+        } else if (op == OpFunctionEnd && --open_functions < 0) {
+            fail("'{}': invalid SPIR-V (OpFunctionEnd without OpFunction)", what);
+        }
         switch (op) {
             case OpName:
                 names[w[1]] = string_at(i + 2, i + count);
@@ -173,6 +185,10 @@ ShaderReflection reflect_spirv(std::span<const uint32_t> words, std::string_view
                 break;
         }
         i += count;
+    }
+    if (functions == 0 || open_functions != 0) {
+        fail("'{}': truncated SPIR-V ({})", what,
+             functions == 0 ? "no function" : "its last function has no OpFunctionEnd");
     }
     if (local_size_ids[0]) {
         for (int k = 0; k < 3; ++k) out.local_size[k] = constants[local_size_ids[k]];
@@ -344,6 +360,7 @@ std::vector<uint32_t> read_spirv_file(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     const auto size = static_cast<size_t>(in.tellg());
     if (!in || size % 4 != 0) fail("shader file {} is unreadable or not SPIR-V", path.string());
+    if (size == 0) fail("shader file {} is empty, not SPIR-V", path.string());
     std::vector<uint32_t> words(size / 4);
     in.seekg(0);
     in.read(reinterpret_cast<char*>(words.data()), static_cast<std::streamsize>(size));
@@ -383,7 +400,12 @@ const ShaderModule& ShaderLibrary::get(std::string_view name) {
             name, file, searched.empty() ? std::string(" (none set)") : searched);
     }
 
-    module->reflection = reflect_spirv(words, module->origin + " (" + module->name + ")");
+    try {
+        module->reflection = reflect_spirv(words, module->origin + " (" + module->name + ")");
+    } catch (const Error& e) {
+        if (from_file.empty()) throw;
+        fail("{}; rebuild that file, or take it out of ENGINE_SHADER_PATH", e.what());
+    }
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     info.codeSize = words.size_bytes();
     info.pCode = words.data();
