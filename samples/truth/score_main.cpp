@@ -40,8 +40,10 @@ struct Spread {
     double min = 0, median = 0, max = 0;
 };
 
-// NaN if any value is (a scene without sunlit pixels), so that no range check passes on it.
+// NaN if any value is (a scene without sunlit pixels) or there is none, so that no range check
+// passes on it.
 Spread spread(std::vector<double> v) {
+    if (v.empty()) return {NAN, NAN, NAN};
     for (const double x : v) {
         if (!std::isfinite(x)) return {NAN, NAN, NAN};
     }
@@ -120,7 +122,8 @@ int main(int argc, char** argv) {
                  [&] { o.cell_sweep = true; });
         cli.option("--images", "FOLDER",
                    "score FOLDER/<scene>.indirect.exr (another build's or renderer's, at the "
-                   "truth's size) instead of rendering",
+                   "truth's size) instead of our indirect light (the scene is still rendered, "
+                   "for the direct light's check)",
                    [&](const std::string& v) { o.images = v; });
         samples::add_gi_options(cli, o.render);
         cli.section("Device");
@@ -137,7 +140,14 @@ int main(int argc, char** argv) {
         // Before any rendering: a run of minutes must not end on an unwritable path.
         samples::prepare_folder(o.out, "--out");
         if (!o.json.empty()) samples::prepare_file(o.json, "--json");
-        for (const std::string& name : o.scenes) load(o, name);
+        for (const std::string& name : o.scenes) {
+            const truth::TruthScene t = load(o, name);
+            const fs::path image = o.images / (t.name + ".indirect.exr");
+            if (!o.images.empty() && !fs::is_regular_file(image)) {
+                eng::fail("--images {}: there is no {} to score", o.images.string(),
+                          image.filename().string());
+            }
+        }
 
         eng::vk::ContextDesc desc;
         desc.app_name = "lpv_score";
@@ -221,7 +231,15 @@ int main(int argc, char** argv) {
                 int in_band = 0;
                 // truth::kCellSweep times the scene's finest cell (the default's, or the one
                 // given).
+                const glm::vec3 size = scene.bounds().size();
+                const float across = std::max({size.x, size.y, size.z});
                 for (const float f : truth::kCellSweep) {
+                    // Under 2 cells across the LPV moves no light (samples::check_cell_size).
+                    if (2.0f * f * cell > across) {
+                        fmt::print("    cells of {:.4g} m skipped: under 2 across the scene\n",
+                                   f * cell);
+                        continue;
+                    }
                     factors.push_back(std::round(100.0 * f) / 100.0);
                     renderer.settings.lpv.cell_size = f * cell;
                     renderer.render(scene.cameras[0], scene.lights[0], {"indirect"});

@@ -176,7 +176,31 @@ TEST(App, AFrameThatOverflowsItsTargetsIsAnErrorThatSaysWhatToLower) {
         " --gi-intensity 10 --out " +
         (output_dir() / "overflow").string());
     EXPECT_EQ(r.status, 1) << r.output;
-    expect_all(r, {"NaN or infinite pixels in indirect", "16-bit", "--gi-intensity"}, "overflow");
+    expect_all(r, {"NaN, infinite or saturated pixels in indirect", "16-bit", "--gi-intensity"},
+               "overflow");
+}
+
+TEST(App, AnEmissionSaturatedByTheSunIsAnErrorNotACappedImage) {
+    // lavapipe's 16-bit stores clamp to 65504 where other devices give inf: both are overflow.
+    const auto dir = output_dir() / "saturated";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    GltfWriter w;
+    w.vec3({{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}});
+    const std::filesystem::path gltf =
+        w.write(dir, "glowing",
+                R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0},"material":0}]}],)"
+                R"("materials":[{"emissiveFactor":[60000,0,0],)"
+                R"("pbrMetallicRoughness":{"metallicFactor":0}}],)"
+                R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0)");
+    const std::string run = std::string(LPV_SCENES_EXE) + " --headless --scene " + gltf.string() +
+                            " --width 32 --height 24 --frames 1 --layers direct --gi off --out " +
+                            dir.string() + " --sun-dir 0,-0.2,-1";
+    const ProcessResult lit = run_command(run + " --sun-irradiance 100000");
+    EXPECT_EQ(lit.status, 1) << lit.output;
+    expect_all(lit, {"saturated pixels in direct", "the scene's emission"}, "saturated");
+    // The emission alone fits.
+    EXPECT_EQ(run_command(run + " --sun-irradiance 1").status, 0);
 }
 
 TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
@@ -186,6 +210,18 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     std::ofstream(dir / "kit" / "bad" / "scene.json")
         << R"({"regions":{},"groups":{},"sun":{"irradiance_W_per_m2":"strong"},)"
         << R"("files":{"gltf":"bad.gltf"}})";
+    // Truths in the shared layout: one with two scenes, one whose normals are of another size.
+    for (const char* name : {"two", "sizes"}) {
+        std::filesystem::create_directories(dir / name / "truth");
+        std::ofstream(dir / name / "scene_info.json") << R"({"sun":{"strength_W_per_m2":3}})";
+        std::ofstream(dir / name / "a.gltf") << "{}";
+    }
+    std::ofstream(dir / "two" / "b.gltf") << "{}";
+    for (const char* exr : {"direct", "indirect", "albedo", "normal"}) {
+        const uint32_t side = std::string(exr) == "normal" ? 4 : 8;
+        img::write_exr(dir / "sizes" / "truth" / (std::string(exr) + ".exr"),
+                       img::Image(side, side));
+    }
     const std::string run = std::string(LPV_SCORE_EXE) + " --scenes cornell --rsm 16 --grid 16 ";
     // Before the device opens ("device: ..."), and with one program name, not two.
     expect_refused(
@@ -199,6 +235,9 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
             {"--scenes " + dir.string(), {"holds neither a kit scene"}},
             {"--scenes cornell,cornell", {"--scenes: 'cornell' is listed twice"}},
             {"--scenes ''", {"option --scenes needs a value"}},
+            {"--scenes " + (dir / "two").string(), {"holds two .gltf files (", "a.gltf", "b.gltf"}},
+            {"--scenes " + (dir / "sizes").string(), {"differ in size (4x4 vs 8x8)"}},
+            {"--images " + (dir / "nothing").string(), {"there is no cornell.indirect.exr"}},
             {"--kit " + (dir / "kit").string() + " --scenes bad",
              {"scene.json is not a valid scene description: at /sun/irradiance_W_per_m2"}},
         },
@@ -207,7 +246,8 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     const ProcessResult nan =
         run_command(run + "--gi-intensity 1000000 --out " + (dir / "images").string());
     EXPECT_EQ(nan.status, 1) << nan.output;
-    EXPECT_NE(nan.output.find("NaN or infinite pixels"), std::string::npos) << nan.output;
+    EXPECT_NE(nan.output.find("NaN, infinite or saturated pixels"), std::string::npos)
+        << nan.output;
 }
 
 TEST(App, TheLoadersWarningsArePrinted) {

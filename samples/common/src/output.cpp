@@ -38,18 +38,26 @@ void prepare_file(const fs::path& file, const std::string& option) {
     if (!fs::is_directory(parent, ec)) {
         eng::fail("{} {}: the folder {} does not exist", option, file.string(), parent.string());
     }
-    std::ofstream out(file);
-    if (!out) eng::fail("{} {}: cannot be written", option, file.string());
+    // Checked without truncating: a run that fails later must not have emptied an earlier
+    // run's file; a file created only for the check goes again.
+    const bool existed = fs::exists(file, ec);
+    {
+        std::ofstream out(file, std::ios::app);
+        if (!out) eng::fail("{} {}: cannot be written", option, file.string());
+    }
+    if (!existed) fs::remove(file, ec);
 }
 
 void check_finite_layers(const Renderer& renderer, const std::vector<std::string>& layers) {
     std::string bad;
     for (const std::string& layer : layers) {
         const eng::img::Image image = renderer.layer(layer);
+        // A 16-bit store of too much light gives inf, or (lavapipe) the largest half, 65504.
+        const auto overflowed = [](float v) { return !(std::abs(v) < 65504.0f); };
         size_t count = 0;
         for (size_t i = 0; i < image.pixels.size(); i += 4) {
-            if (!std::isfinite(image.pixels[i]) || !std::isfinite(image.pixels[i + 1]) ||
-                !std::isfinite(image.pixels[i + 2])) {
+            if (overflowed(image.pixels[i]) || overflowed(image.pixels[i + 1]) ||
+                overflowed(image.pixels[i + 2])) {
                 ++count;
             }
         }
@@ -58,9 +66,9 @@ void check_finite_layers(const Renderer& renderer, const std::vector<std::string
     }
     if (bad.empty()) return;
     eng::fail(
-        "the frame has NaN or infinite pixels in {}: its light overflowed the 16-bit float "
-        "targets (largest 65504); lower --sun-irradiance, --gi-intensity or --sky-radiance (or "
-        "the scene's emission)",
+        "the frame has NaN, infinite or saturated pixels in {}: its light overflowed the 16-bit "
+        "float targets (largest 65504); lower --sun-irradiance, --gi-intensity or --sky-radiance "
+        "(or the scene's emission)",
         bad);
 }
 

@@ -23,6 +23,17 @@ eng::img::Image read(const fs::path& folder, const char* file) {
     return eng::img::read_exr(p);
 }
 
+// A truth's images must be of one size: the scorer walks them pixel by pixel together.
+void check_sizes(const TruthScene& s, const char* fix) {
+    for (const eng::img::Image* im : {&s.direct, &s.albedo, &s.normal, &s.index}) {
+        if (im->width != s.indirect.width || im->height != s.indirect.height) {
+            eng::fail("truth: the images of {} differ in size ({}x{} vs {}x{}); {}",
+                      s.folder.string(), im->width, im->height, s.indirect.width, s.indirect.height,
+                      fix);
+        }
+    }
+}
+
 }  // namespace
 
 fs::path default_kit() {
@@ -117,13 +128,7 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
         s.bounce = std::move(s.indirect);
         s.indirect = s.direct;
     }
-    for (const eng::img::Image* im : {&s.direct, &s.albedo, &s.normal, &s.index}) {
-        if (im->width != s.indirect.width || im->height != s.indirect.height) {
-            eng::fail("truth kit: the images of {} differ in size ({}x{} vs {}x{}); {}",
-                      s.folder.string(), im->width, im->height, s.indirect.width, s.indirect.height,
-                      kRegenerate);
-        }
-    }
+    check_sizes(s, kRegenerate);
     return s;
 }
 
@@ -133,7 +138,13 @@ TruthScene load_shared_scene(const fs::path& folder) {
     s.folder = folder;
     if (!fs::is_directory(folder)) eng::fail("truth: folder {} does not exist", folder.string());
     for (const auto& entry : fs::directory_iterator(folder)) {
-        if (entry.path().extension() == ".gltf") s.gltf = entry.path();
+        if (entry.path().extension() != ".gltf") continue;
+        if (!s.gltf.empty()) {
+            eng::fail("truth: {} holds two .gltf files ({} and {}); a truth is of one scene",
+                      folder.string(), s.gltf.filename().string(),
+                      entry.path().filename().string());
+        }
+        s.gltf = entry.path();
     }
     if (s.gltf.empty()) eng::fail("truth: {} holds no .gltf file", folder.string());
     const fs::path info_path = folder / "scene_info.json";
@@ -155,6 +166,7 @@ TruthScene load_shared_scene(const fs::path& folder) {
         s.index.pixels[i * 4] = n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.25f ? 1.0f : 0.0f;
     }
     s.regions["surface"] = 1;
+    check_sizes(s, "render them again at one size");
     return s;
 }
 

@@ -65,9 +65,11 @@ struct MeshInfo {
 inline constexpr float kMaxIrradiance = 1.0e5f;
 // The most emitted radiance a material may have, W/(m^2 sr): a 16-bit float's largest value.
 inline constexpr float kMaxEmission = 65504.0f;
-// The smallest scene a loader accepts, metres across its largest side: the LPV's smallest cell
-// (Settings::cell_size) is 1e-4 m.
-inline constexpr float kMinSceneExtent = 1.0e-4f;
+// The smallest scene a loader accepts, metres across its largest side. Smaller ones render
+// wrong without a word: the default camera stands at least 1 cm from the centre (a 2 mm scene
+// filled 3 % of the view), and the automatic LPV cell is at least 1/8 mm (a scene of 0.2 mm
+// spanned under 2 cells: no indirect light).
+inline constexpr float kMinSceneExtent = 1.0e-2f;
 
 struct DirectionalLight {
     std::string name;

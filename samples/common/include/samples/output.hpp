@@ -26,8 +26,9 @@ std::vector<WrittenFile> write_layers(const Renderer& renderer,
 void prepare_folder(const std::filesystem::path& folder, const std::string& option);
 void prepare_file(const std::filesystem::path& file, const std::string& option);
 
-// Throws eng::Error naming the layers in `layers` that hold NaN or infinite pixels ("layer (N
-// pixels)") and what overflows them: a frame that overflowed must not pass as an image.
+// Throws eng::Error naming the layers in `layers` that hold NaN, infinite or saturated (the
+// largest half float) pixels ("layer (N pixels)") and what overflows them: a frame that
+// overflowed must not pass as an image.
 void check_finite_layers(const Renderer& renderer, const std::vector<std::string>& layers);
 
 // PNG encoding of a layer given the frame's tone mapping.
