@@ -20,6 +20,7 @@
 #include "probes.hpp"
 #include "report.hpp"
 #include "samples/cli.hpp"
+#include "samples/output.hpp"
 #include "samples/renderer.hpp"
 #include "samples/timing_stats.hpp"
 
@@ -728,6 +729,7 @@ int main(int argc, char** argv) {
         cli.flag("--validation", "run under the Vulkan validation layers",
                  [&] { o.validation = true; });
         if (!cli.parse(argc, argv)) return 0;
+        samples::prepare_folder(o.out, "--out");  // before the device and minutes of frames
         return run(o);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "lpv_bench: error: %s\n", e.what());

@@ -205,11 +205,16 @@ TEST(App, AnEmissionSaturatedByTheSunIsAnErrorNotACappedImage) {
 
 TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     const auto [dir, file] = scratch("score_bad");
-    // A kit scene whose description has a field of the wrong type.
+    // Kit scenes whose descriptions have a field of the wrong type, or a region index that
+    // index.exr cannot hold.
     std::filesystem::create_directories(dir / "kit" / "bad");
     std::ofstream(dir / "kit" / "bad" / "scene.json")
         << R"({"regions":{},"groups":{},"sun":{"irradiance_W_per_m2":"strong"},)"
         << R"("files":{"gltf":"bad.gltf"}})";
+    std::filesystem::create_directories(dir / "kit" / "half");
+    std::ofstream(dir / "kit" / "half" / "scene.json")
+        << R"({"regions":{"floor":2.5},"groups":{},"sun":{"irradiance_W_per_m2":1},)"
+        << R"("files":{"gltf":"half.gltf"}})";
     // Truths in the shared layout: one with two scenes, one whose normals are of another size.
     for (const char* name : {"two", "sizes"}) {
         std::filesystem::create_directories(dir / name / "truth");
@@ -238,6 +243,8 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
             {"--scenes " + (dir / "two").string(), {"holds two .gltf files (", "a.gltf", "b.gltf"}},
             {"--scenes " + (dir / "sizes").string(), {"differ in size (4x4 vs 8x8)"}},
             {"--images " + (dir / "nothing").string(), {"there is no cornell.indirect.exr"}},
+            {"--kit " + (dir / "kit").string() + " --scenes half",
+             {"/regions/floor is 2.5, not a whole number of at least 1"}},
             {"--kit " + (dir / "kit").string() + " --scenes bad",
              {"scene.json is not a valid scene description: at /sun/irradiance_W_per_m2"}},
         },

@@ -21,3 +21,7 @@ add_test(NAME bench_refuses_an_empty_table_row
          COMMAND lpv_bench --rsm-sizes 32,,64 --out ${CMAKE_CURRENT_BINARY_DIR}/refused)
 set_tests_properties(bench_refuses_an_empty_table_row PROPERTIES LABELS "unit;bench"
                      PASS_REGULAR_EXPRESSION "--rsm-sizes '32,,64': an empty item")
+add_test(NAME bench_refuses_an_output_folder_it_cannot_make
+         COMMAND lpv_bench --quick --out /proc/lpv_bench_out)
+set_tests_properties(bench_refuses_an_output_folder_it_cannot_make PROPERTIES LABELS "unit;bench"
+                     PASS_REGULAR_EXPRESSION "--out /proc/lpv_bench_out: cannot create the folder")

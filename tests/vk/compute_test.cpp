@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -518,6 +519,24 @@ TEST_F(Compute, ASpoiledShaderFileIsAnErrorNamingItNotACrash) {
         EXPECT_NE(m.find(name == "empty" ? "is empty" : "truncated SPIR-V"), std::string::npos)
             << name << ": " << m;
     }
+}
+
+TEST(ShaderPath, AFolderThatIsNotThereIsAnErrorNotTheEmbeddedShaders) {
+    const char* before = std::getenv("ENGINE_SHADER_PATH");
+    const std::string saved = before ? before : "";
+    ::setenv("ENGINE_SHADER_PATH", "/no/such/shader/folder", 1);
+    std::string m;
+    try {
+        vk::default_shader_paths();
+    } catch (const Error& e) {
+        m = e.what();
+    }
+    if (before) {
+        ::setenv("ENGINE_SHADER_PATH", saved.c_str(), 1);
+    } else {
+        ::unsetenv("ENGINE_SHADER_PATH");
+    }
+    EXPECT_NE(m.find("'/no/such/shader/folder', which is not a folder"), std::string::npos) << m;
 }
 
 TEST_F(Compute, ReflectionGivesBindingsPushConstantsAndWorkgroupSize) {

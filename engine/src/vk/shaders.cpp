@@ -337,6 +337,10 @@ std::vector<std::filesystem::path> default_shader_paths() {
         while (!s.empty()) {
             const size_t colon = s.find(':');
             const std::string_view part = s.substr(0, colon);
+            // A mistyped folder would silently mean the embedded shaders.
+            if (!part.empty() && !std::filesystem::is_directory(part)) {
+                fail("ENGINE_SHADER_PATH names '{}', which is not a folder", part);
+            }
             if (!part.empty()) paths.emplace_back(part);
             if (colon == std::string_view::npos) break;
             s.remove_prefix(colon + 1);

@@ -1,6 +1,7 @@
 #include "truth/kit.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -92,8 +93,21 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
     };
     try {
         info = nlohmann::json::parse(in);
+        if (!at("/regions").is_object())
+            eng::fail("truth kit: {}: /regions is not an object", info_path.string());
         for (const auto& [region, id] : at("/regions").items()) {
             field = "/regions/" + region;
+            // index.exr's values: whole numbers from 1 (0 is "no surface"), one per region.
+            if (!id.is_number_integer() || id.get<int>() < 1) {
+                eng::fail("truth kit: {}: {} is {}, not a whole number of at least 1",
+                          info_path.string(), field, id.dump());
+            }
+            for (const auto& [other, other_id] : s.regions) {
+                if (other_id == id.get<int>()) {
+                    eng::fail("truth kit: {}: regions '{}' and '{}' share the index {}",
+                              info_path.string(), other, region, other_id);
+                }
+            }
             s.regions[region] = id.get<int>();
         }
         for (const auto& [group, list] : at("/groups").items()) {
@@ -101,6 +115,11 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
             s.groups[group] = list.get<std::vector<std::string>>();
         }
         s.sun_irradiance = at("/sun/irradiance_W_per_m2").get<float>();
+        // 0: a truth lit by the sky alone (courtyard_sky).
+        if (!(s.sun_irradiance >= 0.0f) || !std::isfinite(s.sun_irradiance)) {
+            eng::fail("truth kit: {}: /sun/irradiance_W_per_m2 is {}, not a number of at least 0",
+                      info_path.string(), s.sun_irradiance);
+        }
         if (info.contains("sky") && !info.at("sky").is_null()) {
             const auto c = at("/sky/radiance_W_per_m2_sr").get<std::vector<float>>();
             if (c.size() != 3)
@@ -109,7 +128,9 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
         }
         field = "/glossy";
         s.glossy = info.value("glossy", false);
-        s.gltf = s.folder / at("/files/gltf").get<std::string>();
+        const std::string gltf = at("/files/gltf").get<std::string>();
+        if (gltf.empty()) eng::fail("truth kit: {}: /files/gltf is empty", info_path.string());
+        s.gltf = s.folder / gltf;
     } catch (const nlohmann::json::exception& e) {
         eng::fail("truth kit: {} is not a valid scene description: at {}, {}; {}",
                   info_path.string(), field, e.what(), kRegenerate);
