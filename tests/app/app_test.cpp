@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 
 #include "../scene/scene_test_util.hpp"
 #include "engine/image/image.hpp"
@@ -249,6 +250,13 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
              {"scene.json is not a valid scene description: at /sun/irradiance_W_per_m2"}},
         },
         {"device:", "lpv_score: lpv_score"});
+    // An earlier run's JSON survives a run that fails after the output checks (no truth of
+    // three bounces).
+    const std::filesystem::path earlier = dir / "earlier.json";
+    std::ofstream(earlier) << R"({"kept":1})";
+    EXPECT_EQ(run_command(run + "--bounces 3 --json " + earlier.string()).status, 1);
+    std::ifstream kept(earlier);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}), R"({"kept":1})");
     // A frame that overflows is an error, not NaN scores and success.
     const ProcessResult nan =
         run_command(run + "--gi-intensity 1000000 --out " + (dir / "images").string());
