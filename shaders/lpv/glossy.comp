@@ -5,6 +5,7 @@
 #include "common/texel.glsl"
 #include "lpv/glossy.glsl"
 #include "lpv/lpv_math.h"
+#include "lpv/resolve_read.glsl"
 // Glossy reflections (Settings::glossy): the LPV's light seen along every glossy pixel's
 // reflected view ray, added to the indirect layer.
 //
@@ -14,8 +15,8 @@
 // propagation uses it), so the transmittance T falls where the ray meets geometry, and what it
 // loses there is the weight of that hit. The light is read once, at the hits' weighted mean (a
 // point on the blocking faces, with their mean normal N), in the finest cascade holding it:
-//  - half a cell in front of it, with the resolve's occlusion-aware trilinear read (lpv_math.h,
-//    resolve_block_coordinate: no weight on cells beyond the geometry volume's blockers), and
+//  - half a cell in front of it, with the resolve's occlusion-aware trilinear read
+//    (lpv/resolve_read.glsl: no weight on cells beyond the geometry volume's blockers), and
 //    at least half a cell in front of the reflecting surface;
 //  - the intensity travelling back along the ray, through the lobe's first moment;
 //  - divided by the blocking surface's projected area (the cosine between the ray and N, at
@@ -162,11 +163,7 @@ vec3 reflected_light(vec3 p, vec3 n, vec3 r, float g1) {
         // floor), read at least half a cell in front of that surface too: the cells behind its
         // plane hold the light of its other side.
         at += max(0.0, 0.5 * s - dot(at - p, n)) * n;
-        ResolveBlock block = resolve_block(at, nh, lpv.cascade[ch].origin_cell.xyz, s, lpv_n());
-        ivec3 faces = lpv_texel(ch, ivec3(resolve_face_cell(block)));
-        bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
-        vec3 q = resolve_block_coordinate(block, occlusion ? texel_at(gv, faces).xyz : vec3(0.0),
-                                          texel_at(gv_offset, faces).xyz);
+        vec3 q = lpv_resolve_coordinate(ch, at, nh, gv, gv_offset);
         // The share of the cell's light that its emitters facing like the hit surface sent:
         // the light of other surfaces passing by is not what this one reflects.
         vec4 mask = texture(acc_m, lpv_volume_uvw(ch, q));

@@ -4,6 +4,7 @@
 #include "lpv/gbuffer.glsl"
 #include "common/texel.glsl"
 #include "lpv/lpv_math.h"
+#include "lpv/resolve_read.glsl"
 // Resolve: indirect diffuse light at every pixel. The accumulated LPV is read half a cell in
 // front of the surface with trilinear weights that leave out the cells behind the surface's plane
 // and those beyond the faces that the geometry volume covers (lpv_math.h, resolve_block), in the
@@ -63,15 +64,7 @@ layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 
 // Irradiance (W/m^2 per channel) from cascade c at world position p for normal n.
 vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
-    int size = lpv_n();
-    float s = lpv.cascade[c].origin_cell.w;
-    ResolveBlock block = resolve_block(p, n, lpv.cascade[c].origin_cell.xyz, s, size);
-    ivec3 faces = lpv_texel(c, ivec3(resolve_face_cell(block)));
-    vec3 coverage = texel_at(gv, faces).xyz;
-    vec3 offset = texel_at(gv_offset, faces).xyz;
-    bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
-    vec3 q = resolve_block_coordinate(block, occlusion ? coverage : vec3(0.0), offset);
-    vec3 uvw = lpv_volume_uvw(c, q);
+    vec3 uvw = lpv_volume_uvw(c, lpv_resolve_coordinate(c, p, n, gv, gv_offset));
     LpvCell v;
     v.r = texture(acc_r, uvw);
     v.g = texture(acc_g, uvw);

@@ -505,7 +505,7 @@ LPV_FN vec3 resolve_block_coordinate(ResolveBlock b, vec3 coverage, vec3 offset)
     return b.lower + 0.5f + t;
 }
 
-// The same coordinate with every face open (no geometry volume; the glossy march's reads).
+// The same coordinate with every face open (no geometry volume; math_check.comp's test of it).
 LPV_FN vec3 resolve_cell_coordinate(vec3 p, vec3 n, vec3 origin, float s, int cells) {
     return resolve_block_coordinate(resolve_block(p, n, origin, s, cells), vec3(0.0f), vec3(0.0f));
 }
