@@ -17,6 +17,7 @@ configure_file(${PROJECT_SOURCE_DIR}/shaders/include/lpv/lpv_math.h
 # Its shaders (shaders/lpv/) are embedded in it.
 engine_add_library(lpv_gi EXPORT gi SOURCES
     src/cascades.cpp
+    src/emitters.cpp
     src/geometry_pass.cpp
     src/lpv_module.cpp
     src/node_inject_compute.cpp

@@ -13,6 +13,9 @@ layout(binding = 3) uniform sampler2D rsm_depth;
 #ifdef LPV_TRANSLUCENCY
 layout(binding = 4) uniform sampler2D rsm_transmitted;
 #endif
+#ifdef LPV_EMISSION
+layout(binding = 5, std430) readonly buffer Emitters { vec4 emitters[]; };
+#endif
 
 layout(location = 0) out flat vec4 g_r;
 layout(location = 1) out flat vec4 g_g;

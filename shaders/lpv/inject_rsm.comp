@@ -7,8 +7,8 @@
 // containing p + s/2 n, coefficients sh_cos(n) F / pi and the emitter mask (n L, L), L its
 // luminance flux, lpv_math.h), and with LPV_TRANSLUCENCY the VPL of what a translucent sheet
 // passes to its other side, go into the volume's buffer with atomic adds (float atomics, or
-// fixed point with the INTEGER_ATOMICS variant). The geometry volume comes from voxelize.frag,
-// not from the RSM.
+// fixed point with the INTEGER_ATOMICS variant); with LPV_EMISSION the threads go on to the
+// emitters' points. The geometry volume comes from voxelize.frag, not from the RSM.
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 1) uniform sampler2D rsm_flux;
@@ -21,6 +21,9 @@ layout(binding = 4, std430) buffer Sh { float sh[]; };
 #endif
 #ifdef LPV_TRANSLUCENCY
 layout(binding = 5) uniform sampler2D rsm_transmitted;
+#endif
+#ifdef LPV_EMISSION
+layout(binding = 6, std430) readonly buffer Emitters { vec4 emitters[]; };
 #endif
 void add(int at, float value) {
 #ifdef INTEGER_ATOMICS
@@ -37,7 +40,7 @@ void main() {
     ivec2 t = ivec2(gl_GlobalInvocationID.xy);
     if (t.x >= rsm * lpv_cascades() || t.y >= rsm) return;
     int texels = rsm * rsm * lpv_cascades();
-    // The texel's point, then (translucency) its other side's.
+    // The texel's point, then (translucency) its other side's, then (emission) emitter points.
     for (int index = t.x + rsm * lpv_cascades() * t.y; index < lpv_inject_points();
          index += texels) {
         InjectedPoint point;

@@ -14,6 +14,9 @@ layout(binding = 3) uniform sampler2D rsm_depth;
 #ifdef LPV_TRANSLUCENCY
 layout(binding = 4) uniform sampler2D rsm_transmitted;
 #endif
+#ifdef LPV_EMISSION
+layout(binding = 5, std430) readonly buffer Emitters { vec4 emitters[]; };
+#endif
 
 layout(location = 0) in flat int v_index[];
 layout(location = 0) out flat vec4 g_r;

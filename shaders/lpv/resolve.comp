@@ -22,7 +22,7 @@
 // 1024x600: 52 ms as branches (every pixel paid for 16 volume fetches), 30 ms now (4 fetches).
 //
 // At half resolution (LPV_RESOLVE_HALF, Settings::resolve) it resolves the top-left pixel of every
-// 2x2 block and writes its irradiance (times the GI intensity), normal and depth in one texel
+// 2x2 block and writes its irradiance / pi (times the GI intensity), normal and depth in one texel
 // (lpv_pack_sample), which resolve_upsample.comp interpolates for every pixel.
 //
 // With the sky light (LPV_SKY, Settings::sky_light) it adds the sky's irradiance from the sky
@@ -140,7 +140,10 @@ void main() {
     e *= ratio;
 #endif
 #ifdef LPV_RESOLVE_HALF
-    imageStore(out_samples, q, lpv_pack_sample(e * lpv.params.x, true, n, depth));
+    // Irradiance / pi, the radiance of a white surface under it: whatever the frame's 16-bit
+    // floats hold as light, the sample holds (irradiance itself overflowed them from 65504
+    // W/m^2, which a sun of eng::scene::kMaxIrradiance or an emitter of kMaxEmission passes).
+    imageStore(out_samples, q, lpv_pack_sample(e * (lpv.params.x * LPV_INV_PI), true, n, depth));
 #else
     vec4 albedo = texel_at(gbuffer_albedo, px);
     vec3 indirect = albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * e * lpv.params.x;

@@ -8,7 +8,8 @@
 #include "lpv/glossy.glsl"
 #endif
 // The half-resolution resolve's second pass: the indirect light of every pixel from the
-// irradiance resolve.comp (LPV_RESOLVE_HALF) computed at the top-left pixel of every 2x2 block.
+// irradiance / pi that resolve.comp (LPV_RESOLVE_HALF) computed at the top-left pixel of every
+// 2x2 block.
 // A pixel on such a sample takes it as it is; the others interpolate the 2 or 4 samples around
 // them (bilinear), each weighted by how well it lies on the pixel's surface: its normal against
 // the pixel's (cos^8) and its distance from the pixel's tangent plane, in units of two pixel
@@ -53,7 +54,7 @@ layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 #endif
 
 struct Sample {
-    vec3 irradiance;
+    vec3 light;  // the resolve's irradiance / pi, or the glossy walk's radiance
     vec3 position;
     vec3 normal;
     float drawn;
@@ -63,7 +64,7 @@ Sample sample_at(ivec2 q, ivec2 size) {
     uvec4 packed = imageLoad(half_samples, q);
     vec2 b_drawn = unpackHalf2x16(packed.y);
     Sample s;
-    s.irradiance = vec3(unpackHalf2x16(packed.x), b_drawn.x);
+    s.light = vec3(unpackHalf2x16(packed.x), b_drawn.x);
     s.drawn = b_drawn.y;
     s.position = lpv_world_position(min(2 * q, size - 1), uintBitsToFloat(packed.w));
     s.normal = lpv_unpack_normal(packed.z);
@@ -83,9 +84,9 @@ void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
 vec4 block[4] = vec4[4](vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0),
                         vec4(0.0, 0.0, 0.0, 1.0), vec4(0.0, 0.0, 0.0, 1.0));
 // Pixel k of the block (at p, normal n, G-buffer albedo `albedo`) gets the interpolated
-// irradiance x through the albedo.
+// irradiance / pi x (resolve.comp) through the albedo.
 void put(ivec2 px, int k, vec3 p, vec3 n, vec4 albedo, vec3 x) {
-    block[k] = vec4(albedo.rgb * (1.0 - albedo.a) * LPV_INV_PI * x, 1.0);
+    block[k] = vec4(albedo.rgb * (1.0 - albedo.a) * x, 1.0);
 }
 
 void write_block(ivec2 q, ivec2 size, ivec2 half_size) {
@@ -128,9 +129,9 @@ void main() {
     mat4x3 normals = mat4x3(texel_at(gbuffer_normal, lower).xyz,
                             texel_at(gbuffer_normal, diagonal).xyz,
                             texel_at(gbuffer_normal, right).xyz, vec3(0.0));  // w: unused
-    // The block's own pixel is its sample (same depth, same position): its irradiance as it is.
+    // The block's own pixel is its sample (same depth, same position): its light as it is.
     if (samples[0].drawn > 0.0) {
-        put(2 * q, 0, samples[0].position, samples[0].normal, albedos[3], samples[0].irradiance);
+        put(2 * q, 0, samples[0].position, samples[0].normal, albedos[3], samples[0].light);
     }
     for (int k = 1; k < 4; ++k) {
         ivec2 o = ivec2(k & 1, k >> 1);
@@ -156,11 +157,11 @@ void main() {
                 float on_surface = s.drawn * facing * facing * near * near;
                 vec2 b = mix(1.0 - t, t, vec2(j & 1, j >> 1));
                 float w = b.x * b.y * on_surface;
-                sum += w * s.irradiance;
+                sum += w * s.light;
                 weight += w;
                 if (on_surface > best_weight) {
                     best_weight = on_surface;
-                    best_sum = s.irradiance;
+                    best_sum = s.light;
                 }
             }
             put(px, k, p, n, albedos[gathered], weight > 1e-3 ? sum / weight : best_sum);

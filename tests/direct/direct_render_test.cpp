@@ -109,38 +109,48 @@ TEST_F(DirectRender, TheBlenderCornellBoxMatchesCyclesDirectLight) {
 
 TEST_F(DirectRender, AnEmissiveMaterialAddsItsRadianceWhereverItIsSeen) {
     // The Cornell box's red wall made to emit: its pixels gain exactly the emitted radiance
-    // (glTF emissiveFactor, W/(m^2 sr)), every other pixel stays as it was.
+    // (glTF emissiveFactor, W/(m^2 sr), times its emissive texture), every other pixel stays as
+    // it was. Once with the factor alone, once with a linear 1 x 1 texture of (0.5, 1, 0).
     const scene::Scene plain = scene::cornell_box();
-    scene::Scene glowing = plain;
-    const auto red = std::find_if(glowing.materials.begin(), glowing.materials.end(),
-                                  [](const scene::Material& m) { return m.name == "cornell_red"; });
-    ASSERT_NE(red, glowing.materials.end());
-    const glm::vec3 emission(2.0f, 0.5f, 0.25f);
-    red->emissive = emission;
     const uint32_t w = 160, h = 120;
     const img::Image before = render_direct(context(), plain, w, h);
-    const img::Image after = render_direct(context(), glowing, w, h);
-    size_t emitting = 0, unchanged = 0, other = 0;
-    for (uint32_t y = 0; y < h; ++y) {
-        for (uint32_t x = 0; x < w; ++x) {
-            const glm::vec3 d =
-                glm::vec3(after.at(x, y)[0], after.at(x, y)[1], after.at(x, y)[2]) -
-                glm::vec3(before.at(x, y)[0], before.at(x, y)[1], before.at(x, y)[2]);
-            // Both layers are half floats: a sum near 2 is stored to about 1e-3.
-            if (glm::all(glm::lessThan(glm::abs(d - emission), glm::vec3(4e-3f)))) {
-                ++emitting;
-            } else if (glm::all(glm::equal(d, glm::vec3(0.0f)))) {
-                ++unchanged;
-            } else {
-                ++other;  // NaN lands here too
+    for (const bool textured : {false, true}) {
+        SCOPED_TRACE(textured ? "textured" : "factor");
+        scene::Scene glowing = plain;
+        const auto red =
+            std::find_if(glowing.materials.begin(), glowing.materials.end(),
+                         [](const scene::Material& m) { return m.name == "cornell_red"; });
+        ASSERT_NE(red, glowing.materials.end());
+        red->emissive = glm::vec3(2.0f, 0.5f, 0.25f);
+        glm::vec3 emission = red->emissive;
+        if (textured) {
+            glowing.textures.push_back({"glow", 1, 1, {128, 255, 0, 255}, false});
+            red->emissive_texture = int32_t(glowing.textures.size() - 1);
+            emission *= glm::vec3(128.0f / 255.0f, 1.0f, 0.0f);
+        }
+        const img::Image after = render_direct(context(), glowing, w, h);
+        size_t emitting = 0, unchanged = 0, other = 0;
+        for (uint32_t y = 0; y < h; ++y) {
+            for (uint32_t x = 0; x < w; ++x) {
+                const glm::vec3 d =
+                    glm::vec3(after.at(x, y)[0], after.at(x, y)[1], after.at(x, y)[2]) -
+                    glm::vec3(before.at(x, y)[0], before.at(x, y)[1], before.at(x, y)[2]);
+                // Both layers are half floats: a sum near 2 is stored to about 1e-3.
+                if (glm::all(glm::lessThan(glm::abs(d - emission), glm::vec3(4e-3f)))) {
+                    ++emitting;
+                } else if (glm::all(glm::equal(d, glm::vec3(0.0f)))) {
+                    ++unchanged;
+                } else {
+                    ++other;  // NaN lands here too
+                }
             }
         }
+        std::printf("emissive wall: %zu pixels gained its radiance, %zu unchanged, %zu other\n",
+                    emitting, unchanged, other);
+        EXPECT_GT(emitting, size_t(w * h / 20)) << "the red wall fills a tenth of the view";
+        EXPECT_GT(unchanged, size_t(w * h / 2));
+        EXPECT_EQ(other, 0u);
     }
-    std::printf("emissive wall: %zu pixels gained its radiance, %zu unchanged, %zu other\n",
-                emitting, unchanged, other);
-    EXPECT_GT(emitting, size_t(w * h / 20)) << "the red wall fills a tenth of the view";
-    EXPECT_GT(unchanged, size_t(w * h / 2));
-    EXPECT_EQ(other, 0u);
 }
 
 }  // namespace

@@ -7,5 +7,6 @@ engine_add_test(lpv_gpu_tests LABELS gpu SOURCES
     sky_test.cpp
     glossy_test.cpp
     translucency_test.cpp
+    emission_test.cpp
     bounce_test.cpp
     LIBS lpv::gi lpv::direct sample_common)

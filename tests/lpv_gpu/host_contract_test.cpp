@@ -465,9 +465,67 @@ TEST_F(HostContract, TheVolumesAreRebuiltWhenTheSunTheSettingsTheCascadesOrTheGe
     EXPECT_TRUE(frame(host));
     host.geometry->version = 8;
     EXPECT_FALSE(frame(host)) << "geometry changed";
+    EXPECT_TRUE(frame(host));
+    // The host's emitters: the same rules.
+    auto emitters = std::make_shared<lpv::Emitters>();
+    const glm::vec3 c = cornell_.bounds().center();
+    emitters->triangles.push_back(
+        {{c, c + glm::vec3(0.1f, 0, 0), c + glm::vec3(0, 0, 0.1f)}, {}, glm::vec3(1.0f)});
+    host.emitters = emitters;
+    EXPECT_FALSE(frame(host)) << "emitters added";
+    EXPECT_FALSE(frame(host)) << "emitters of version 0: unknown";
+    emitters->version = 3;
+    EXPECT_FALSE(frame(host));
+    EXPECT_TRUE(frame(host));
+    emitters->version = 4;
+    EXPECT_FALSE(frame(host)) << "emitters changed";
+    EXPECT_TRUE(frame(host));
+    host.emitters = nullptr;
+    EXPECT_FALSE(frame(host)) << "emitters gone";
     gi_->settings.reuse = false;
     EXPECT_FALSE(frame(host));
     EXPECT_FALSE(frame(host)) << "reuse off";
+}
+
+TEST_F(HostContract, TheHostsEmittersLightItsGeometryAndABrokenOneIsANamedError) {
+    // A 0.2 m lamp facing down just under the Cornell box's ceiling, white, as bright as the
+    // box's own light.
+    const scene::CameraMatrices camera = view(cornell_);
+    const scene::Bounds b = cornell_.bounds();
+    const glm::vec3 c(b.center().x, b.max.y - 0.05f * b.size().y, b.center().z);
+    auto emitters = std::make_shared<lpv::Emitters>();
+    for (const glm::vec3 corner : {glm::vec3(0.1f, 0, 0.1f), glm::vec3(-0.1f, 0, -0.1f)}) {
+        emitters->triangles.push_back(
+            {{c + corner, c + glm::vec3(0.1f, 0, -0.1f), c + glm::vec3(-0.1f, 0, 0.1f)},
+             glm::vec3(0, -1, 0),
+             glm::vec3(10.0f)});
+    }
+    const auto frame = [&](std::shared_ptr<const lpv::Emitters> e) {
+        auto graph = graph_with_gbuffer(camera);
+        lpv::FrameInputs in = inputs(camera);
+        in.scene = nullptr;
+        in.geometry = gpu_scene_->geometry();
+        in.emitters = std::move(e);
+        gi_->add(*graph, in);
+        auto rb = read(*graph, eng::frame::kIndirect);
+        run(*graph);
+        return mean_rgb(rb->image());
+    };
+    const double without = frame(nullptr);
+    const double with = frame(emitters);
+    std::printf("the Cornell box's indirect light: %.4g, with the lamp %.4g (%zu points)\n",
+                without, with, gi_->emitter_points().size());
+    EXPECT_GT(with, 1.2 * without);
+    EXPECT_GT(gi_->emitter_points().size(), 2u);
+    emitters->triangles[1].radiance = glm::vec3(-1.0f);
+    try {
+        frame(emitters);
+        ADD_FAILURE() << "accepted a negative radiance";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("triangle 1 has the radiance (-1, -1, -1)"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST_F(HostContract, ABrokenMeshDrawIsANamedError) {

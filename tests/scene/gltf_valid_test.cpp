@@ -341,6 +341,37 @@ TEST(GltfValid, BaseColorTextureIsDecodedToRgba8) {
     EXPECT_TRUE(s.warnings.empty());
 }
 
+TEST(GltfValid, AnEmissiveTextureMultipliesTheFactorAndSharesTheBaseColoursImage) {
+    const fs::path dir = temp_dir();
+    eng::img::Image image(1, 1);
+    image.at(0, 0)[0] = 1.0f;
+    image.at(0, 0)[1] = 0.5f;
+    image.at(0, 0)[3] = 1.0f;
+    eng::img::write_png(dir / "glow.png", image);
+    GltfWriter w;
+    w.vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    const std::vector<glm::vec2> uv{{0, 0}, {1, 0}, {0, 1}};
+    w.accessor(w.view(uv.data(), uv.size() * 8), 5126, 3, "VEC2");
+    const std::string rest =
+        std::string(
+            R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1,"TEXCOORD_1":1},"material":0}]}],)"
+            R"("materials":[{"emissiveFactor":[2,2,2],"emissiveTexture":{"index":0,"texCoord":1},)"
+            R"("pbrMetallicRoughness":{"baseColorTexture":{"index":0}}},)"
+            R"({"emissiveTexture":{"index":0}}],)"
+            R"("textures":[{"source":0}],"images":[{"uri":"glow.png"}],)") +
+        kOneNode;
+    const Scene s = eng::scene::load_gltf(w.write(dir, "glowing", rest));
+    ASSERT_EQ(s.textures.size(), 1u);  // one image, decoded once for both slots
+    EXPECT_EQ(s.materials[0].emissive, glm::vec3(2.0f));
+    EXPECT_EQ(s.materials[0].emissive_texture, 0);
+    EXPECT_EQ(s.materials[0].base_color_texture, 0);
+    // Without a factor nothing emits, whatever the texture.
+    EXPECT_EQ(s.materials[1].emissive_texture, -1);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_NE(s.warnings[0].find("emissiveTexture uses TEXCOORD_1"), std::string::npos)
+        << s.warnings[0];
+}
+
 TEST(GltfValid, NoScenesUsesRootNodes) {
     GltfWriter w;
     w.vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});

@@ -743,31 +743,39 @@ private:
                 }
             }
             if (pbr.baseColorTexture.index >= 0) {
-                if (pbr.baseColorTexture.texCoord != 0) {
-                    warn(
-                        "{}: baseColorTexture uses TEXCOORD_{}, only TEXCOORD_0 is loaded; "
-                        "using TEXCOORD_0",
-                        where, pbr.baseColorTexture.texCoord);
-                }
-                out.base_color_texture = texture(pbr.baseColorTexture.index, where);
+                out.base_color_texture =
+                    texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, where,
+                            "baseColorTexture", "baseColorFactor");
+            }
+            // A texture multiplies the factor; without the factor nothing emits.
+            if (m.emissiveTexture.index >= 0 && out.emissive != glm::vec3(0.0f)) {
+                out.emissive_texture = texture(m.emissiveTexture.index, m.emissiveTexture.texCoord,
+                                               where, "emissiveTexture", "emissiveFactor");
             }
             scene_.materials.push_back(std::move(out));
         }
     }
 
-    int32_t texture(int index, const std::string& where) {
+    // The texture a material's `slot` (baseColorTexture, emissiveTexture) names, decoded, or -1
+    // where it cannot be read: a warning, and the material uses its `factor` alone.
+    int32_t texture(int index, int tex_coord, const std::string& where, const char* slot,
+                    const char* factor) {
         const int n_textures = static_cast<int>(model_.textures.size());
         if (index >= n_textures) {
-            error("{}: baseColorTexture refers to texture {}, but the file has {} textures", where,
-                  index, n_textures);
+            error("{}: {} refers to texture {}, but the file has {} textures", where, slot, index,
+                  n_textures);
+        }
+        if (tex_coord != 0) {
+            warn("{}: {} uses TEXCOORD_{}, only TEXCOORD_0 is loaded; using TEXCOORD_0", where,
+                 slot, tex_coord);
         }
         const tinygltf::Texture& t = model_.textures[size_t(index)];
         const int n_images = static_cast<int>(model_.images.size());
         if (t.source < 0) {
             warn(
                 "{}: texture {} has no image source (only core glTF images are supported); "
-                "using the baseColorFactor alone",
-                where, index);
+                "using the {} alone",
+                where, index, factor);
             return -1;
         }
         if (t.source >= n_images) {
@@ -777,12 +785,12 @@ private:
         if (auto it = image_textures_.find(t.source); it != image_textures_.end()) {
             return it->second;
         }
-        const int32_t result = decode_image(t.source, where);
+        const int32_t result = decode_image(t.source, where, factor);
         image_textures_[t.source] = result;
         return result;
     }
 
-    int32_t decode_image(int index, const std::string& where) {
+    int32_t decode_image(int index, const std::string& where, const char* factor) {
         const tinygltf::Image& image = model_.images[size_t(index)];
         const std::string label = image.uri.empty() || image.uri.starts_with("data:")
                                       ? fmt::format("image {}", index)
@@ -813,12 +821,12 @@ private:
         }
         // A missing or broken image loses only the texture, so the rest of the file stays usable.
         if (size == 0) {
-            warn("{}: {} could not be read (missing file?); using the baseColorFactor alone", where,
-                 label);
+            warn("{}: {} could not be read (missing file?); using the {} alone", where, label,
+                 factor);
             return -1;
         }
         if (size > size_t(INT_MAX)) {
-            warn("{}: {} is too large to decode; using the baseColorFactor alone", where, label);
+            warn("{}: {} is too large to decode; using the {} alone", where, label, factor);
             return -1;
         }
         int width = 0, height = 0, channels = 0;
@@ -833,7 +841,7 @@ private:
         stbi_uc* pixels =
             stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
         if (!pixels) {
-            warn("{}: {} could not be decoded ({}); using the baseColorFactor alone", where, label,
+            warn("{}: {} could not be decoded ({}); using the {} alone", where, label, factor,
                  stbi_failure_reason() ? stbi_failure_reason() : "unknown reason");
             return -1;
         }

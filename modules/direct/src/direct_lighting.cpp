@@ -206,11 +206,19 @@ void DirectLightingModule::add_gbuffer(RenderGraph& graph) {
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
             const eng::scene::GpuScene& s = *scene;
-            ctx.bind(ctx.graphics_pipeline(desc),
-                     {{0, ctx.uniform(u)}, Binding::texture(1, s.texture(-1), s.sampler())});
+            std::vector<Binding> bindings{{0, ctx.uniform(u)},
+                                          Binding::texture(1, s.texture(-1), s.sampler())};
+            if (emission) bindings.push_back(Binding::texture(2, s.texture(-1), s.sampler()));
+            ctx.bind(ctx.graphics_pipeline(desc), bindings);
             s.draw(ctx, [&](const eng::scene::Draw&, const eng::scene::Material& m) {
-                ctx.push_bindings(
-                    {Binding::texture(1, s.texture(m.base_color_texture), s.sampler())});
+                if (emission) {
+                    ctx.push_bindings(
+                        {Binding::texture(1, s.texture(m.base_color_texture), s.sampler()),
+                         Binding::texture(2, s.texture(m.emissive_texture), s.sampler())});
+                } else {
+                    ctx.push_bindings(
+                        {Binding::texture(1, s.texture(m.base_color_texture), s.sampler())});
+                }
                 // gbuffer.frag's push constants (std430: the emission at offset 32).
                 struct {
                     glm::vec4 base_color;

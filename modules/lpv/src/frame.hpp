@@ -2,9 +2,21 @@
 // Internal to the LPV module: what one frame's nodes read at record time, captured by value when
 // they are set up (LpvModule::add / set_frame), so that a later frame's inputs never reach an
 // earlier frame's graph.
+#include "engine/vk/resources.hpp"
+#include "lpv/emitters.hpp"
 #include "lpv/lpv_module.hpp"
 
 namespace lpv {
+
+// The emitters' points of a frame (lpv/emitters.hpp) and their storage buffer, three vec4 per
+// point: position, normal and flux in W (lpv/inject_point.glsl). Written once when sampled and
+// never by the GPU; frames that share the emitters and the spacing share it.
+struct EmitterBuffer {
+    EmitterPoints sampled;
+    glm::vec3 total_flux{0.0f};  // W per channel, summed over the points
+    eng::vk::Buffer buffer;
+    uint32_t points() const { return uint32_t(sampled.points.size()); }
+};
 
 struct Frame {
     Settings settings;
@@ -17,6 +29,8 @@ struct Frame {
     SkyUniforms sky;  // Settings::sky_light
     float volume_scale = 1.0f;
     bool float_atomics = false;
+    // The emitters' points, injected into every cascade; null where there are none.
+    std::shared_ptr<const EmitterBuffer> emitters;
 
     VkFormat volume_format() const {
         return settings.format == VolumeFormat::Float32 ? VK_FORMAT_R32G32B32A32_SFLOAT
@@ -31,6 +45,13 @@ struct Frame {
     }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
+    // The injection's points: one per RSM texel (two with translucency), then each emitter
+    // point once per cascade (lpv/inject_point.glsl, lpv_inject_points).
+    uint32_t inject_points() const {
+        const uint32_t rsm = settings.rsm_size;
+        return rsm * rsm * settings.cascades * (settings.translucency ? 2u : 1u) +
+               (emitters ? emitters->points() * settings.cascades : 0u);
+    }
     // The volumes a frame keeps for reuse: the accumulation's four, the geometry volume and its
     // blockers' positions (the resolve's interpolation and the glossy march read them), the sky
     // light's and the fog's march source (the sun's visibility with the light's DC), and the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "engine/frame/gbuffer.hpp"
@@ -153,6 +154,56 @@ float LpvModule::fixed_point_scale() const {
 }
 float LpvModule::volume_scale() const {
     return last_frame().volume_scale;
+}
+const std::vector<Vpl>& LpvModule::emitter_points() const {
+    static const std::vector<Vpl> none;
+    const Frame& f = last_frame();
+    return f.emitters ? f.emitters->sampled.points : none;
+}
+float LpvModule::emitter_spacing() const {
+    const Frame& f = last_frame();
+    return f.emitters ? f.emitters->sampled.spacing : 0.0f;
+}
+
+std::shared_ptr<const EmitterBuffer> LpvModule::emitter_buffer(const FrameInputs& inputs,
+                                                               float spacing) {
+    const void* source = inputs.emitters ? static_cast<const void*>(inputs.emitters.get())
+                                         : static_cast<const void*>(inputs.scene);
+    if (!source) return nullptr;
+    const uint64_t version = inputs.emitters ? inputs.emitters->version : 0;
+    const bool known = !inputs.emitters || version != 0;  // an engine scene does not change
+    if (known && emitters_.source == source && emitters_.version == version &&
+        emitters_.spacing == spacing) {
+        return emitters_.buffer;
+    }
+    std::vector<EmissiveTriangle> of_scene;
+    if (!inputs.emitters) of_scene = scene_emitters(inputs.scene->scene());
+    auto b = std::make_shared<EmitterBuffer>();
+    b->sampled = sample_emitters(inputs.emitters ? inputs.emitters->triangles : of_scene, spacing);
+    std::shared_ptr<const EmitterBuffer> result;
+    if (!b->sampled.points.empty()) {
+        std::vector<glm::vec4> data;
+        data.reserve(3 * b->sampled.points.size());
+        glm::dvec3 total(0.0);
+        for (const Vpl& p : b->sampled.points) {
+            data.push_back(glm::vec4(p.position, 1.0f));
+            data.push_back(glm::vec4(p.normal, 0.0f));
+            data.push_back(glm::vec4(p.flux, 0.0f));
+            total += glm::dvec3(p.flux);
+        }
+        b->total_flux = glm::vec3(total);
+        eng::vk::BufferDesc desc;
+        desc.size = data.size() * sizeof(glm::vec4);
+        desc.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        desc.memory = eng::vk::MemoryUsage::Upload;
+        desc.name = names_("emitters");
+        b->buffer = eng::vk::Buffer(context_, desc);
+        std::memcpy(b->buffer.mapped(), data.data(), desc.size);
+        b->buffer.flush();
+        result = std::move(b);
+    }
+    emitters_ = {source, version, spacing, result};
+    return result;
 }
 
 void LpvModule::register_nodes(eng::mod::Registry& registry) {
@@ -346,10 +397,14 @@ std::vector<uint32_t> LpvModule::cascades_to_build(const Frame& f,
         inputs.scene ? inputs.scene == kept_.scene
                      : inputs.geometry && inputs.geometry->version != 0 && !kept_.scene &&
                            inputs.geometry->version == kept_.geometry_version;
+    const bool same_emitters =
+        inputs.emitters.get() == kept_.emitters &&
+        (!inputs.emitters ||
+         (inputs.emitters->version != 0 && inputs.emitters->version == kept_.emitters_version));
     const eng::scene::DirectionalLight& a = inputs.sun;
     const eng::scene::DirectionalLight& b = kept_.sun;
-    if (!same_geometry || !same_volumes(f.settings, kept_.settings) || a.direction != b.direction ||
-        a.color != b.color || a.irradiance != b.irradiance ||
+    if (!same_geometry || !same_emitters || !same_volumes(f.settings, kept_.settings) ||
+        a.direction != b.direction || a.color != b.color || a.irradiance != b.irradiance ||
         f.cascades.size() != kept_.cascades.size()) {
         return all;
     }
@@ -418,6 +473,8 @@ void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame&
     kept_.sun = inputs.sun;
     kept_.scene = inputs.scene;
     kept_.geometry_version = inputs.geometry ? inputs.geometry->version : 0;
+    kept_.emitters = inputs.emitters.get();
+    kept_.emitters_version = inputs.emitters ? inputs.emitters->version : 0;
 }
 
 eng::rg::ImageHandle LpvModule::kept_image(RenderGraph& graph, const Frame& f, size_t i) const {
@@ -516,6 +573,12 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
             break;
     }
 
+    // The emitters' points at half the finest cell, so that every cell an emitter crosses gets
+    // several (lpv/emitters.hpp).
+    float finest = f->cascades.front().cell_size;
+    for (const CascadeGrid& g : f->cascades) finest = std::min(finest, g.cell_size);
+    f->emitters = emitter_buffer(inputs, 0.5f * finest);
+
     const eng::scene::DirectionalLight& sun = inputs.sun;
     // Any finite sun: the volumes are relative to it (volume_scale), so no upper limit here.
     if (const auto problem =
@@ -523,7 +586,13 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
         eng::fail("LPV: {}", *problem);
     }
     const glm::vec3 e = sun.color * sun.irradiance;
-    const float peak = std::max({e.r, e.g, e.b});
+    float peak = std::max({e.r, e.g, e.b});
+    // Emitters: at least the irradiance under one as wide as the sky, so that their light is
+    // as far from the 16-bit floats' limit as the sun's.
+    if (f->emitters) {
+        const glm::vec3 l = f->emitters->sampled.peak_radiance;
+        peak = std::max(peak, 3.14159265f * std::max({l.r, l.g, l.b}));
+    }
     f->volume_scale = peak > 0.0f ? peak : 1.0f;
 
     Uniforms u;
@@ -562,18 +631,28 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     // E * area (albedo <= 1); coefficients stay below a third of it, the emitter mask's W is at
     // most all of it (luminance <= the largest channel), and a compensated step changes the
     // total by at most kStepGrowth (tests/lpv/propagation_test.cpp). Keep 2x headroom below 2^31.
+    // The emitters add all their flux to each cascade, the most per unit of cross-section in the
+    // finest.
+    float emitted = 0.0f;
+    if (f->emitters) {
+        const glm::vec3 t = f->emitters->total_flux / f->volume_scale;
+        emitted = std::max({t.r, t.g, t.b}) / (finest * finest);
+    }
     const float max_flux =
         settings.max_flux > 0.0f
             ? settings.max_flux
-            : std::max(
-                  std::max({u.sun_irradiance.r, u.sun_irradiance.g, u.sun_irradiance.b}) * max_area,
-                  1e-12f);
+            : std::max(std::max({u.sun_irradiance.r, u.sun_irradiance.g, u.sun_irradiance.b}) *
+                               max_area +
+                           emitted,
+                       1e-12f);
     const float growth = std::pow(kStepGrowth, float(settings.propagations));
     u.params.w = std::exp2(std::floor(std::log2(0.5f * 2147483647.0f / (max_flux * growth))));
     u.camera_inv_view_proj = inputs.camera.inv_view_proj;
     u.camera_position = glm::vec4(inputs.camera.position, 1.0f);
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);
     u.fog = glm::vec4(settings.fog, f->volume_scale, 0.0f, 0.0f);
+    if (f->emitters)
+        u.emission = glm::vec4(float(f->emitters->points()), 1.0f / f->volume_scale, 0, 0);
     if (settings.sky_light) {
         const glm::vec3 sky = inputs.sky_radiance;
         if (!std::isfinite(sky.r) || !std::isfinite(sky.g) || !std::isfinite(sky.b) ||

@@ -1,7 +1,7 @@
 // lpv.inject.compute: the RSM's VPLs into the light volumes with compute shaders, as one node of
 // passes: 0 clear the buffer, 1 the VPLs (atomic adds of coefficients and emitter masks: float
-// atomics, or fixed point), 2 pack the buffer into the volume images. The geometry volume comes
-// from lpv.voxelize.
+// atomics, or fixed point), and the emitters' points where the frame has any, 2 pack the buffer
+// into the volume images. The geometry volume comes from lpv.voxelize.
 #include "engine/graph/node_context.hpp"
 #include "frame.hpp"
 #include "volumes.hpp"
@@ -24,8 +24,9 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& 
     };
     const std::string kind = f->atomics_kind();
     const bool translucency = f->settings.translucency;
-    const std::string inject_shader =
-        "lpv/inject_rsm." + kind + (translucency ? "translucency." : "") + "comp";
+    const std::string inject_shader = "lpv/inject_rsm." + kind +
+                                      (translucency ? "translucency." : "") +
+                                      (f->emitters ? "emission." : "") + "comp";
     const std::string pack_shader = "lpv/inject_pack." + kind + f->format_suffix() + ".comp";
     const Data& data = graph.add_multipass_node<Data>(
         f->names("inject.compute"), eng::rg::NodeKind::Compute, 3,
@@ -60,6 +61,9 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& 
                                               {3, d.depth, point_.handle()},
                                               {4, d.sh}};
             if (translucency) rsm.push_back({5, d.transmitted, point_.handle()});
+            if (f->emitters) {
+                rsm.push_back(eng::rg::Binding::static_buffer(6, f->emitters->buffer.handle()));
+            }
             ctx.bind(ctx.compute_pipeline(inject_shader), rsm);
             ctx.dispatch_threads(f->settings.rsm_size * count, f->settings.rsm_size);
             ctx.end_pass();

@@ -3,7 +3,8 @@
 // layered volumes.
 //
 // Reads rsm.flux, rsm.normal, rsm.depth (texelFetch). Writes lpv.injected.r/g/b/m (colour targets
-// 0-3, additive blending, cleared to 0): one point per RSM texel, which the geometry shader places
+// 0-3, additive blending, cleared to 0): one point per RSM texel (and per emitter point and
+// cascade, lpv/emitters.hpp), which the geometry shader places
 // in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp), or, where the device can
 // write gl_Layer from a vertex shader, the vertex shader itself (inject_points_layer.vert). The
 // geometry volume comes from lpv.voxelize.
@@ -24,14 +25,14 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
         require_features(node, {eng::vk::Feature::GeometryShader});
     }
     auto& bb = graph.blackboard();
-    const uint32_t count = f->settings.cascades, rsm = f->settings.rsm_size;
     struct Data {
         ImageHandle flux, normal, depth;
         ImageHandle transmitted;         // Settings::translucency
         ImageHandle out[kVolumeImages];  // r, g, b, m
     };
     const bool translucency = f->settings.translucency;
-    const std::string variant = translucency ? ".translucency" : "";
+    const std::string variant =
+        std::string(translucency ? ".translucency" : "") + (f->emitters ? ".emission" : "");
     const Data& data = graph.add_graphics_node<Data>(
         node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
@@ -47,7 +48,7 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
                                    Attachment::cleared());
             }
         },
-        [this, f, count, rsm, translucency, variant](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, translucency, variant](const Data& d, eng::rg::NodeContext& ctx) {
             const VkSampler point = point_.handle();
             eng::vk::GraphicsPipelineDesc desc;
             // A vertex shader that writes gl_Layer where the device allows it: llvmpipe runs a
@@ -66,10 +67,14 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
                                                    {2, d.normal, point},
                                                    {3, d.depth, point}};
             if (translucency) bindings.push_back({4, d.transmitted, point});
+            if (f->emitters) {
+                bindings.push_back(
+                    eng::rg::Binding::static_buffer(5, f->emitters->buffer.handle()));
+            }
             ctx.bind(ctx.graphics_pipeline(desc), bindings);
-            // One point per RSM texel, and with translucency one more for its other side
-            // (lpv/inject_point.glsl).
-            ctx.draw(rsm * count * rsm * (translucency ? 2u : 1u));
+            // One point per RSM texel, with translucency one more for its other side, then the
+            // emitters' points in every cascade (lpv/inject_point.glsl).
+            ctx.draw(f->inject_points());
         });
     for (int i = 0; i < kVolumeImages; ++i) bb.put(f->names.injected[size_t(i)], data.out[i]);
 }

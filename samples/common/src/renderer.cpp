@@ -25,16 +25,6 @@ eng::scene::Scene load_scene(const std::string& name, const eng::scene::LoadOpti
         for (const std::string& w : scene.warnings) {
             std::fprintf(stderr, "warning: %s: %s\n", p.string().c_str(), w.c_str());
         }
-        // Emission is drawn (direct.gbuffer, direct.shade) but is no light source: neither the
-        // direct light nor the LPV's injection knows emitters other than the sun.
-        for (const eng::scene::Material& m : scene.materials) {
-            if (m.emissive != glm::vec3(0.0f)) {
-                std::fprintf(stderr,
-                             "warning: %s: material '%s' is emissive: it is drawn, but lights "
-                             "nothing (only the sun lights the scene and its GI)\n",
-                             p.string().c_str(), m.name.c_str());
-            }
-        }
         return scene;
     }
     return eng::scene::make_builtin_scene(name);  // throws, listing the built-in names

@@ -34,6 +34,7 @@ layout(std140, binding = 0) uniform LpvFrame {
     uvec4 resolution;           // xy: G-buffer size
     vec4 sky;                   // rgb: the sky's radiance / volume scale (Settings::sky_light)
     vec4 fog;                   // x: extinction (1/m, Settings::fog), y: volume scale
+    vec4 emission;              // x: emitter points (a whole number), y: 1 / volume scale
 } lpv;
 
 int lpv_n() { return int(lpv.dims.x); }

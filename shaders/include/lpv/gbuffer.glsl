@@ -31,10 +31,11 @@ vec3 lpv_unpack_normal(uint packed) {
     return n * inversesqrt(dot(n, n));
 }
 
-// One sample of the half-resolution resolve in one texel (RGBA32UI): its irradiance (three f16),
-// whether a surface was drawn there, its normal and its depth.
-uvec4 lpv_pack_sample(vec3 irradiance, bool drawn, vec3 n, float depth) {
-    return uvec4(packHalf2x16(irradiance.rg), packHalf2x16(vec2(irradiance.b, drawn ? 1.0 : 0.0)),
+// One sample of the half-resolution resolve in one texel (RGBA32UI): its light (three f16: the
+// resolve's irradiance / pi, the glossy walk's radiance), whether a surface was drawn there, its
+// normal and its depth.
+uvec4 lpv_pack_sample(vec3 light, bool drawn, vec3 n, float depth) {
+    return uvec4(packHalf2x16(light.rg), packHalf2x16(vec2(light.b, drawn ? 1.0 : 0.0)),
                  drawn ? lpv_pack_normal(n) : 0u, floatBitsToUint(depth));
 }
 

@@ -16,7 +16,7 @@ struct InjectedPoint {
 };
 
 // How many points the RSM's texels make: one per texel, two with translucency.
-int lpv_inject_points() {
+int lpv_rsm_points() {
     int texels = int(lpv.dims.z) * int(lpv.dims.z) * lpv_cascades();
 #ifdef LPV_TRANSLUCENCY
     return 2 * texels;
@@ -25,8 +25,45 @@ int lpv_inject_points() {
 #endif
 }
 
+// Every point to inject: the RSM's, then with LPV_EMISSION the emitters' in every cascade.
+int lpv_inject_points() {
+#ifdef LPV_EMISSION
+    return lpv_rsm_points() + int(lpv.emission.x) * lpv_cascades();
+#else
+    return lpv_rsm_points();
+#endif
+}
+
+// The VPL at p of unit normal n and flux F (W, relative to the volume scale) in cascade c: the
+// cell containing p + s/2 n, carrying sh_cos(n) F / (pi s^2) and its emitter mask. False where it
+// falls outside the cascade or carries nothing.
+bool lpv_vpl_point(int c, vec3 p, vec3 n, vec3 flux, out InjectedPoint point) {
+    vec3 origin = lpv.cascade[c].origin_cell.xyz;
+    float s = lpv.cascade[c].origin_cell.w;
+    // The volumes hold intensity per unit of the cell's cross-section (lpv_math.h, units).
+    flux /= s * s;
+    ivec3 cell = ivec3(floor((p + 0.5 * s * n - origin) / s));
+    if (!lpv_inside(cell) || !any(greaterThan(flux, vec3(0.0)))) return false;
+    point.texel = lpv_texel(c, cell);
+    vec4 lobe = sh_cos(n) * LPV_INV_PI;
+    point.r = lobe * flux.r;
+    point.g = lobe * flux.g;
+    point.b = lobe * flux.b;
+    point.m = vpl_mask(n, luminance_of(flux));
+    return true;
+}
+
 // False where the point holds no VPL (nothing drawn, no flux, outside the cascade).
 bool lpv_inject_point(int index, out InjectedPoint point) {
+#ifdef LPV_EMISSION
+    int emitter = index - lpv_rsm_points();
+    if (emitter >= 0) {
+        int count = int(lpv.emission.x);
+        int k = emitter % count;
+        return lpv_vpl_point(emitter / count, emitters[3 * k].xyz, emitters[3 * k + 1].xyz,
+                             emitters[3 * k + 2].rgb * lpv.emission.y, point);
+    }
+#endif
     int rsm = int(lpv.dims.z);
     int width = rsm * lpv_cascades();
     int texels = width * rsm;
@@ -38,28 +75,14 @@ bool lpv_inject_point(int index, out InjectedPoint point) {
     int c = t.x / rsm;
     vec2 uv = (vec2(t.x - c * rsm, t.y) + 0.5) / float(rsm);
     vec4 world = lpv.cascade[c].rsm_inv_view_proj * vec4(uv * 2.0 - 1.0, depth, 1.0);
-    vec3 p = world.xyz / world.w;
     vec3 n = normalize(texel_at(rsm_normal, t).xyz);
-    vec3 origin = lpv.cascade[c].origin_cell.xyz;
-    float s = lpv.cascade[c].origin_cell.w;
-    // The volumes hold intensity per unit of the cell's cross-section (lpv_math.h, units).
 #ifdef LPV_TRANSLUCENCY
-    vec3 flux = (back ? texel_at(rsm_transmitted, t).rgb : texel_at(rsm_flux, t).rgb) /
-                (s * s);
+    vec3 flux = back ? texel_at(rsm_transmitted, t).rgb : texel_at(rsm_flux, t).rgb;
     if (back) n = -n;
 #else
-    vec3 flux = texel_at(rsm_flux, t).rgb / (s * s);
+    vec3 flux = texel_at(rsm_flux, t).rgb;
 #endif
-
-    ivec3 cell = ivec3(floor((p + 0.5 * s * n - origin) / s));
-    if (!lpv_inside(cell) || !any(greaterThan(flux, vec3(0.0)))) return false;
-    point.texel = lpv_texel(c, cell);
-    vec4 lobe = sh_cos(n) * LPV_INV_PI;
-    point.r = lobe * flux.r;
-    point.g = lobe * flux.g;
-    point.b = lobe * flux.b;
-    point.m = vpl_mask(n, luminance_of(flux));
-    return true;
+    return lpv_vpl_point(c, world.xyz / world.w, n, flux, point);
 }
 
 #endif

@@ -38,7 +38,10 @@ struct Material {
     int32_t base_color_texture = -1;  // index into Scene::textures, or -1
     float metallic = 0.0f;
     float roughness = 1.0f;
+    // Emitted radiance, W/(m^2 sr) per channel, times the emissive texture's colour where it
+    // has one (an index into Scene::textures, sRGB-encoded; -1: none).
     glm::vec3 emissive{0.0f};
+    int32_t emissive_texture = -1;
     // Diffuse transmission (KHR_materials_diffuse_transmission): the share of the diffuse light
     // that passes through (a thin sheet: cloth, paper), tinted by transmission_color; the rest,
     // 1 - transmission, is reflected with the base colour.

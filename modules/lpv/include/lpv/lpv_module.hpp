@@ -61,6 +61,7 @@
 #include "engine/vk/resources.hpp"
 #include "engine/vk/shaders.hpp"
 #include "lpv/cascades.hpp"
+#include "lpv/emitters.hpp"
 #include "lpv/settings.hpp"
 #include "lpv/uniforms.hpp"
 
@@ -130,6 +131,12 @@ struct FrameInputs {
     // then the RSM and the voxelization cannot be built; tests inject their own volumes).
     const eng::scene::GpuScene* scene = nullptr;
     std::optional<eng::frame::Geometry> geometry;
+    // Emissive surfaces that light the scene through the GI (lpv/emitters.hpp), sampled into
+    // points at half the finest cell and injected into every cascade beside the RSM's VPLs.
+    // Null: with an engine scene, its emissive materials (scene_emitters); with host geometry,
+    // none. Shared, not copied: the module keeps its points while the pointer and a non-zero
+    // Emitters::version stay the same.
+    std::shared_ptr<const Emitters> emitters;
     eng::scene::CameraMatrices camera;
     eng::scene::DirectionalLight sun;
     // Radiance of a uniform sky, W/(m^2 sr) per channel: what Settings::sky_light lights with.
@@ -153,7 +160,8 @@ std::span<const eng::vk::EmbeddedShader> embedded_shaders();
 eng::vk::DeviceRequirements device_requirements(Injection injection, Propagator propagator);
 eng::vk::DeviceRequirements device_requirements();
 
-struct Frame;  // the captured state of one frame (src/frame.hpp)
+struct Frame;          // the captured state of one frame (src/frame.hpp)
+struct EmitterBuffer;  // a frame's emitter points on the GPU (src/frame.hpp)
 
 class LpvModule final : public eng::mod::Module {
 public:
@@ -206,8 +214,13 @@ public:
     // The RSM flux and the volumes are stored relative to the sun's largest colour channel of
     // colour x irradiance (W/m^2), so that their 16-bit floats hold the same numbers for 1 W/m^2
     // and 1e5 W/m^2; the resolve multiplies it back. Multiply a read-back volume or RSM flux by
-    // this for watts. 1 when the sun is black.
+    // this for watts. 1 when the sun is black. With emitters (FrameInputs::emitters) it is at
+    // least pi times their peak radiance, the irradiance under an emitter as wide as the sky.
     float volume_scale() const;
+    // The emitters' points of the last frame (flux in W, before the volume scale; empty: none),
+    // injected into every cascade, and the spacing they were sampled at.
+    const std::vector<Vpl>& emitter_points() const;
+    float emitter_spacing() const;
 
 private:
     using FramePtr = std::shared_ptr<const Frame>;
@@ -243,6 +256,10 @@ private:
     // Kept volume i in this graph (imported on first use).
     eng::rg::ImageHandle kept_image(eng::rg::RenderGraph& graph, const Frame& f, size_t i) const;
 
+    // The emitters' points for these inputs at this spacing: the last ones where the source (the
+    // scene or the host's Emitters), its version and the spacing are the same; null: none.
+    std::shared_ptr<const EmitterBuffer> emitter_buffer(const FrameInputs& inputs, float spacing);
+
     eng::vk::Context& context_;
     Instance instance_;
     Names names_;
@@ -252,6 +269,12 @@ private:
         const eng::scene::GpuScene* scene = nullptr;
         eng::scene::Bounds robust;
     } auto_cell_;
+    struct EmitterCache {
+        const void* source = nullptr;  // the engine scene, or the host's Emitters
+        uint64_t version = 0;
+        float spacing = 0.0f;  // asked for
+        std::shared_ptr<const EmitterBuffer> buffer;
+    } emitters_;
     // The kept volumes and what they were built from: every cascade with the same settings,
     // sun and geometry, each at its own placement (a partial build updates those it built).
     struct Kept {
@@ -262,6 +285,8 @@ private:
         std::vector<CascadeGrid> cascades;
         const eng::scene::GpuScene* scene = nullptr;
         uint64_t geometry_version = 0;
+        const Emitters* emitters = nullptr;  // the host's (FrameInputs::emitters)
+        uint64_t emitters_version = 0;
         eng::rg::ImageInfo info;
         // The accumulation's four volumes, then the sky light's where it is on.
         std::vector<std::unique_ptr<eng::vk::Image>> images;

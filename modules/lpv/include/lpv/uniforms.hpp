@@ -32,9 +32,11 @@ struct Uniforms {
     glm::uvec4 resolution{0u};
     glm::vec4 sky{0.0f};  // rgb: the sky's radiance (W/(m^2 sr)) / volume scale; 0: no sky light
     glm::vec4 fog{0.0f};  // x: extinction (1/m, Settings::fog), y: volume scale
+    // x: the emitters' points (lpv/emitters.hpp; a whole number), y: 1 / volume scale
+    glm::vec4 emission{0.0f};
 };
 static_assert(sizeof(CascadeUniform) == 160);
-static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 4);
+static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 5);
 
 // The sky light's views and constants (shaders/include/lpv/sky.glsl, std140).
 inline constexpr int kSkyDirections = 32;
