@@ -62,6 +62,7 @@ class Kit:
         self.camera = None
         self.sun = None
         self.sky = None
+        self.emissive = {}  # material -> radiance, W/(m^2 sr): emitters, black otherwise
 
     def material(self, name, rgb, metal_roughness=None):
         """A Lambert material, or with `metal_roughness` a metal of that (glTF) roughness: its
@@ -69,6 +70,14 @@ class Kit:
         self.materials[name] = tuple(rgb)
         if metal_roughness is not None:
             self.glossy[name] = metal_roughness
+        return name
+
+    def emitter(self, name, radiance):
+        """A material that emits `radiance` (W/(m^2 sr) per channel) and reflects nothing. Cycles'
+        emission is two-sided: make emitters the faces of closed boxes, so that only the face
+        that shows emits into the scene."""
+        self.materials[name] = (0.0, 0.0, 0.0)
+        self.emissive[name] = tuple(radiance)
         return name
 
     def region(self, name):
@@ -296,6 +305,38 @@ def gallery():
     return k
 
 
+def lamp():
+    k = Kit(
+        "lamp",
+        "A closed 6 m x 3 m x 5 m room lit only by a 1.2 m square ceiling lamp (an emissive "
+        "face of radiance (8, 7, 5.5) W/(m^2 sr) under a black box), no sun, no sky: direct.exr "
+        "is the lamp's direct light, what the GI's emitters compute, and indirect.exr its one "
+        "diffuse bounce. Red left wall, blue right wall, a white block under the lamp's edge.",
+    )
+    wall = k.material("white", (0.75, 0.74, 0.72))
+    floor = k.material("floor", (0.55, 0.5, 0.42))
+    red = k.material("red", (0.7, 0.12, 0.1))
+    blue = k.material("blue", (0.12, 0.2, 0.7))
+    black = k.material("black", (0.0, 0.0, 0.0))
+    light = k.emitter("lamp", (8.0, 7.0, 5.5))
+    t = 0.2
+    X, H, D = 3.0, 3.0, 5.0
+    k.box((-X - t, -t, -D - t), (X + t, 0.0, t), wall, "exterior", {"+y": (floor, "floor")})
+    k.box((-X - t, H, -D - t), (X + t, H + t, t), wall, "exterior", {"-y": (wall, "ceiling")})
+    k.box((-X - t, 0.0, -D - t), (-X, H, t), wall, "exterior", {"+x": (red, "left_wall")})
+    k.box((X, 0.0, -D - t), (X + t, H, t), wall, "exterior", {"-x": (blue, "right_wall")})
+    k.box((-X, 0.0, -D - t), (X, H, -D), wall, "exterior", {"+z": (wall, "back_wall")})
+    k.box((-X, 0.0, 0.0), (X, H, t), wall, "exterior", {"-z": (wall, "front_wall")})
+    # The lamp: a black box 0.1 m under the ceiling whose bottom face emits.
+    k.box((-0.6, H - 0.1, -3.1), (0.6, H, -1.9), black, "lamp", {"-y": (light, "lamp")})
+    k.box((0.3, 0.0, -3.4), (1.3, 1.0, -2.4), wall, "block")
+    # From the front right corner: the lamp, the red wall, the back wall, the block, the floor.
+    k.look((2.4, 1.7, -0.3), (-1.0, 1.3, -3.6), 62.0)
+    k.set_sun(60.0, 0.0, irradiance=0.0)
+    k.group("walls", ["left_wall", "right_wall", "back_wall", "front_wall"])
+    return k
+
+
 def town():
     k = Kit(
         "town",
@@ -351,14 +392,14 @@ def plaza():
 
 
 SCENES = {"cornell": cornell, "divided": divided, "courtyard": courtyard, "town": town,
-          "plaza": plaza, "courtyard_sky": courtyard_sky, "gallery": gallery}
+          "plaza": plaza, "courtyard_sky": courtyard_sky, "gallery": gallery, "lamp": lamp}
 
 # Samples per pixel, chosen so that two seeds' indirect light differs by under 3 % (relative
 # L1 over surface pixels, per pixel; --noise-check measures it). Measured at 1024 spp: cornell
 # 9.1 %, divided 14.9 % (its dark half sees the light only through the doorway), courtyard
 # 1.0 %, town 1.7 %, plaza 1.7 %; the noise falls as 1 / sqrt(samples).
 SAMPLES = {"cornell": 12288, "divided": 28672, "courtyard": 1024, "town": 1024, "plaza": 1024,
-           "courtyard_sky": 1024, "gallery": 1024}
+           "courtyard_sky": 1024, "gallery": 1024, "lamp": 1024}
 
 
 # ---- Blender scene ------------------------------------------------------------------------
@@ -409,11 +450,28 @@ def to_glossy(m, roughness):
     m.node_tree.links.new(glossy.outputs["BSDF"], out.inputs["Surface"])
 
 
+def to_emission(m, radiance):
+    """Replaces an emitter's shader by a pure Emission shader of that radiance (strength 1)."""
+    nodes = m.node_tree.nodes
+    out = nodes["Material Output"]
+    emission = nodes.new("ShaderNodeEmission")
+    emission.inputs["Color"].default_value = (*radiance, 1.0)
+    emission.inputs["Strength"].default_value = 1.0
+    m.node_tree.links.new(emission.outputs["Emission"], out.inputs["Surface"])
+
+
 def build(kit):
     reset()
     scene = bpy.context.scene
     mats = {name: principled(name, rgb, kit.glossy.get(name))
             for name, rgb in kit.materials.items()}
+    # What the exporter writes: emissiveFactor (the colour, peak 1) and
+    # KHR_materials_emissive_strength (the peak).
+    for name, radiance in kit.emissive.items():
+        bsdf = mats[name].node_tree.nodes["Principled BSDF"]
+        peak = max(radiance)
+        bsdf.inputs["Emission"].default_value = (*(c / peak for c in radiance), 1.0)
+        bsdf.inputs["Emission Strength"].default_value = peak
     for (region, material), quads in kit.faces.items():
         verts, faces = [], []
         for q in quads:
@@ -583,11 +641,15 @@ def info(kit, samples, seed):
         "seed": seed,
         "renderer": f"Blender {bpy.app.version_string} Cycles (CPU), pure Lambert" +
                     (" and GGX metals" if kit.glossy else "") + ", exactly one bounce, " +
-                    ("a uniform sky" if kit.sky else "no sky") + ", box filter 1 px, no denoising",
+                    ("a uniform sky" if kit.sky else "no sky") +
+                    (", emissive surfaces" if kit.emissive else "") +
+                    ", box filter 1 px, no denoising",
         "camera": {"position": cam["position"], "target": cam["target"],
                    "vertical_fov_deg": cam["vfov_deg"], "aspect": WIDTH / HEIGHT},
         "sun": kit.sun,
         "sky": kit.sky,
+        "emitters": {n: {"radiance_W_per_m2_sr": list(rgb)} for n, rgb in kit.emissive.items()}
+        or None,
         "materials": {n: ({"albedo": rgb} if n not in kit.glossy else
                           {"specular": rgb, "metallic": 1.0, "roughness": kit.glossy[n]})
                       for n, rgb in kit.materials.items()},
@@ -596,8 +658,8 @@ def info(kit, samples, seed):
         "groups": kit.groups,
         "files": {
             "gltf": f"{kit.name}.gltf",
-            "direct": "direct.exr (direct light only: the sun's, or the sky's where there is "
-                      "one; linear, half float)",
+            "direct": "direct.exr (direct light only: the sun's, and the sky's or the "
+                      "emitters' where there are any; linear, half float)",
             "indirect": "indirect.exr (exactly one bounce, direct excluded: diffuse, and glossy "
                         "off metals)",
             "glossy": "glossy.exr (the glossy part of indirect.exr: metals' reflections of "
@@ -609,6 +671,18 @@ def info(kit, samples, seed):
     }
 
 
+def to_render_shaders(kit, mats):
+    """After the export: every material's shader as Cycles renders it (Lambert, GGX metal or
+    emission)."""
+    for material, m in mats.items():
+        if material in kit.emissive:
+            to_emission(m, kit.emissive[material])
+        elif material in kit.glossy:
+            to_glossy(m, kit.glossy[material])
+        else:
+            to_lambert(m)
+
+
 def make_two_bounces(name, out_root, samples, seed):
     """Renders the scene's indirect light of exactly two diffuse bounces (the first and the
     second: Cycles' diffuse indirect pass with max 2 bounces) into <scene>/indirect2.exr, beside
@@ -618,11 +692,7 @@ def make_two_bounces(name, out_root, samples, seed):
     folder = os.path.join(out_root, name)
     os.makedirs(folder, exist_ok=True)
     mats = build(kit)
-    for material, m in mats.items():
-        if material in kit.glossy:
-            to_glossy(m, kit.glossy[material])
-        else:
-            to_lambert(m)
+    to_render_shaders(kit, mats)
     scratch = tempfile.mkdtemp(prefix="truth-2b-")
     setup_render(samples, seed, scratch, bounces=2)
     render(scratch)
@@ -638,11 +708,7 @@ def make(name, out_root, samples, seed):
     os.makedirs(folder, exist_ok=True)
     mats = build(kit)
     export_gltf(os.path.join(folder, f"{name}.gltf"))
-    for material, m in mats.items():
-        if material in kit.glossy:
-            to_glossy(m, kit.glossy[material])
-        else:
-            to_lambert(m)
+    to_render_shaders(kit, mats)
     setup_render(samples, seed, folder)
     render(folder)
     with open(os.path.join(folder, "scene.json"), "w") as f:
@@ -655,8 +721,10 @@ def noise_check(names, samples_override):
     for name in names:
         samples = samples_override or SAMPLES[name]
         lum = []
-        # What the engine is scored against: the one bounce, or a sky-lit scene's sky light.
-        scored = "direct.exr" if SCENES[name]().sky else "indirect.exr"
+        # What the engine is scored against: the one bounce, or the direct light of a scene
+        # lit by a sky or emitters alone.
+        kit = SCENES[name]()
+        scored = "direct.exr" if kit.sky or kit.emissive else "indirect.exr"
         for seed in (1, 2):
             out = os.path.join(scratch, f"seed{seed}")
             make(name, out, samples, seed)

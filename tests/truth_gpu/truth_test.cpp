@@ -125,6 +125,25 @@ TEST_F(Truth, TheSkyLightOfTheSkyLitCourtyardIsWithinTheGoal) {
     EXPECT_LT(south.ratio(), 1.25);
 }
 
+TEST_F(Truth, TheCeilingLampLightsItsRoomAsCyclesDoesButFallsShortOnTheFloorThreeMetresBelow) {
+    // Emissive surfaces (lpv/emitters.hpp) against Cycles' direct light from the lamp alone (no
+    // sun). Not the goal (0.8-1.25): the room's 3.2 m height makes 0.4 m cells, and the
+    // floor 7.5 cells under the lamp gets about half its light even converged (32 propagations:
+    // energy 0.66, floor 0.53), as every LPV emitter's far field does
+    // (tests/lpv/transport_test.cpp), while the block's top near the lamp is over-lit.
+    // Measured: energy 0.60, correlation 0.85, floor 0.48, block 1.17, the red wall 0.48. The
+    // bounds hold today's numbers, so that a change either way updates them.
+    const truth::Score s = score("lamp");
+    EXPECT_GT(s.energy, 0.55);
+    EXPECT_LT(s.energy, 0.65);
+    EXPECT_GE(s.correlation, 0.8);
+    EXPECT_GT(s.regions.at("floor").ratio(), 0.43);
+    EXPECT_LT(s.regions.at("floor").ratio(), 0.53);
+    EXPECT_GE(s.regions.at("floor").correlation, 0.88);
+    EXPECT_GT(s.regions.at("block").ratio(), 1.07);
+    EXPECT_LT(s.regions.at("block").ratio(), 1.27);
+}
+
 TEST_F(Truth, TheGallerysPolishedFloorReflectsTheWallsAsCyclesDoes) {
     // The glossy reflections' goal: a correlation of at least 0.7 with Cycles' glossy light
     // inside the reflection (the gallery's metal floor, which reflects only). Measured: 0.74,

@@ -126,6 +126,14 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
                 eng::fail("truth kit: {}: sky radiance needs 3 channels", info_path.string());
             s.sky = glm::vec3(c[0], c[1], c[2]);
         }
+        field = "/emitters";
+        s.emitters = info.contains("emitters") && !info.at("emitters").is_null();
+        if (s.emitters && s.sky) {
+            eng::fail(
+                "truth kit: {}: a scene lit by a sky and emitters has no truth to score "
+                "either against; give one",
+                info_path.string());
+        }
         field = "/glossy";
         s.glossy = info.value("glossy", false);
         const std::string gltf = at("/files/gltf").get<std::string>();
@@ -145,7 +153,7 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
     s.index = read(s.folder, "index.exr");
     if (fs::is_regular_file(s.folder / "indirect2.exr"))
         s.indirect2 = read(s.folder, "indirect2.exr");
-    if (s.sky) {
+    if (s.sky || s.emitters) {
         s.bounce = std::move(s.indirect);
         s.indirect = s.direct;
     }

@@ -30,6 +30,10 @@ struct TruthScene {
     // the sky's direct light: for such a scene `indirect` holds direct.exr, and `bounce` the
     // sky light's one diffuse bounce (indirect.exr), which the sky light does not model.
     std::optional<glm::vec3> sky;
+    // A scene lit by its emissive surfaces alone (scene.json "emitters"): our indirect layer
+    // then holds their light (lpv/emitters.hpp), scored against their direct light, as the sky's
+    // is (`indirect` holds direct.exr, `bounce` indirect.exr).
+    bool emitters = false;
     eng::img::Image bounce;
     // A scene with metals (scene.json "glossy"): `indirect` holds their glossy reflections too,
     // so our indirect layer is rendered with Settings::glossy on.
