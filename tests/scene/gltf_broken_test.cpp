@@ -540,6 +540,14 @@ TEST(GltfBroken, MaterialFactorsOutOfRange) {
     // An emissiveFactor above 1 is radiance as written (nvpro's Cornell box has 3).
     const fs::path bright = write_triangle(temp_dir(), {}, scene + R"("emissiveFactor":[3,3,3]}])");
     EXPECT_EQ(eng::scene::load_gltf(bright).materials.at(0).emissive, glm::vec3(3.0f));
+    // Alpha is not drawn: a cut-out or glass material renders solid, with a warning.
+    for (const char* mode : {"MASK", "BLEND"}) {
+        const fs::path cutout =
+            write_triangle(temp_dir(), {}, scene + fmt::format(R"("alphaMode":"{}"}}])", mode));
+        const eng::scene::Scene s = eng::scene::load_gltf(cutout);
+        ASSERT_EQ(s.warnings.size(), 1u) << mode;
+        EXPECT_CONTAINS(s.warnings[0], fmt::format("alphaMode {} is drawn OPAQUE", mode));
+    }
 }
 
 // A scene that collapses to nothing in world space would render black without a word.

@@ -308,6 +308,11 @@ TEST(GltfHostile, IndicesThatTinygltfWouldTreatAsAbsentAreErrors) {
          "4"},
         {R"(,"material":0)", R"(,"materials":[{"pbrMetallicRoughness":{"metallicFactor":"high"}}])",
          "", "metallicFactor is \"high\", expected a number"},
+        // tinygltf would read it as OPAQUE.
+        {R"(,"material":0)", R"(,"materials":[{"alphaMode":2}])", "",
+         "materials[0].alphaMode is 2, expected a string"},
+        {R"(,"material":0)", R"(,"materials":[{"emissiveTexture":{"index":0,"texCoord":"one"}}])",
+         "", "materials[0].emissiveTexture.texCoord is \"one\", expected a number"},
     };
     for (size_t i = 0; i < std::size(cases); ++i) {
         const std::string nodes = cases[i].nodes.empty() ? kOneNode : cases[i].nodes;

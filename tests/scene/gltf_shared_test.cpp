@@ -74,7 +74,7 @@ TEST(GltfShared, CornellBoxOriginal) {
 TEST(GltfShared, CornellBoxNvpro) {
     // Its one texture names image 0, but the file has no images (glTF-Validator: an error). No
     // material uses the texture, so the file renders as its author meant: a warning, not an
-    // error.
+    // error. Its glass sphere (alpha 0.3, BLEND) is drawn opaque: a warning too.
     expect_counts({"cornell-box-nvpro/cornellBox.gltf",
                    9,
                    9,
@@ -82,7 +82,8 @@ TEST(GltfShared, CornellBoxNvpro) {
                    11,
                    1,
                    0,
-                   {"textures[0].source is 0, but the file has 0 images"}});
+                   {"textures[0].source is 0, but the file has 0 images",
+                    "'sphere_instance_material' (7): alphaMode BLEND is drawn OPAQUE"}});
     const fs::path path = shared_scene("cornell-box-nvpro/cornellBox.gltf");
     if (path.empty()) return;
     const Scene s = eng::scene::load_gltf(path);

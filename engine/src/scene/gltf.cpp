@@ -681,6 +681,12 @@ private:
             if (m.alphaMode != "OPAQUE" && m.alphaMode != "MASK" && m.alphaMode != "BLEND") {
                 error("{}: alphaMode '{}' is none of OPAQUE, MASK and BLEND", where, m.alphaMode);
             }
+            if (m.alphaMode != "OPAQUE") {
+                warn(
+                    "{}: alphaMode {} is drawn OPAQUE (the renderer has no alpha: cut-outs and "
+                    "glass show, cast shadows and bounce light as solid surfaces)",
+                    where, m.alphaMode);
+            }
             out.metallic = static_cast<float>(pbr.metallicFactor);
             out.roughness = static_cast<float>(pbr.roughnessFactor);
             out.emissive = factor3(m.emissiveFactor, glm::vec3(0.0f), where, "emissiveFactor");

@@ -177,8 +177,8 @@ const std::array<VectorRule, 8>& vector_rules() {
 }
 
 // Scalars the loader reads: a wrong type would silently become the default.
-const std::array<Pattern, 12>& number_rules() {
-    static const std::array<Pattern, 12> rules{{
+const std::array<Pattern, 13>& number_rules() {
+    static const std::array<Pattern, 13> rules{{
         {"materials", "*", "pbrMetallicRoughness", "metallicFactor"},
         {"materials", "*", "pbrMetallicRoughness", "roughnessFactor"},
         {"materials", "*", "alphaCutoff"},
@@ -186,12 +186,21 @@ const std::array<Pattern, 12>& number_rules() {
         {"materials", "*", "extensions", "KHR_materials_diffuse_transmission",
          "diffuseTransmissionFactor"},
         {"materials", "*", "pbrMetallicRoughness", "baseColorTexture", "texCoord"},
+        {"materials", "*", "emissiveTexture", "texCoord"},
         {"cameras", "*", "perspective", "yfov"},
         {"cameras", "*", "perspective", "znear"},
         {"cameras", "*", "perspective", "zfar"},
         {"cameras", "*", "perspective", "aspectRatio"},
         {"extensions", "KHR_lights_punctual", "lights", "*", "intensity"},
         {"extensions", "KHR_lights_punctual", "lights", "*", "range"},
+    }};
+    return rules;
+}
+
+// Strings the loader reads (tinygltf reads another type as the default, "OPAQUE").
+const std::array<Pattern, 1>& string_rules() {
+    static const std::array<Pattern, 1> rules{{
+        {"materials", "*", "alphaMode"},
     }};
     return rules;
 }
@@ -279,6 +288,14 @@ std::optional<std::string> first_problem(const json& root, std::vector<std::stri
                       [&](const json& v, const std::string& path) -> std::optional<std::string> {
                           if (v.is_number()) return std::nullopt;
                           return fmt::format("{} is {}, expected a number", path, shown(v));
+                      });
+        if (p) return p;
+    }
+    for (const Pattern& rule : string_rules()) {
+        auto p = each(root, rule,
+                      [&](const json& v, const std::string& path) -> std::optional<std::string> {
+                          if (v.is_string()) return std::nullopt;
+                          return fmt::format("{} is {}, expected a string", path, shown(v));
                       });
         if (p) return p;
     }

@@ -9,15 +9,17 @@
 //    unsigned byte/short VEC2). Node transforms (TRS or matrix) are baked into world-space
 //    vertices; normals use the inverse-transpose and the winding is flipped under mirroring.
 //  - Materials: baseColorFactor, baseColorTexture (decoded to RGBA8 sRGB), metallic, roughness,
-//    emissive (times KHR_materials_emissive_strength), KHR_materials_diffuse_transmission's
-//    factors (its textures are reported and skipped). Primitives without a material get a
-//    white default material appended after the file's own.
+//    emissiveFactor (times KHR_materials_emissive_strength, and its emissiveTexture, decoded as
+//    the base colour's), KHR_materials_diffuse_transmission's factors (its textures are
+//    reported and skipped). Primitives without a material get a white default material
+//    appended after the file's own.
 //  - KHR_lights_punctual directional lights (direction = the node's -Z in world space,
 //    irradiance = intensity in lux / 683) and perspective cameras.
 //
 // Not supported, reported in Scene::warnings and skipped: point and spot lights, orthographic
-// cameras, POINTS/LINES primitives, a base-colour image that is missing or cannot be decoded
-// (the material keeps its baseColorFactor), a texCoord other than 0 (TEXCOORD_0 is used).
+// cameras, POINTS/LINES primitives, a texture image that is missing or cannot be decoded (the
+// material keeps its factor), a texCoord other than 0 (TEXCOORD_0 is used), alphaMode MASK and
+// BLEND (drawn opaque).
 // tinygltf's own warnings are passed on prefixed "tinygltf: ". Sparse and bufferView-less
 // accessors are rejected as errors. Degenerate triangles of strips and fans are dropped. A light
 // colour above 1 is scaled to a peak of 1 with the factor moved into the irradiance; a camera
