@@ -309,25 +309,31 @@ TEST(GltfValid, LightsAndCameras) {
     EXPECT_EQ(s.node_count, 7u);
 }
 
-TEST(GltfValid, BaseColorTextureIsDecodedToRgba8) {
-    const fs::path dir = temp_dir();
-    eng::img::Image image(2, 1);
-    image.at(0, 0)[0] = 1.0f;  // red
-    image.at(0, 0)[3] = 1.0f;
-    image.at(1, 0)[2] = 1.0f;  // blue, half transparent
-    image.at(1, 0)[3] = 0.5f;
+// A triangle with uvs (TEXCOORD_0, and TEXCOORD_1 the same) whose primitive uses material 0 of
+// `materials`, and one texture of `image` (written as tex.png).
+fs::path textured_triangle(const fs::path& dir, const std::string& name,
+                           const eng::img::Image& image, const std::string& materials) {
     eng::img::write_png(dir / "tex.png", image);
     GltfWriter w;
     w.vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
     const std::vector<glm::vec2> uv{{0, 0}, {1, 0}, {0, 1}};
     w.accessor(w.view(uv.data(), uv.size() * 8), 5126, 3, "VEC2");
     const std::string rest =
-        std::string(
-            R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},"material":0}]}],)"
-            R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],)"
-            R"("textures":[{"source":0}],"images":[{"uri":"tex.png"}],)") +
-        kOneNode;
-    const Scene s = eng::scene::load_gltf(w.write(dir, "textured", rest));
+        std::string(R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1,)"
+                    R"("TEXCOORD_1":1},"material":0}]}],"materials":)") +
+        materials + R"(,"textures":[{"source":0}],"images":[{"uri":"tex.png"}],)" + kOneNode;
+    return w.write(dir, name, rest);
+}
+
+TEST(GltfValid, BaseColorTextureIsDecodedToRgba8) {
+    eng::img::Image image(2, 1);
+    image.at(0, 0)[0] = 1.0f;  // red
+    image.at(0, 0)[3] = 1.0f;
+    image.at(1, 0)[2] = 1.0f;  // blue, half transparent
+    image.at(1, 0)[3] = 0.5f;
+    const Scene s = eng::scene::load_gltf(
+        textured_triangle(temp_dir(), "textured", image,
+                          R"([{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}])"));
     ASSERT_EQ(s.textures.size(), 1u);
     const auto& t = s.textures[0];
     EXPECT_EQ(t.width, 2u);
@@ -342,25 +348,15 @@ TEST(GltfValid, BaseColorTextureIsDecodedToRgba8) {
 }
 
 TEST(GltfValid, AnEmissiveTextureMultipliesTheFactorAndSharesTheBaseColoursImage) {
-    const fs::path dir = temp_dir();
     eng::img::Image image(1, 1);
     image.at(0, 0)[0] = 1.0f;
     image.at(0, 0)[1] = 0.5f;
     image.at(0, 0)[3] = 1.0f;
-    eng::img::write_png(dir / "glow.png", image);
-    GltfWriter w;
-    w.vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
-    const std::vector<glm::vec2> uv{{0, 0}, {1, 0}, {0, 1}};
-    w.accessor(w.view(uv.data(), uv.size() * 8), 5126, 3, "VEC2");
-    const std::string rest =
-        std::string(
-            R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1,"TEXCOORD_1":1},"material":0}]}],)"
-            R"("materials":[{"emissiveFactor":[2,2,2],"emissiveTexture":{"index":0,"texCoord":1},)"
-            R"("pbrMetallicRoughness":{"baseColorTexture":{"index":0}}},)"
-            R"({"emissiveTexture":{"index":0}}],)"
-            R"("textures":[{"source":0}],"images":[{"uri":"glow.png"}],)") +
-        kOneNode;
-    const Scene s = eng::scene::load_gltf(w.write(dir, "glowing", rest));
+    const Scene s = eng::scene::load_gltf(textured_triangle(
+        temp_dir(), "glowing", image,
+        R"([{"emissiveFactor":[2,2,2],"emissiveTexture":{"index":0,"texCoord":1},)"
+        R"("pbrMetallicRoughness":{"baseColorTexture":{"index":0}}},)"
+        R"({"emissiveTexture":{"index":0}}])"));
     ASSERT_EQ(s.textures.size(), 1u);  // one image, decoded once for both slots
     EXPECT_EQ(s.materials[0].emissive, glm::vec3(2.0f));
     EXPECT_EQ(s.materials[0].emissive_texture, 0);
