@@ -265,6 +265,22 @@ Frame initial_frame(const Options& o, const eng::scene::Scene& scene) {
     return f;
 }
 
+// The emissive surfaces that light the scene through the GI (lpv/emitters.hpp), and a warning
+// where there were too many for points at half the finest cell.
+void print_emitters(const lpv::LpvModule& gi) {
+    const size_t points = gi.emitter_points().size();
+    if (points == 0) return;
+    const float cell = gi.cascades().at(0).cell_size;
+    fmt::print("emitters: {} points at {:.3g} m, lighting the scene through the GI\n", points,
+               gi.emitter_spacing());
+    if (gi.emitter_spacing() > 0.5f * cell * 1.001f) {
+        fmt::print(stderr,
+                   "warning: the emissive surfaces need more than {} points at half the finest "
+                   "cell ({:.3g} m); sampled at {:.3g} m, their light may show as spots\n",
+                   lpv::kMaxEmitterPoints, 0.5f * cell, gi.emitter_spacing());
+    }
+}
+
 std::string timing_line(const std::vector<samples::NodeTime>& times) {
     std::string line;
     double total = 0;
@@ -317,6 +333,7 @@ int run_headless(const Options& o, eng::scene::Scene& scene) {
         fmt::print("frame {}/{}: {} (wall {:.0f} ms){}\n", i + 1, o.frames, timing_line(times),
                    wall, gi_note);
         reused_frames += reused ? 1 : 0;
+        if (i == 0 && renderer.settings.gi) print_emitters(renderer.lpv());
     }
     fmt::print("\nsummary over {} frames:\n{}", o.frames, stats.table());
     if (reused_frames > 0) {

@@ -204,6 +204,51 @@ TEST(App, AnEmissionSaturatedByTheSunIsAnErrorNotACappedImage) {
     EXPECT_EQ(run_command(run + " --sun-irradiance 1").status, 0);
 }
 
+TEST(App, EmissiveSurfacesAreListedAndTooManyForTheirPointsAreAWarning) {
+    // A white floor under an emissive ceiling of 4 m x 4 m, 1 m over it.
+    const auto dir = output_dir() / "emitters";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    GltfWriter w;
+    w.vec3({{-2, 0, 2},
+            {2, 0, 2},
+            {2, 0, -2},
+            {-2, 0, -2},  // the floor, facing up
+            {-2, 1, -2},
+            {2, 1, -2},
+            {2, 1, 2},
+            {-2, 1, 2}});  // the ceiling, facing down
+    w.indices16({0, 1, 2, 0, 2, 3});
+    w.indices16({4, 5, 6, 4, 6, 7});
+    const std::filesystem::path gltf = w.write(
+        dir, "ceiling",
+        R"(,"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]},)"
+        R"({"primitives":[{"attributes":{"POSITION":0},"indices":2,"material":1}]}],)"
+        R"("materials":[{"pbrMetallicRoughness":{"metallicFactor":0}},)"
+        R"({"emissiveFactor":[1,1,1],"pbrMetallicRoughness":{"metallicFactor":0}}],)"
+        R"("nodes":[{"mesh":0},{"mesh":1}],"scenes":[{"nodes":[0,1]}],"scene":0)");
+    const std::string run = std::string(LPV_SCENES_EXE) + " --headless --scene " + gltf.string() +
+                            " --width 32 --height 24 --frames 1 --layers indirect --out " +
+                            dir.string() + " --sun-irradiance 0";
+    // The scene's 1 m height makes 1/8 m cells and emitter points 1/16 m apart: 2 x 91^2 for
+    // the ceiling's two triangles (their 5.66 m diagonal in 91 steps), under
+    // lpv::kMaxEmitterPoints. At 1/40 m cells 2 x 453^2 would be needed.
+    const ProcessResult fits = run_command(run);
+    EXPECT_EQ(fits.status, 0) << fits.output;
+    expect_all(fits, {"emitters: 16562 points at 0.0625 m, lighting the scene through the GI"},
+               "listed");
+    EXPECT_EQ(fits.output.find("may show as spots"), std::string::npos) << fits.output;
+    const ProcessResult coarse = run_command(run + " --cell-size 0.025");
+    EXPECT_EQ(coarse.status, 0) << coarse.output;
+    expect_all(coarse,
+               {"warning: the emissive surfaces need more than 65536 points at half the finest "
+                "cell (0.0125 m)",
+                "their light may show as spots"},
+               "too many");
+    // Their light reaches the floor: the indirect layer is not black.
+    EXPECT_GT(img::mean(img::read_exr(dir / "ceiling.indirect.exr")).r, 0.0);
+}
+
 TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     const auto [dir, file] = scratch("score_bad");
     // Kit scenes whose descriptions have a field of the wrong type, or a region index that

@@ -9,7 +9,8 @@
 //                        the frame's geometry                  -> lpv.gv, lpv.gv.offset
 //   lpv.inject.compute   (compute, 3 passes: clear, RSM, pack)
 //   lpv.inject.graphics  (graphics, points with additive blending; geometry shader)
-//                        lpv.rsm.*                             -> lpv.injected.r/g/b/m
+//                        lpv.rsm.*, the emitters' points       -> lpv.injected.r/g/b/m
+//                        (FrameInputs::emitters, a buffer of the module's own)
 //   lpv.propagate.compute-gather | compute-scatter | compute-scatter-slots | graphics-gather |
 //   graphics-scatter     lpv.injected.*, lpv.gv                -> lpv.accum.r/g/b/m
 //   lpv.bounce<k>, lpv.bounce<k>.propagate.*, lpv.bounce<k>.sum (compute and the propagator's;
