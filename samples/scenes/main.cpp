@@ -266,18 +266,25 @@ Frame initial_frame(const Options& o, const eng::scene::Scene& scene) {
 }
 
 // The emissive surfaces that light the scene through the GI (lpv/emitters.hpp), and a warning
-// where there were too many for points at half the finest cell.
+// where a cascade had too many for points at half its cell.
 void print_emitters(const lpv::LpvModule& gi) {
-    const size_t points = gi.emitter_points().size();
+    size_t points = 0;
+    for (uint32_t c = 0; c < gi.cascades().size(); ++c) points += gi.emitter_points(c).size();
     if (points == 0) return;
-    const float cell = gi.cascades().at(0).cell_size;
-    fmt::print("emitters: {} points at {:.3g} m, lighting the scene through the GI\n", points,
-               gi.emitter_spacing());
-    if (gi.emitter_spacing() > 0.5f * cell * 1.001f) {
-        fmt::print(stderr,
-                   "warning: the emissive surfaces need more than {} points at half the finest "
-                   "cell ({:.3g} m); sampled at {:.3g} m, their light may show as spots\n",
-                   lpv::kMaxEmitterPoints, 0.5f * cell, gi.emitter_spacing());
+    fmt::print(
+        "emitters: {} points over {} cascades, {} in the finest at {:.3g} m, lighting the scene "
+        "through the GI\n",
+        points, gi.cascades().size(), gi.emitter_points(0).size(), gi.emitter_spacing(0));
+    for (uint32_t c = 0; c < gi.cascades().size(); ++c) {
+        const float half_cell = 0.5f * gi.cascades()[c].cell_size;
+        if (gi.emitter_spacing(c) > half_cell * 1.001f) {
+            fmt::print(stderr,
+                       "warning: the emissive surfaces need more than {} points at half the cell "
+                       "of cascade {} ({:.3g} m); sampled at {:.3g} m, their light may show as "
+                       "spots\n",
+                       lpv::kMaxEmitterPoints, c, half_cell, gi.emitter_spacing(c));
+            break;
+        }
     }
 }
 

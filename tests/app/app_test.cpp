@@ -230,19 +230,22 @@ TEST(App, EmissiveSurfacesAreListedAndTooManyForTheirPointsAreAWarning) {
     const std::string run = std::string(LPV_SCENES_EXE) + " --headless --scene " + gltf.string() +
                             " --width 32 --height 24 --frames 1 --layers indirect --out " +
                             dir.string() + " --sun-irradiance 0";
-    // The scene's 1 m height makes 1/8 m cells and emitter points 1/16 m apart: 2 x 91^2 for
-    // the ceiling's two triangles (their 5.66 m diagonal in 91 steps), under
-    // lpv::kMaxEmitterPoints. At 1/40 m cells 2 x 453^2 would be needed.
+    // The scene's 1 m height makes 1/8 m cells and the finest cascade's emitter points 1/16 m
+    // apart: 2 x 91^2 for the ceiling's two triangles (their 5.66 m diagonal in 91 steps), under
+    // lpv::kMaxEmitterPoints; the coarser cascades' at 1/8, 1/4 and 1/2 m, 2 x (46^2 + 23^2 +
+    // 12^2). At 1/40 m cells the finest would need 2 x 453^2.
     const ProcessResult fits = run_command(run);
     EXPECT_EQ(fits.status, 0) << fits.output;
-    expect_all(fits, {"emitters: 16562 points at 0.0625 m, lighting the scene through the GI"},
+    expect_all(fits,
+               {"emitters: 22140 points over 4 cascades, 16562 in the finest at 0.0625 m, "
+                "lighting the scene through the GI"},
                "listed");
     EXPECT_EQ(fits.output.find("may show as spots"), std::string::npos) << fits.output;
     const ProcessResult coarse = run_command(run + " --cell-size 0.025");
     EXPECT_EQ(coarse.status, 0) << coarse.output;
     expect_all(coarse,
-               {"warning: the emissive surfaces need more than 65536 points at half the finest "
-                "cell (0.0125 m)",
+               {"warning: the emissive surfaces need more than 65536 points at half the cell "
+                "of cascade 0 (0.0125 m)",
                 "their light may show as spots"},
                "too many");
     // Their light reaches the floor: the indirect layer is not black.

@@ -100,10 +100,10 @@ TEST_F(Emission, APanelLightsTheFloorUnderItAsItsViewFactorSaysInBothInjections)
         r.render(camera_under_the_panel(), s.lights[0], {"indirect"});
         const glm::dvec3 got = middle_mean(r.layer("indirect"));
         std::printf(
-            "%s injection: the floor under the panel gets (%.4f, %.4f, %.4f), %.3f of the view "
-            "factor's %.4f in red; %zu emitter points at %.3f m\n",
+            "%s injection: the floor under the panel gets (%.4f, %.4f, %.4f), %.3f of the "
+            "expected %.4f in red; %zu emitter points in the finest cascade at %.3f m\n",
             lpv::to_string(injection), got.r, got.g, got.b, got.r / expected.r, expected.r,
-            r.lpv().emitter_points().size(), r.lpv().emitter_spacing());
+            r.lpv().emitter_points(0).size(), r.lpv().emitter_spacing(0));
         // The transport 2.7 cells from its source is within a few tenths of the form factor
         // (tests/lpv/transport_test.cpp); the band for every truth scene.
         EXPECT_GT(got.r / expected.r, 0.75);
@@ -190,15 +190,17 @@ TEST_F(Emission, EveryInjectionPutsTheEmittersPointsWhereTheCpuReferenceDoesInEv
                  {"lpv.injected.r", "lpv.injected.g", "lpv.injected.b", "lpv.injected.m"});
         const std::vector<lpv::ShGrid> gpu = injected(r);
         ASSERT_EQ(gpu.size(), 4u);
-        // The points in the volumes' units: relative to the volume scale.
-        std::vector<lpv::Vpl> points = r.lpv().emitter_points();
-        ASSERT_GT(points.size(), 100u);
-        for (lpv::Vpl& p : points) p.flux /= r.lpv().volume_scale();
-        for (size_t c = 0; c < gpu.size(); ++c) {
+        for (uint32_t c = 0; c < gpu.size(); ++c) {
+            // The cascade's points, at half its cell, in the volumes' units: relative to the
+            // volume scale.
+            std::vector<lpv::Vpl> points = r.lpv().emitter_points(c);
+            ASSERT_GT(points.size(), c < 3 ? 30u : 7u) << c;
+            EXPECT_FLOAT_EQ(r.lpv().emitter_spacing(c), 0.5f * gpu[c].cell_size);
+            for (lpv::Vpl& p : points) p.flux /= r.lpv().volume_scale();
             lpv::ShGrid cpu(gpu[c].n, gpu[c].cell_size, gpu[c].origin);
             lpv::inject_vpls(cpu, points);
             const double error = relative_error(gpu[c], cpu);
-            std::printf("%s%s cascade %zu: injected emitters vs the CPU reference %.3g\n",
+            std::printf("%s%s cascade %u: injected emitters vs the CPU reference %.3g\n",
                         run.variant, run.atomics == lpv::Atomics::FixedPoint ? " fixed" : "", c,
                         error);
             EXPECT_LT(error, 1e-4) << "cascade " << c;

@@ -514,9 +514,9 @@ TEST_F(HostContract, TheHostsEmittersLightItsGeometryAndABrokenOneIsANamedError)
     const double without = frame(nullptr);
     const double with = frame(emitters);
     std::printf("the Cornell box's indirect light: %.4g, with the lamp %.4g (%zu points)\n",
-                without, with, gi_->emitter_points().size());
+                without, with, gi_->emitter_points(0).size());
     EXPECT_GT(with, 1.2 * without);
-    EXPECT_GT(gi_->emitter_points().size(), 2u);
+    EXPECT_GT(gi_->emitter_points(0).size(), 2u);
     emitters->triangles[1].radiance = glm::vec3(-1.0f);
     try {
         frame(emitters);

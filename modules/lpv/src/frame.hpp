@@ -8,14 +8,18 @@
 
 namespace lpv {
 
-// The emitters' points of a frame (lpv/emitters.hpp) and their storage buffer, three vec4 per
-// point: position, normal and flux in W (lpv/inject_point.glsl). Written once when sampled and
-// never by the GPU; frames that share the emitters and the spacing share it.
+// The emitters' points of a frame (lpv/emitters.hpp), one set per cascade sampled at half its
+// cell, and their storage buffer: the sets one after another, three vec4 per point (position,
+// normal, flux in W; lpv/inject_point.glsl). Written once when sampled and never by the GPU;
+// frames with the same emitters and cells share it.
 struct EmitterBuffer {
-    EmitterPoints sampled;
-    glm::vec3 total_flux{0.0f};  // W per channel, summed over the points
+    std::vector<EmitterPoints> cascades;
+    std::vector<uint32_t> offsets;  // of each cascade's first point in the buffer
+    glm::vec3 peak_radiance{0.0f};
     eng::vk::Buffer buffer;
-    uint32_t points() const { return uint32_t(sampled.points.size()); }
+    // The most flux (W, largest channel) a cascade's points carry per unit of its cells'
+    // cross-section: the finest cascade's.
+    float max_flux_per_area = 0.0f;
 };
 
 struct Frame {
@@ -45,12 +49,12 @@ struct Frame {
     }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
-    // The injection's points: one per RSM texel (two with translucency), then each emitter
-    // point once per cascade (lpv/inject_point.glsl, lpv_inject_points).
+    // The injection's points: one per RSM texel (two with translucency), then the emitters'
+    // points of every cascade (lpv/inject_point.glsl, lpv_inject_points).
     uint32_t inject_points() const {
         const uint32_t rsm = settings.rsm_size;
         return rsm * rsm * settings.cascades * (settings.translucency ? 2u : 1u) +
-               (emitters ? emitters->points() * settings.cascades : 0u);
+               uint32_t(uniforms.emission.x);
     }
     // The volumes a frame keeps for reuse: the accumulation's four, the geometry volume and its
     // blockers' positions (the resolve's interpolation and the glossy march read them), the sky

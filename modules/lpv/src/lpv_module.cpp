@@ -155,43 +155,53 @@ float LpvModule::fixed_point_scale() const {
 float LpvModule::volume_scale() const {
     return last_frame().volume_scale;
 }
-const std::vector<Vpl>& LpvModule::emitter_points() const {
+const std::vector<Vpl>& LpvModule::emitter_points(uint32_t cascade) const {
     static const std::vector<Vpl> none;
     const Frame& f = last_frame();
-    return f.emitters ? f.emitters->sampled.points : none;
+    return f.emitters ? f.emitters->cascades.at(cascade).points : none;
 }
-float LpvModule::emitter_spacing() const {
+float LpvModule::emitter_spacing(uint32_t cascade) const {
     const Frame& f = last_frame();
-    return f.emitters ? f.emitters->sampled.spacing : 0.0f;
+    return f.emitters ? f.emitters->cascades.at(cascade).spacing : 0.0f;
 }
 
 std::shared_ptr<const EmitterBuffer> LpvModule::emitter_buffer(const FrameInputs& inputs,
-                                                               float spacing) {
+                                                               const std::vector<float>& spacings) {
     const void* source = inputs.emitters ? static_cast<const void*>(inputs.emitters.get())
                                          : static_cast<const void*>(inputs.scene);
     if (!source) return nullptr;
     const uint64_t version = inputs.emitters ? inputs.emitters->version : 0;
     const bool known = !inputs.emitters || version != 0;  // an engine scene does not change
     if (known && emitters_.source == source && emitters_.version == version &&
-        emitters_.spacing == spacing) {
+        emitters_.spacings == spacings) {
         return emitters_.buffer;
     }
     std::vector<EmissiveTriangle> of_scene;
     if (!inputs.emitters) of_scene = scene_emitters(inputs.scene->scene());
+    const std::span<const EmissiveTriangle> triangles =
+        inputs.emitters ? std::span(inputs.emitters->triangles) : std::span(of_scene);
     auto b = std::make_shared<EmitterBuffer>();
-    b->sampled = sample_emitters(inputs.emitters ? inputs.emitters->triangles : of_scene, spacing);
-    std::shared_ptr<const EmitterBuffer> result;
-    if (!b->sampled.points.empty()) {
-        std::vector<glm::vec4> data;
-        data.reserve(3 * b->sampled.points.size());
-        glm::dvec3 total(0.0);
-        for (const Vpl& p : b->sampled.points) {
+    std::vector<glm::vec4> data;
+    for (const float spacing : spacings) {
+        EmitterPoints points = sample_emitters(triangles, spacing);
+        b->offsets.push_back(uint32_t(data.size() / 3));
+        glm::dvec3 flux(0.0);
+        for (const Vpl& p : points.points) {
             data.push_back(glm::vec4(p.position, 1.0f));
             data.push_back(glm::vec4(p.normal, 0.0f));
             data.push_back(glm::vec4(p.flux, 0.0f));
-            total += glm::dvec3(p.flux);
+            flux += glm::dvec3(p.flux);
         }
-        b->total_flux = glm::vec3(total);
+        // The cascade's cell is twice the spacing asked: the fixed-point range needs the most
+        // flux per unit of a cell's cross-section that any cascade's points inject.
+        const double area = 4.0 * double(spacing) * double(spacing);
+        b->max_flux_per_area =
+            std::max(b->max_flux_per_area, float(std::max({flux.r, flux.g, flux.b}) / area));
+        b->peak_radiance = points.peak_radiance;
+        b->cascades.push_back(std::move(points));
+    }
+    std::shared_ptr<const EmitterBuffer> result;
+    if (!data.empty()) {
         eng::vk::BufferDesc desc;
         desc.size = data.size() * sizeof(glm::vec4);
         desc.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -202,7 +212,7 @@ std::shared_ptr<const EmitterBuffer> LpvModule::emitter_buffer(const FrameInputs
         b->buffer.flush();
         result = std::move(b);
     }
-    emitters_ = {source, version, spacing, result};
+    emitters_ = {source, version, spacings, result};
     return result;
 }
 
@@ -331,12 +341,20 @@ std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<ui
     auto s = std::make_shared<Frame>(f);
     s->settings.cascades = uint32_t(which.size());
     s->cascades.clear();
+    uint32_t emitter_points = 0;
     for (size_t j = 0; j < which.size(); ++j) {
         s->cascades.push_back(f.cascades[which[j]]);
         s->uniforms.cascade[j] = f.uniforms.cascade[which[j]];
         s->sky.cascade[j] = f.sky.cascade[which[j]];
         s->sky.reach[j] = f.sky.reach[which[j]];
+        const glm::uvec2 range = emitter_range(f.uniforms, which[j]);
+        set_emitter_range(s->uniforms, uint32_t(j), range);
+        emitter_points += range.y;
     }
+    for (size_t j = which.size(); j < size_t(kMaxCascades); ++j) {
+        set_emitter_range(s->uniforms, uint32_t(j), glm::uvec2(0u));
+    }
+    s->uniforms.emission.x = float(emitter_points);
     s->uniforms.dims.y = s->sky.dims.y = uint32_t(which.size());
     return s;
 }
@@ -573,11 +591,11 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
             break;
     }
 
-    // The emitters' points at half the finest cell, so that every cell an emitter crosses gets
-    // several (lpv/emitters.hpp).
-    float finest = f->cascades.front().cell_size;
-    for (const CascadeGrid& g : f->cascades) finest = std::min(finest, g.cell_size);
-    f->emitters = emitter_buffer(inputs, 0.5f * finest);
+    // The emitters' points of each cascade at half its cell, so that every cell an emitter
+    // crosses gets several (lpv/emitters.hpp).
+    std::vector<float> spacings;
+    for (const CascadeGrid& g : f->cascades) spacings.push_back(0.5f * g.cell_size);
+    f->emitters = emitter_buffer(inputs, spacings);
 
     const eng::scene::DirectionalLight& sun = inputs.sun;
     // Any finite sun: the volumes are relative to it (volume_scale), so no upper limit here.
@@ -590,7 +608,7 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     // Emitters: at least the irradiance under one as wide as the sky, so that their light is
     // as far from the 16-bit floats' limit as the sun's.
     if (f->emitters) {
-        const glm::vec3 l = f->emitters->sampled.peak_radiance;
+        const glm::vec3 l = f->emitters->peak_radiance;
         peak = std::max(peak, 3.14159265f * std::max({l.r, l.g, l.b}));
     }
     f->volume_scale = peak > 0.0f ? peak : 1.0f;
@@ -631,13 +649,8 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     // E * area (albedo <= 1); coefficients stay below a third of it, the emitter mask's W is at
     // most all of it (luminance <= the largest channel), and a compensated step changes the
     // total by at most kStepGrowth (tests/lpv/propagation_test.cpp). Keep 2x headroom below 2^31.
-    // The emitters add all their flux to each cascade, the most per unit of cross-section in the
-    // finest.
-    float emitted = 0.0f;
-    if (f->emitters) {
-        const glm::vec3 t = f->emitters->total_flux / f->volume_scale;
-        emitted = std::max({t.r, t.g, t.b}) / (finest * finest);
-    }
+    // The emitters add all their flux to each cascade.
+    const float emitted = f->emitters ? f->emitters->max_flux_per_area / f->volume_scale : 0.0f;
     const float max_flux =
         settings.max_flux > 0.0f
             ? settings.max_flux
@@ -651,8 +664,15 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     u.camera_position = glm::vec4(inputs.camera.position, 1.0f);
     u.resolution = glm::uvec4(inputs.resolution.width, inputs.resolution.height, 0, 0);
     u.fog = glm::vec4(settings.fog, f->volume_scale, 0.0f, 0.0f);
-    if (f->emitters)
-        u.emission = glm::vec4(float(f->emitters->points()), 1.0f / f->volume_scale, 0, 0);
+    if (f->emitters) {
+        uint32_t points = 0;
+        for (uint32_t c = 0; c < f->emitters->cascades.size(); ++c) {
+            const uint32_t count = uint32_t(f->emitters->cascades[c].points.size());
+            set_emitter_range(u, c, glm::uvec2(f->emitters->offsets[c], count));
+            points += count;
+        }
+        u.emission = glm::vec4(float(points), 1.0f / f->volume_scale, 0.0f, 0.0f);
+    }
     if (settings.sky_light) {
         const glm::vec3 sky = inputs.sky_radiance;
         if (!std::isfinite(sky.r) || !std::isfinite(sky.g) || !std::isfinite(sky.b) ||

@@ -34,7 +34,10 @@ layout(std140, binding = 0) uniform LpvFrame {
     uvec4 resolution;           // xy: G-buffer size
     vec4 sky;                   // rgb: the sky's radiance / volume scale (Settings::sky_light)
     vec4 fog;                   // x: extinction (1/m, Settings::fog), y: volume scale
-    vec4 emission;              // x: emitter points (a whole number), y: 1 / volume scale
+    vec4 emission;              // x: emitter points over every cascade (a whole number),
+                                // y: 1 / volume scale
+    uvec4 emitters[LPV_MAX_CASCADES / 2]; // cascade c: .xy (c even) or .zw (odd) of [c / 2],
+                                // the offset of its emitter points and their count
 } lpv;
 
 int lpv_n() { return int(lpv.dims.x); }

@@ -3,9 +3,12 @@
 // (i mod rsm * cascades, i / (rsm * cascades)): its VPL goes into the cell containing p + s/2 n,
 // carrying sh_cos(n) F / pi and its emitter mask. With LPV_TRANSLUCENCY (Settings::translucency)
 // point texels + i is the same texel's other side: the flux its translucent sheet passes
-// (rsm_transmitted), facing away from the sun, into the cell containing p - s/2 n. Needs
-// lpv/frame.glsl, lpv/lpv_math.h and the samplers rsm_flux, rsm_normal, rsm_depth (and
-// rsm_transmitted).
+// (rsm_transmitted), facing away from the sun, into the cell containing p - s/2 n. With
+// LPV_EMISSION the points after those are the emitters' (lpv/emitters.hpp), cascade by cascade,
+// each cascade's sampled at half its cell (lpv.emitters), VPLs like the RSM's of flux pi L A.
+// Needs lpv/frame.glsl, lpv/lpv_math.h and the samplers rsm_flux, rsm_normal, rsm_depth (and
+// rsm_transmitted; with LPV_EMISSION the buffer `emitters`: three vec4 per point, its position,
+// normal and flux in W).
 #ifndef LPV_INJECT_POINT_GLSL
 #define LPV_INJECT_POINT_GLSL
 #include "common/texel.glsl"
@@ -28,7 +31,7 @@ int lpv_rsm_points() {
 // Every point to inject: the RSM's, then with LPV_EMISSION the emitters' in every cascade.
 int lpv_inject_points() {
 #ifdef LPV_EMISSION
-    return lpv_rsm_points() + int(lpv.emission.x) * lpv_cascades();
+    return lpv_rsm_points() + int(lpv.emission.x);
 #else
     return lpv_rsm_points();
 #endif
@@ -58,9 +61,16 @@ bool lpv_inject_point(int index, out InjectedPoint point) {
 #ifdef LPV_EMISSION
     int emitter = index - lpv_rsm_points();
     if (emitter >= 0) {
-        int count = int(lpv.emission.x);
-        int k = emitter % count;
-        return lpv_vpl_point(emitter / count, emitters[3 * k].xyz, emitters[3 * k + 1].xyz,
+        // The cascade whose points hold it: the sets follow each other in cascade order.
+        int c = 0;
+        uvec2 range = lpv.emitters[0].xy;
+        while (emitter >= int(range.y) && c + 1 < lpv_cascades()) {
+            emitter -= int(range.y);
+            ++c;
+            range = (c & 1) == 0 ? lpv.emitters[c / 2].xy : lpv.emitters[c / 2].zw;
+        }
+        int k = int(range.x) + emitter;
+        return lpv_vpl_point(c, emitters[3 * k].xyz, emitters[3 * k + 1].xyz,
                              emitters[3 * k + 2].rgb * lpv.emission.y, point);
     }
 #endif

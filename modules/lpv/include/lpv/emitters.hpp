@@ -1,6 +1,7 @@
 #pragma once
 // Emissive surfaces as light sources of the GI. An emissive triangle is sampled into points
-// (lpv::Vpl) that the injection adds to the volumes beside the RSM's VPLs, in every cascade: a
+// (lpv::Vpl), for each cascade at half its cell, that the injection adds to its volume beside the
+// RSM's VPLs: a
 // Lambertian emitter of radiance L and area A has the intensity L A cos(theta) along its normal,
 // which is a VPL's sh_cos(n) F / pi with F = pi L A. The propagation, the resolve's emitter mask
 // (so that an emitter does not light itself), the later bounces and the fog then treat its light
@@ -38,9 +39,9 @@ struct Emitters {
     uint64_t version = 0;
 };
 
-// The most points the emitters are sampled into: their buffer then takes 48 bytes each (3 MiB)
-// and each cascade's injection one thread or point each. Emitters that would need more are
-// sampled more coarsely (sample_emitters).
+// The most points the emitters are sampled into for one cascade (at half its cell): 48 bytes
+// each in their buffer (3 MiB) and one thread or point each in the injection. Emitters that
+// would need more are sampled more coarsely (sample_emitters).
 inline constexpr size_t kMaxEmitterPoints = size_t(1) << 16;
 
 // The triangles of every draw of `scene` whose material is emissive (Material::emissive, with its

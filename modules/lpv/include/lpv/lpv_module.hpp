@@ -133,7 +133,7 @@ struct FrameInputs {
     const eng::scene::GpuScene* scene = nullptr;
     std::optional<eng::frame::Geometry> geometry;
     // Emissive surfaces that light the scene through the GI (lpv/emitters.hpp), sampled into
-    // points at half the finest cell and injected into every cascade beside the RSM's VPLs.
+    // points at half each cascade's cell and injected into it beside the RSM's VPLs.
     // Null: with an engine scene, its emissive materials (scene_emitters); with host geometry,
     // none. Shared, not copied: the module keeps its points while the pointer and a non-zero
     // Emitters::version stay the same.
@@ -218,10 +218,11 @@ public:
     // this for watts. 1 when the sun is black. With emitters (FrameInputs::emitters) it is at
     // least pi times their peak radiance, the irradiance under an emitter as wide as the sky.
     float volume_scale() const;
-    // The emitters' points of the last frame (flux in W, before the volume scale; empty: none),
-    // injected into every cascade, and the spacing they were sampled at.
-    const std::vector<Vpl>& emitter_points() const;
-    float emitter_spacing() const;
+    // The emitters' points of the last frame that cascade `cascade` injects (flux in W, before
+    // the volume scale; empty: none), sampled at half its cell, and the spacing they were
+    // sampled at (wider where there would have been more than kMaxEmitterPoints; 0: none).
+    const std::vector<Vpl>& emitter_points(uint32_t cascade) const;
+    float emitter_spacing(uint32_t cascade) const;
 
 private:
     using FramePtr = std::shared_ptr<const Frame>;
@@ -257,9 +258,11 @@ private:
     // Kept volume i in this graph (imported on first use).
     eng::rg::ImageHandle kept_image(eng::rg::RenderGraph& graph, const Frame& f, size_t i) const;
 
-    // The emitters' points for these inputs at this spacing: the last ones where the source (the
-    // scene or the host's Emitters), its version and the spacing are the same; null: none.
-    std::shared_ptr<const EmitterBuffer> emitter_buffer(const FrameInputs& inputs, float spacing);
+    // The emitters' points for these inputs, cascade c's at spacings[c]: the last ones where
+    // the source (the scene or the host's Emitters), its version and the spacings are the
+    // same; null: none.
+    std::shared_ptr<const EmitterBuffer> emitter_buffer(const FrameInputs& inputs,
+                                                        const std::vector<float>& spacings);
 
     eng::vk::Context& context_;
     Instance instance_;
@@ -273,7 +276,7 @@ private:
     struct EmitterCache {
         const void* source = nullptr;  // the engine scene, or the host's Emitters
         uint64_t version = 0;
-        float spacing = 0.0f;  // asked for
+        std::vector<float> spacings;  // asked for, per cascade
         std::shared_ptr<const EmitterBuffer> buffer;
     } emitters_;
     // The kept volumes and what they were built from: every cascade with the same settings,

@@ -32,11 +32,30 @@ struct Uniforms {
     glm::uvec4 resolution{0u};
     glm::vec4 sky{0.0f};  // rgb: the sky's radiance (W/(m^2 sr)) / volume scale; 0: no sky light
     glm::vec4 fog{0.0f};  // x: extinction (1/m, Settings::fog), y: volume scale
-    // x: the emitters' points (lpv/emitters.hpp; a whole number), y: 1 / volume scale
+    // x: the emitters' points over every cascade (lpv/emitters.hpp; a whole number),
+    // y: 1 / volume scale
     glm::vec4 emission{0.0f};
+    // Per cascade c, in .xy (c even) or .zw (c odd) of element c / 2: the offset of its emitter
+    // points in the emitters' buffer and their count.
+    glm::uvec4 emitters[kMaxCascades / 2]{};
 };
+// Cascade c's emitter points (Uniforms::emitters): their offset in the buffer and their count.
+inline glm::uvec2 emitter_range(const Uniforms& u, uint32_t c) {
+    const glm::uvec4& v = u.emitters[c / 2];
+    return c % 2 == 0 ? glm::uvec2(v.x, v.y) : glm::uvec2(v.z, v.w);
+}
+inline void set_emitter_range(Uniforms& u, uint32_t c, glm::uvec2 range) {
+    glm::uvec4& v = u.emitters[c / 2];
+    if (c % 2 == 0) {
+        v.x = range.x;
+        v.y = range.y;
+    } else {
+        v.z = range.x;
+        v.w = range.y;
+    }
+}
 static_assert(sizeof(CascadeUniform) == 160);
-static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 5);
+static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 5 + 8 * kMaxCascades);
 
 // The sky light's views and constants (shaders/include/lpv/sky.glsl, std140).
 inline constexpr int kSkyDirections = 32;
