@@ -408,6 +408,38 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
             EXPECT_FALSE(bit_identical(other_sky.indirect, partial.indirect));
         }
     }
+    // Emitters: a partial build injects each built cascade's own points (their ranges
+    // renumbered with the cascades), in both injections.
+    gi_->settings.sky_light = gi_->settings.glossy = false;
+    gi_->settings.fog = 0.0f;
+    gi_->settings.bounces = 1;
+    gi_->settings.propagator = lpv::Propagator::ComputeGather;
+    const scene::Bounds b = cornell_.bounds();
+    const glm::vec3 c(b.center().x, b.max.y - 0.05f * b.size().y, b.center().z);
+    auto lamp = std::make_shared<lpv::Emitters>();
+    lamp->triangles.push_back({{c + glm::vec3(-0.2f, 0, -0.2f), c + glm::vec3(0.2f, 0, -0.2f),
+                                c + glm::vec3(0.2f, 0, 0.2f)},
+                               glm::vec3(0, -1, 0),
+                               glm::vec3(5.0f)});
+    lamp->version = 1;
+    for (const lpv::Injection injection : lpv::all_injections()) {
+        SCOPED_TRACE(std::string("emitters, ") + lpv::to_string(injection));
+        gi_->settings.injection = injection;
+        lpv::FrameInputs in = inputs(camera);
+        in.emitters = lamp;
+        const Result first = frame(in);
+        ASSERT_GT(gi_->emitter_points(3).size(), 0u);
+        in.cascades = gi_->cascades();
+        in.cascades[1].origin.z += in.cascades[1].cell_size;
+        in.cascades[3].origin.x -= in.cascades[3].cell_size;
+        const Result partial = frame(in);
+        EXPECT_EQ(gi_->last_frame_built(), (std::vector<uint32_t>{1, 3}));
+        in.rebuild = true;
+        const Result rebuilt = frame(in);
+        EXPECT_TRUE(partial.volumes == rebuilt.volumes) << "kept cascades differ from a rebuild";
+        EXPECT_TRUE(bit_identical(partial.indirect, rebuilt.indirect));
+        EXPECT_FALSE(partial.volumes == first.volumes) << "the moved cascades must change";
+    }
 }
 
 TEST_F(HostContract, AFrameThatChangesOnlyResolveSettingsReusesTheVolumesAndMatchesARebuild) {
