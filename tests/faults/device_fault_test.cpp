@@ -4,7 +4,6 @@
 // "lost" device does not outlive it.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <string>
 
 #include "engine/image/image.hpp"
@@ -64,12 +63,12 @@ TEST(DeviceFaults, ALostDeviceDuringAFrameIsAClearErrorAndEveryLaterFrameToo) {
         EXPECT_CONTAINS(message, "the GPU device was lost (vkQueueSubmit2 of frame 2");
         EXPECT_CONTAINS(message, "recreates its device");
         EXPECT_TRUE(context->faults().lost());
-        // Later frames fail at once, without a call to the device.
-        const auto start = std::chrono::steady_clock::now();
+        // Later frames fail at once, without a call to the device: the error is the earlier
+        // frame's, not a new submission's (no timed assertion: speed is the benchmark's).
         const auto [again, later] = vulkan_error([&] { frame.render(r); });
         EXPECT_EQ(again, VK_ERROR_DEVICE_LOST);
         EXPECT_CONTAINS(later, "an earlier frame");
-        EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+        EXPECT_EQ(later.find("vkQueueSubmit2 of frame 3"), std::string::npos) << later;
         EXPECT_THROW(context->immediate([](VkCommandBuffer) {}), vk::VulkanError);
     }  // the renderer, executor and scene tear down without throwing or waiting
     EXPECT_EQ(context->validation().errors(), 0u);

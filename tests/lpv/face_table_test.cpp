@@ -135,6 +135,7 @@ std::string name(int i, int f) {
 // right.
 std::vector<std::string> check_face_table(const FaceTable& t) {
     std::vector<std::string> problems;
+    // Every check is written "not within", so that a NaN is reported too.
     auto report = [&](std::string msg) { problems.push_back(std::move(msg)); };
     const std::array<glm::vec3, 6> axes = {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0),
                                            glm::vec3(0, 1, 0), glm::vec3(0, -1, 0),
@@ -146,7 +147,7 @@ std::vector<std::string> check_face_table(const FaceTable& t) {
         for (int f = 0; f < 5; ++f) {
             const Face& face = t.faces[i][f];
             total += face.solid_angle;
-            if (std::abs(glm::length(face.dir) - 1.0f) > 1e-5f)
+            if (!(std::abs(glm::length(face.dir) - 1.0f) <= 1e-5f))
                 report(fmt::format("{}: direction is not unit (length {})", name(i, f),
                                    glm::length(face.dir)));
             Square sq;
@@ -159,17 +160,17 @@ std::vector<std::string> check_face_table(const FaceTable& t) {
             }
             squares.push_back(sq);
             const glm::dvec3 to_centre = glm::normalize(sq.centre);
-            if (glm::length(glm::dvec3(face.dir) - to_centre) > 1e-6)
+            if (!(glm::length(glm::dvec3(face.dir) - to_centre) <= 1e-6))
                 report(fmt::format("{}: direction is not the direction to the face centre",
                                    name(i, f)));
             const double numeric = numerical_solid_angle(sq);
-            if (std::abs(face.solid_angle - numeric) > 1e-6)
+            if (!(std::abs(face.solid_angle - numeric) <= 1e-6))
                 report(fmt::format("{}: solid angle {:.10f}, numerical {:.10f}", name(i, f),
                                    face.solid_angle, numeric));
         }
         // The 4 sides: normals perpendicular to d and 4 distinct directions.
         for (int f = 1; f < 5; ++f) {
-            if (std::abs(glm::dot(t.faces[i][f].normal, t.d[i])) > 1e-6f)
+            if (!(std::abs(glm::dot(t.faces[i][f].normal, t.d[i])) <= 1e-6f))
                 report(fmt::format("{}: side normal is not perpendicular to d", name(i, f)));
             for (int g = f + 1; g < 5; ++g)
                 if (glm::length(t.faces[i][f].normal - t.faces[i][g].normal) < 1e-3f)
@@ -177,7 +178,7 @@ std::vector<std::string> check_face_table(const FaceTable& t) {
                         fmt::format("neighbour {}: sides {} and {} have the same normal", i, f, g));
         }
     }
-    if (std::abs(total - 4.0 * std::numbers::pi) > 1e-5)
+    if (!(std::abs(total - 4.0 * std::numbers::pi) <= 1e-5))
         report(fmt::format("solid angles sum to {:.8f}, not 4 pi", total));
 
     for (int a = 0; a < 30; ++a)

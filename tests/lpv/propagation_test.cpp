@@ -182,6 +182,7 @@ TEST(Propagation, OneCompensatedStepKeepsAVplsFluxToTheQuadratureError) {
         const double r =
             quadrature_ratio(n, true, lpv::PropagationMode::pencil) *
             sh::clamp_compensation(sh::vpl_coeffs(n, 1.0f), sh::LPV_PROPAGATION_PENCIL);
+        ASSERT_TRUE(std::isfinite(r)) << trial;  // std::min and std::max would drop a NaN
         lo = std::min(lo, r);
         hi = std::max(hi, r);
     }
@@ -196,6 +197,7 @@ TEST(Propagation, OneCompensatedStepKeepsAVplsFluxToTheQuadratureError) {
         ShGrid step;
         lpv::propagate_step(injected, open_small, step, lpv::PropagationMode::direction_preserving);
         const double r = lpv::total_flux(step).r;
+        ASSERT_TRUE(std::isfinite(r)) << trial;
         lo = std::min(lo, r);
         hi = std::max(hi, r);
     }
@@ -222,6 +224,7 @@ TEST(Propagation, LaterOpenStepsChangeTheFluxByLessThanTheFixedPointBound) {
                 ShGrid next;
                 lpv::propagate_step(current, open, next, mode);
                 const float now = lpv::total_flux(next).r;
+                ASSERT_TRUE(std::isfinite(now) && now > 0.0f) << it;
                 lo = std::min(lo, double(now / previous));
                 hi = std::max(hi, double(now / previous));
                 previous = now;
@@ -484,8 +487,10 @@ TEST(Propagation, GatherAndScatterAgreeOnRandomVolumeWithRandomGv) {
                 const glm::vec4 b = (*channels[1][ch])[c];
                 const float scale = 2.0f * (a.x - (*inj[ch])[c].x) + 1e-30f;
                 // Plus the rounding of adding into the accumulation (a few ulps of the sum).
+                // Written as "not within", so that a NaN on either side counts.
                 for (int k = 0; k < 4; ++k)
-                    if (std::abs(a[k] - b[k]) > 1e-5f * scale + 4.0f * eps * std::abs(a[k])) ++bad;
+                    if (!(std::abs(a[k] - b[k]) <= 1e-5f * scale + 4.0f * eps * std::abs(a[k])))
+                        ++bad;
             }
         }
         EXPECT_EQ(bad, 0) << iterations << " iterations";

@@ -37,7 +37,7 @@ std::vector<std::string> check_cosine_lobe(ShCosFn sh_cos_fn) {
             [&](glm::dvec3 w) { return std::max(0.0, glm::dot(n, w)) * basis(w); });
         const glm::vec4 got = sh_cos_fn(glm::vec3(n));
         for (int k = 0; k < 4; ++k) {
-            if (std::abs(got[k] - numeric[k]) > 2e-5)
+            if (!(std::abs(got[k] - numeric[k]) <= 2e-5))  // a NaN is a problem too
                 problems.push_back(
                     fmt::format("n = ({:.3f}, {:.3f}, {:.3f}): coefficient {} is {:.7f}, "
                                 "numerical projection {:.7f}",

@@ -99,7 +99,12 @@ TEST_P(BounceScenes, TheSecondBounceReflectsWhatTheFirstBringsToTheCoveredFacesW
                         const double apart =
                             std::max(std::abs(accum[c][at(cell)][j] - first[c][at(cell)][j]),
                                      std::abs(later[c][at(cell)][j] - second[c][at(cell)][j]));
-                        worst_sum = std::max(worst_sum, apart);
+                        // Either side NaN: std::max would drop it.
+                        const bool finite = std::isfinite(accum[c][at(cell)][j]) &&
+                                            std::isfinite(first[c][at(cell)][j]) &&
+                                            std::isfinite(later[c][at(cell)][j]) &&
+                                            std::isfinite(second[c][at(cell)][j]);
+                        worst_sum = finite ? std::max(worst_sum, apart) : INFINITY;
                     }
                 }
             }

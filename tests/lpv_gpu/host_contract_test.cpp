@@ -787,6 +787,7 @@ TEST(HostRequirements, ADeviceWithoutGeometryShadersRunsTheComputeGiAndRefusesTh
         EXPECT_NE(m.find("lpv.inject.graphics"), std::string::npos) << m;
         EXPECT_NE(m.find("geometryShader"), std::string::npos) << m;
     }
+    EXPECT_EQ(context.validation().errors(), 0u);
 }
 
 }  // namespace

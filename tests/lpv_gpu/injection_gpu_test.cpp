@@ -59,7 +59,8 @@ Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& var
 }
 
 // max |a - b| over every coefficient, divided by max |b|; infinite on a NaN or an infinity (which
-// std::max would drop) or a size mismatch.
+// std::max would drop), a size mismatch or an all-zero reference (two black volumes would
+// compare equal and say nothing).
 double relative_error(const std::vector<glm::vec4>* a, const std::vector<glm::vec4>* b,
                       int channels) {
     double diff = 0, ref = 0;
@@ -76,7 +77,7 @@ double relative_error(const std::vector<glm::vec4>* a, const std::vector<glm::ve
             }
         }
     }
-    return ref > 0 ? diff / ref : diff;
+    return ref > 0 ? diff / ref : std::numeric_limits<double>::infinity();
 }
 
 // A 160x120 frame with volumes in `format`.
@@ -162,6 +163,9 @@ TEST(InjectionFallback, WithoutFloatAtomicsAutoTakesFixedPointAndFloatIsRefusedB
     // injection, voxelization and scatter, the same integers as chosen explicitly on a device
     // that has float atomics (integer adds do not depend on their order).
     const auto context = device_without(vk::Feature::ShaderBufferFloat32AtomicAdd);
+    // The comparison also renders on the shared device, which this plain TEST does not check
+    // by itself (the GpuTest fixture does): its errors before and after.
+    const uint32_t shared_errors = gpu().context->validation().errors();
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer fallback(*context, cornell);
     small_frame(fallback, lpv::VolumeFormat::Float32);
@@ -189,6 +193,8 @@ TEST(InjectionFallback, WithoutFloatAtomicsAutoTakesFixedPointAndFloatIsRefusedB
     }
     context->wait_idle();
     EXPECT_EQ(context->validation().errors(), 0u);
+    gpu().context->wait_idle();
+    EXPECT_EQ(gpu().context->validation().errors(), shared_errors);
 }
 
 TEST_F(Injection, GraphicsInjectsTheAtriumsTranslucentCurtainLikeCompute) {

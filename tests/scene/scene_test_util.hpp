@@ -52,7 +52,8 @@ inline void expect_valid_geometry(const scene::Scene& s, bool check_winding) {
     for (const auto& v : s.vertices) {
         EXPECT_TRUE(std::isfinite(v.position.x) && std::isfinite(v.position.y) &&
                     std::isfinite(v.position.z));
-        if (std::abs(glm::length(v.normal) - 1.0f) > 1e-4f) ++bad_normals;
+        // "Not within", so that a NaN normal counts.
+        if (!(std::abs(glm::length(v.normal) - 1.0f) <= 1e-4f)) ++bad_normals;
     }
     EXPECT_EQ(bad_normals, 0u) << "vertices with non-unit normals";
     if (!check_winding) return;

@@ -40,13 +40,17 @@ std::filesystem::path shared_dir() {
                                                   : std::filesystem::path{};
 }
 
+bool in_ci() {
+    const char* ci = std::getenv("CI");
+    return ci && *ci && std::string(ci) != "false" && std::string(ci) != "0";
+}
+
 std::filesystem::path shared_scene(const std::string& relative) {
     const std::filesystem::path dir = shared_dir();
     const std::filesystem::path path = dir.empty() ? dir : dir / "scenes" / relative;
     if (!path.empty() && std::filesystem::exists(path)) return path;
     // CI always has ../shared: there a missing file is a failure, not a reason to skip.
-    const char* ci = std::getenv("CI");
-    if (ci && *ci && std::string(ci) != "false" && std::string(ci) != "0") {
+    if (in_ci()) {
         ADD_FAILURE() << "../shared/scenes/" << relative << " is missing (looked in " << SHARED_DIR
                       << "), and the CI environment variable is set: CI must have ../shared";
     }

@@ -36,6 +36,9 @@ Gpu& gpu(const vk::DeviceRequirements& requirements = {});
 std::filesystem::path output_dir();
 // ../shared next to the checkout (scenes, truth images), or empty when absent.
 std::filesystem::path shared_dir();
+// Whether the tests run under CI: the CI environment variable set to anything but "", "0" or
+// "false" (.ci/run sets it). There what a test needs must be there: a failure, not a skip.
+bool in_ci();
 // A file under ../shared/scenes/, or empty when it (or ../shared) is absent: tests then skip,
 // except where the CI environment variable is set (CI always has ../shared): there an absent file
 // also records a failure of the calling test.

@@ -286,6 +286,8 @@ TEST_F(Truth, TheIndirectLightDoesNotDependOnTheRsmSize) {
         for (uint32_t rsm : {32u, 64u, 128u, 256u, 512u}) {
             const double e =
                 mean_luminance(render(kit(name), [&](auto& s) { s.lpv.rsm_size = rsm; }));
+            // std::min and std::max would drop a NaN; a black frame would spread by nothing.
+            ASSERT_TRUE(std::isfinite(e) && e > 0.0) << name << " at RSM " << rsm << ": " << e;
             lo = std::min(lo, e);
             hi = std::max(hi, e);
         }
@@ -306,6 +308,8 @@ TEST_F(Truth, TurningTheSunByHalfADegreeChangesTheIndirectLightByUnderTwoPercent
                                                  glm::vec3(0, 1, 0)));
                 l.direction = glm::normalize(turn * l.direction);
             }));
+            // A NaN (or a black frame's 0 / 0) would be dropped by std::max.
+            ASSERT_TRUE(std::isfinite(e) && e > 0.0) << name << " step " << k << ": " << e;
             if (k > 0) worst = std::max(worst, std::abs(e / previous - 1.0));
             previous = e;
         }

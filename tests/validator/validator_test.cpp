@@ -170,7 +170,7 @@ TEST(GltfValidator, AgreesWithTheLoaderOnEveryFileTheTestsUse) {
         const std::string why =
             "the glTF-Validator is not installed (node and tests/validator/node_modules): run "
             "bash .ci/setup";
-        if (std::getenv("CI")) FAIL() << why;
+        if (in_ci()) FAIL() << why;
         GTEST_SKIP() << why;
     }
     const std::vector<fs::path> files = test_files();

@@ -2,10 +2,11 @@
 // Emissive surfaces as light sources of the GI. An emissive triangle is sampled into points
 // (lpv::Vpl), for each cascade at half its cell, that the injection adds to its volume beside the
 // RSM's VPLs: a Lambertian emitter of radiance L and area A has the intensity L A cos(theta)
-// along its normal, which is a VPL's sh_cos(n) F / pi with F = pi L A. The propagation, the resolve's emitter mask
-// (so that an emitter does not light itself), the later bounces and the fog then treat its light
-// as they treat the sun's first bounce: it arrives as indirect light, as coarse as the cells,
-// with no shadows finer than the geometry volume. The direct module draws the emission itself.
+// along its normal, which is a VPL's sh_cos(n) F / pi with F = pi L A. The propagation, the
+// resolve's emitter mask (so that an emitter does not light itself), the later bounces and the fog
+// then treat its light as they treat the sun's first bounce: it arrives as indirect light, as
+// coarse as the cells, with no shadows finer than the geometry volume. The direct module draws the
+// emission itself.
 #include <cstdint>
 #include <span>
 #include <vector>
