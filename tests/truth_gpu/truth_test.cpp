@@ -93,7 +93,10 @@ TEST_F(Truth, TheKitIsThereAndLinesUpWithTheEngine) {
         direct.indirect = l.truth.direct;
         const truth::Score d = truth::score(r.layer("direct"), direct);
         if (std::string(name) == "divided") {
-            EXPECT_EQ(d.all.truth, 0.0);  // the camera stands in the unlit half
+            // The camera stands in the unlit half: no sunlight there, in the truth or ours (a
+            // shadow map that leaked would light it).
+            EXPECT_EQ(d.all.truth, 0.0);
+            EXPECT_EQ(d.all.ours, 0.0);
         } else {
             EXPECT_NEAR(d.energy, 1.0, 0.02) << name;
             EXPECT_GT(d.correlation, 0.97) << name;

@@ -104,7 +104,7 @@ TEST_F(Ui, AClickOnACheckboxTurnsItsSettingOnAndNothingElse) {
     const bool changed = frame(s, centre, false);  // releases: a click
     frame(s, centre, false);
     EXPECT_TRUE(s.lpv.glossy);
-    EXPECT_TRUE(changed || s.lpv.glossy);
+    EXPECT_TRUE(changed) << "the frame of the click reports the change";
     samples::RenderSettings expected = before;
     expected.lpv.glossy = true;
     EXPECT_TRUE(s.lpv == expected.lpv) << "only the glossy reflections changed";
@@ -134,8 +134,11 @@ TEST_P(UiScale, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
     // At a framebuffer scale of 2 (a HiDPI screen) ImGui lays out half the pixels and the
     // window covers twice as many of the target's.
     const float scale = GetParam();
+    // A target wider than the window at both scales (it is 420 units wide, 840 pixels at scale
+    // 2), so that there are pixels beside it to stay black.
+    const float width = 1280.0f, height = 720.0f;
     ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(kWidth / scale, kHeight / scale);
+    io.DisplaySize = ImVec2(width / scale, height / scale);
     io.DisplayFramebufferScale = ImVec2(scale, scale);
     samples::RenderSettings s;
     frame(s);
@@ -146,7 +149,7 @@ TEST_P(UiScale, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
     direct::DirectLightingModule shaders(context());
     rg::RenderGraph graph;
     const auto info =
-        rg::ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_SRGB, uint32_t(kWidth), uint32_t(kHeight));
+        rg::ImageInfo::image_2d(VK_FORMAT_R8G8B8A8_SRGB, uint32_t(width), uint32_t(height));
     rg::NodeBuilder clear =
         graph.add_node("clear", rg::NodeKind::Graphics, [](rg::NodeContext&) {});
     const rg::ImageHandle black =
@@ -163,11 +166,17 @@ TEST_P(UiScale, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
     const glm::vec4 box = layout_.at("Settings") * scale;
     double inside = 0.0, outside = 0.0;
     size_t n_inside = 0, n_outside = 0;
+    // What was painted, from the pixels: the box of every pixel that is not black.
+    glm::vec4 painted(float(image.width), float(image.height), -1.0f, -1.0f);
     for (uint32_t y = 0; y < image.height; ++y) {
         for (uint32_t x = 0; x < image.width; ++x) {
             const float* p = image.at(x, y);
-            ASSERT_TRUE(std::isfinite(p[0]));
+            ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]));
             const double v = p[0] + p[1] + p[2];
+            if (v > 0.0) {
+                painted = glm::vec4(glm::min(glm::vec2(painted), glm::vec2(x, y)),
+                                    glm::max(glm::vec2(painted.z, painted.w), glm::vec2(x, y)));
+            }
             if (x > box.x && x < box.z && y > box.y && y < box.w) {
                 inside += v;
                 ++n_inside;
@@ -183,13 +192,21 @@ TEST_P(UiScale, OverlayUiDrawsTheWindowOverTheFrameAndNothingElse) {
         double(scale), ui->commands.size(), double(box.z - box.x), double(box.w - box.y),
         inside / double(n_inside), n_outside ? outside / double(n_outside) : 0.0);
     ASSERT_GT(n_inside, 10000u);
-    EXPECT_GT(inside / double(n_inside), 0.01) << "the window and its text are drawn";
-    EXPECT_EQ(outside, 0.0) << "nothing is drawn outside the window";
-    if (scale > 1.0f) {
-        EXPECT_GT(box.z - box.x, 600.0f) << "the window covers twice the pixels";
-    } else {
-        ASSERT_GT(n_outside, 10000u);
-    }
+    EXPECT_GT(inside / double(n_inside), 0.01) << "the window and its text are painted";
+    ASSERT_GT(n_outside, 100000u);
+    EXPECT_EQ(outside, 0.0) << "nothing is painted outside the window";
+    // The painted pixels fill the window's rectangle scaled to the target, as far as the target
+    // reaches (at scale 2 the window is wider than it): a renderer that ignored the scale would
+    // draw half of it.
+    std::printf(
+        "painted (%.0f, %.0f) .. (%.0f, %.0f), the scaled window (%.0f, %.0f) .. (%.0f, "
+        "%.0f)\n",
+        double(painted.x), double(painted.y), double(painted.z), double(painted.w), double(box.x),
+        double(box.y), double(box.z), double(box.w));
+    EXPECT_NEAR(painted.x, box.x, 2.0f);
+    EXPECT_NEAR(painted.y, box.y, 2.0f);
+    EXPECT_NEAR(painted.z, std::min(box.z, float(image.width - 1)), 2.0f);
+    EXPECT_NEAR(painted.w, std::min(box.w, float(image.height - 1)), 2.0f);
 }
 
 INSTANTIATE_TEST_SUITE_P(FramebufferScale, UiScale, ::testing::Values(1.0f, 2.0f),
