@@ -560,6 +560,54 @@ TEST_F(HostContract, TheHostsEmittersLightItsGeometryAndABrokenOneIsANamedError)
     }
 }
 
+TEST_F(HostContract, BadFrameInputsAndInstancesAreNamedErrors) {
+    const scene::CameraMatrices camera = view(cornell_);
+    const auto expect_error = [&](const std::string& what, const std::function<void()>& f) {
+        try {
+            f();
+            ADD_FAILURE() << "accepted: " << what;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    };
+    // Before any frame, what a frame holds.
+    lpv::LpvModule fresh(context(), lpv::Instance{"fresh", "fresh.gi", {}});
+    expect_error("LPV 'fresh': no frame yet (call set_frame() or add())",
+                 [&] { (void)fresh.cascades(); });
+    expect_error("LPV instance: give it a name and a stage (got '' and 'gi')", [&] {
+        lpv::LpvModule(context(), lpv::Instance{"", "gi", {}});
+    });
+    lpv::Instance unbound;
+    unbound.bindings.normal.clear();
+    expect_error("LPV instance 'lpv': a G-buffer binding is empty",
+                 [&] { lpv::LpvModule(context(), unbound); });
+    lpv::FrameInputs in = inputs(camera);
+    in.geometry = gpu_scene_->geometry();
+    expect_error("FrameInputs has both a scene and host geometry; give one",
+                 [&] { gi_->set_frame(in); });
+    in = inputs(camera);
+    in.scene = nullptr;
+    expect_error(
+        "set_frame() needs geometry (FrameInputs::scene or ::geometry) or explicit "
+        "cascades",
+        [&] { gi_->set_frame(in); });
+    in.geometry = gpu_scene_->geometry();
+    in.geometry->draw = nullptr;
+    expect_error("FrameInputs::geometry has no draw function", [&] { gi_->set_frame(in); });
+    in.geometry = gpu_scene_->geometry();
+    in.geometry->bounds.max.x = std::nanf("");
+    expect_error("are not a box", [&] { gi_->set_frame(in); });
+    in = inputs(camera);
+    in.cascades.resize(2);
+    expect_error("LPV: 2 cascades given, settings ask for 4", [&] { gi_->set_frame(in); });
+    in = inputs(camera);
+    in.sun.irradiance = -1.0f;
+    expect_error("is not finite and >= 0", [&] { gi_->set_frame(in); });
+    in = inputs(camera);
+    in.sun.direction = glm::vec3(0.0f);
+    expect_error("is not a finite non-zero vector", [&] { gi_->set_frame(in); });
+}
+
 TEST_F(HostContract, ABrokenMeshDrawIsANamedError) {
     frame::MeshDraw draw;
     draw.mesh.vertex_buffer = VkBuffer(uintptr_t(1));
