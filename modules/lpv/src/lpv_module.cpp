@@ -167,13 +167,13 @@ float LpvModule::emitter_spacing(uint32_t cascade) const {
 
 std::shared_ptr<const EmitterBuffer> LpvModule::emitter_buffer(const FrameInputs& inputs,
                                                                const std::vector<float>& spacings) {
-    const void* source = inputs.emitters ? static_cast<const void*>(inputs.emitters.get())
-                                         : static_cast<const void*>(inputs.scene);
-    if (!source) return nullptr;
+    if (!inputs.emitters && !inputs.scene) return nullptr;
     const uint64_t version = inputs.emitters ? inputs.emitters->version : 0;
     const bool known = !inputs.emitters || version != 0;  // an engine scene does not change
-    if (known && emitters_.source == source && emitters_.version == version &&
-        emitters_.spacings == spacings) {
+    const bool same_source = inputs.emitters
+                                 ? emitters_.host.lock() == inputs.emitters
+                                 : emitters_.host.expired() && emitters_.scene == inputs.scene;
+    if (known && same_source && emitters_.version == version && emitters_.spacings == spacings) {
         return emitters_.buffer;
     }
     std::vector<EmissiveTriangle> of_scene;
@@ -212,7 +212,8 @@ std::shared_ptr<const EmitterBuffer> LpvModule::emitter_buffer(const FrameInputs
         b->buffer.flush();
         result = std::move(b);
     }
-    emitters_ = {source, version, spacings, result};
+    emitters_ = {inputs.emitters ? nullptr : inputs.scene, inputs.emitters, version, spacings,
+                 result};
     return result;
 }
 
@@ -416,7 +417,7 @@ std::vector<uint32_t> LpvModule::cascades_to_build(const Frame& f,
                      : inputs.geometry && inputs.geometry->version != 0 && !kept_.scene &&
                            inputs.geometry->version == kept_.geometry_version;
     const bool same_emitters =
-        inputs.emitters.get() == kept_.emitters &&
+        inputs.emitters == kept_.emitters.lock() &&
         (!inputs.emitters ||
          (inputs.emitters->version != 0 && inputs.emitters->version == kept_.emitters_version));
     const eng::scene::DirectionalLight& a = inputs.sun;
@@ -491,7 +492,7 @@ void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame&
     kept_.sun = inputs.sun;
     kept_.scene = inputs.scene;
     kept_.geometry_version = inputs.geometry ? inputs.geometry->version : 0;
-    kept_.emitters = inputs.emitters.get();
+    kept_.emitters = inputs.emitters;
     kept_.emitters_version = inputs.emitters ? inputs.emitters->version : 0;
 }
 

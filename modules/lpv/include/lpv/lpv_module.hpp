@@ -274,7 +274,10 @@ private:
         eng::scene::Bounds robust;
     } auto_cell_;
     struct EmitterCache {
-        const void* source = nullptr;  // the engine scene, or the host's Emitters
+        // The engine scene, or the host's Emitters (held weakly: a new Emitters at a freed
+        // one's address is not the same one).
+        const eng::scene::GpuScene* scene = nullptr;
+        std::weak_ptr<const Emitters> host;
         uint64_t version = 0;
         std::vector<float> spacings;  // asked for, per cascade
         std::shared_ptr<const EmitterBuffer> buffer;
@@ -289,7 +292,7 @@ private:
         std::vector<CascadeGrid> cascades;
         const eng::scene::GpuScene* scene = nullptr;
         uint64_t geometry_version = 0;
-        const Emitters* emitters = nullptr;  // the host's (FrameInputs::emitters)
+        std::weak_ptr<const Emitters> emitters;  // the host's (FrameInputs::emitters)
         uint64_t emitters_version = 0;
         eng::rg::ImageInfo info;
         // The accumulation's four volumes, then the sky light's where it is on.
