@@ -159,3 +159,41 @@ TEST(CascadePlacement, TheAutomaticCellComesFromAStreetsBuildingsNotItsFarTowers
     add_box(room, {0, 0, 0}, {6, 3, 4});
     EXPECT_NEAR(lpv::auto_cell_size(room.bounds(), lpv::robust_bounds(room)), 3.0f / 8.0f, 1e-5f);
 }
+
+TEST(SkyLight, ItsDirectionsCoverTheUpperHemisphereInEqualSolidAngles) {
+    // kSkyDirections unit directions above the horizon, each 2 pi / N of the hemisphere: the
+    // cosine-weighted sum of their solid angles is the hemisphere's pi (the midpoint rule in
+    // cos(zenith) is exact for it), and the golden-angle spread leaves no side favoured.
+    const std::vector<glm::vec3> d = lpv::sky_directions();
+    ASSERT_EQ(d.size(), size_t(lpv::kSkyDirections));
+    const double solid_angle = 2.0 * 3.14159265358979 / double(d.size());
+    double cosine = 0.0;
+    glm::dvec3 mean(0.0);
+    for (const glm::vec3& v : d) {
+        EXPECT_NEAR(glm::length(v), 1.0f, 1e-5f);
+        EXPECT_GT(v.y, 0.0f);
+        cosine += double(v.y) * solid_angle;
+        mean += glm::dvec3(v) / double(d.size());
+    }
+    EXPECT_NEAR(cosine, 3.14159265358979, 1e-4);
+    EXPECT_LT(std::abs(mean.x), 0.05);
+    EXPECT_LT(std::abs(mean.z), 0.05);
+    EXPECT_NEAR(mean.y, 0.5, 1e-4);  // the hemisphere's mean cosine
+    // The sky light's uniforms carry them with their solid angles, and refuse more cascades
+    // than they hold.
+    const std::vector<lpv::CascadeGrid> one{{glm::vec3(0.0f), 1.0f, 32}};
+    const lpv::SkyUniforms u = lpv::sky_uniforms(one, {glm::vec3(0.0f), glm::vec3(32.0f)}, 32);
+    double total = 0.0;
+    for (int k = 0; k < lpv::kSkyDirections; ++k) {
+        EXPECT_EQ(glm::vec3(u.direction[k]), d[size_t(k)]);
+        total += u.direction[k].w;
+    }
+    EXPECT_NEAR(total, 2.0 * 3.14159265358979, 1e-4);
+    EXPECT_EQ(u.dims, glm::uvec4(lpv::kSkyDirections, 1, 64, 32));
+    try {
+        (void)lpv::sky_uniforms(std::vector<lpv::CascadeGrid>(lpv::kMaxCascades + 1), {}, 32);
+        ADD_FAILURE() << "accepted more cascades than the uniforms hold";
+    } catch (const eng::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("at most 8"), std::string::npos) << e.what();
+    }
+}
