@@ -233,3 +233,41 @@ TEST(Resolve, CellsBeyondABlockerGiveNoLightButCellsBeforeItDo) {
     EXPECT_GT(partial, 0.0f);
     EXPECT_LT(partial, open);
 }
+
+namespace {
+
+// The bounce's cell-face kernel (lpv_math.h, cell_face_kernel, which bounce.comp and the bounce
+// test's expectation both use) against brute-force integration of a cell's 2-band intensity over
+// the solid angle of its own face in each axis direction: the directions w whose largest
+// component is along d. Its two constants come from the closed forms (4 pi / 6, and the
+// point-to-square form factor); this checks the kernel, the constants and the signs of the SH
+// order at once.
+TEST(Bounce, TheCellFaceKernelIsTheIntensityIntegratedOverTheFacesSolidAngle) {
+    std::mt19937 rng(5);
+    const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (int trial = 0; trial < 4; ++trial) {
+        const glm::vec4 c =
+            sh::vpl_coeffs(lpv::test::random_unit(rng), 1.5f) + glm::vec4(0.3f, 0.0f, 0.0f, 0.0f);
+        double sum = 0.0;
+        for (const glm::vec3& d : axes) {
+            const glm::dvec3 dd(d);
+            const double numeric = lpv::test::integrate_sphere(
+                [&](glm::dvec3 w) {
+                    const double along = glm::dot(dd, w);
+                    const bool on_face = along > 0.0 && along >= std::abs(w.x) - 1e-12 &&
+                                         along >= std::abs(w.y) - 1e-12 &&
+                                         along >= std::abs(w.z) - 1e-12;
+                    return on_face ? glm::dot(glm::dvec4(c), glm::dvec4(sh::sh_dir(glm::vec3(w))))
+                                   : 0.0;
+                },
+                1200, 2400);
+            const double kernel = glm::dot(glm::dvec4(sh::cell_face_kernel(d)), glm::dvec4(c));
+            EXPECT_NEAR(kernel, numeric, 2e-3 * std::abs(double(c.x))) << trial;
+            sum += kernel;
+        }
+        // The six faces together: the cell's whole flux, 4 pi C0 c0 (the linear band cancels).
+        EXPECT_NEAR(sum, 4.0 * std::numbers::pi * sh::LPV_SH_C0 * c.x, 1e-5 * std::abs(c.x));
+    }
+}
+
+}  // namespace
