@@ -1,5 +1,6 @@
 // Placement of the LPV cascades and their RSM views (CPU side of the module).
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_access.hpp>
 
 #include "engine/util/error.hpp"
 #include "lpv/cascades.hpp"
@@ -41,7 +42,7 @@ TEST(CascadePlacement, ACameraOutsideTheSceneStillGetsCascadesOverIt) {
     EXPECT_NEAR(c[1].centre().z, box.center().z, c[1].cell_size);
 }
 
-TEST(CascadePlacement, TheRsmViewCoversTheCubeWithWholeTexels) {
+TEST(CascadePlacement, TheRsmViewCoversTheCube) {
     lpv::CascadeGrid g{glm::vec3(-4.0f), 0.25f, 32};
     const glm::vec3 sun = glm::normalize(glm::vec3(0.3f, -0.9f, 0.2f));
     const auto view = lpv::rsm_view(g, sun, 64, kScene);
@@ -55,6 +56,26 @@ TEST(CascadePlacement, TheRsmViewCoversTheCubeWithWholeTexels) {
         EXPECT_LE(clip.z, 1.0f);
     }
     EXPECT_GT(view.texel_area, 0.0f);
+}
+
+TEST(CascadePlacement, TheRsmTexelAreaIsTheViewsWidthOverItsTexels) {
+    // texel_area sets every VPL's flux (albedo x irradiance x area): it must be the texel of the
+    // view the RSM is rendered with, at any size. (Where the texel grid lies as the cascade
+    // moves is not held here: the centre snaps to the footprint's texel, which is 2 / rsm
+    // smaller than the view's, so the grid shifts by up to a fifth of a texel per whole-cell
+    // move: src/cascades.cpp, rsm_view.)
+    const glm::vec3 sun = glm::normalize(glm::vec3(0.3f, -0.9f, 0.2f));
+    for (const uint32_t rsm : {32u, 64u, 256u}) {
+        const lpv::CascadeGrid g{glm::vec3(-4.0f), 0.25f, 32};
+        const lpv::RsmView v = lpv::rsm_view(g, sun, rsm, kScene);
+        // Clip x spans 2 over the view's width: the length of view_proj's first row is 2 / width.
+        const float width = 2.0f / glm::length(glm::vec3(glm::row(v.view_proj, 0)));
+        EXPECT_NEAR(v.texel_area, (width / float(rsm)) * (width / float(rsm)), 1e-4f * v.texel_area)
+            << rsm;
+        // The cube's footprint (its diagonal across, 8 m x sqrt 3 at most) fits with a margin.
+        EXPECT_GT(width, 8.0f) << rsm;
+        EXPECT_LT(width, 8.0f * std::sqrt(3.0f) * 1.1f) << rsm;
+    }
 }
 
 TEST(CascadePlacement, AbsurdSettingsAreRefusedByName) {
