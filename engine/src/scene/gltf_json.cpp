@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <initializer_list>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -283,22 +284,22 @@ std::optional<std::string> first_problem(const json& root, std::vector<std::stri
                       });
         if (p) return p;
     }
-    for (const Pattern& rule : number_rules()) {
-        auto p = each(root, rule,
-                      [&](const json& v, const std::string& path) -> std::optional<std::string> {
-                          if (v.is_number()) return std::nullopt;
-                          return fmt::format("{} is {}, expected a number", path, shown(v));
-                      });
-        if (p) return p;
-    }
-    for (const Pattern& rule : string_rules()) {
-        auto p = each(root, rule,
-                      [&](const json& v, const std::string& path) -> std::optional<std::string> {
-                          if (v.is_string()) return std::nullopt;
-                          return fmt::format("{} is {}, expected a string", path, shown(v));
-                      });
-        if (p) return p;
-    }
+    // Scalars of one JSON type: numbers, then strings.
+    const auto typed = [&](std::span<const Pattern> rules, bool (json::*is)() const noexcept,
+                           const char* expected) -> std::optional<std::string> {
+        for (const Pattern& rule : rules) {
+            auto p =
+                each(root, rule,
+                     [&](const json& v, const std::string& path) -> std::optional<std::string> {
+                         if ((v.*is)()) return std::nullopt;
+                         return fmt::format("{} is {}, expected {}", path, shown(v), expected);
+                     });
+            if (p) return p;
+        }
+        return std::nullopt;
+    };
+    if (auto p = typed(number_rules(), &json::is_number, "a number")) return p;
+    if (auto p = typed(string_rules(), &json::is_string, "a string")) return p;
     return check_numbers(root, "");
 }
 
