@@ -209,10 +209,15 @@ TEST(Context, DeviceEnablesListWhatAHostMustTurnOnAndNameWhatIsMissing) {
 }
 
 TEST(Context, RunsOnADeviceTheHostOwns) {
-    HostDevice host(true);
+    // The host's instance has the validation layer and debug utils, so that the engine counts
+    // the messages of the work it records on the lent device.
+    HostDevice host(true, /*validated=*/true);
     {
-        vk::Context ctx(host.lend(true), {});
+        vk::ExternalDevice lent = host.lend(true);
+        lent.debug_utils = true;
+        vk::Context ctx(lent, {});
         EXPECT_FALSE(ctx.owns_device());
+        EXPECT_TRUE(ctx.validation().sees_messages());
         register_test_shaders();
         vk::ShaderLibrary shaders(ctx);
         vk::PipelineCache pipelines(ctx, shaders);
@@ -247,6 +252,8 @@ TEST(Context, RunsOnADeviceTheHostOwns) {
         executor.run(g.compile());
         const float* v = static_cast<const float*>(out.mapped());
         for (int i = 0; i < 64; ++i) ASSERT_FLOAT_EQ(v[i], float(i) + 2.0f);
+        executor.wait_idle();
+        EXPECT_EQ(ctx.validation().errors(), 0u);
     }
     // The host's device is still alive and usable after the engine is gone.
     EXPECT_EQ(vkDeviceWaitIdle(host.device), VK_SUCCESS);
