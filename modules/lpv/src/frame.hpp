@@ -17,8 +17,8 @@ struct EmitterBuffer {
     std::vector<uint32_t> offsets;  // of each cascade's first point in the buffer
     glm::vec3 peak_radiance{0.0f};
     eng::vk::Buffer buffer;
-    // The most flux (W, largest channel) a cascade's points carry per unit of its cells'
-    // cross-section: the finest cascade's.
+    // The most flux (W, largest channel) any cascade's points carry per unit of its cells'
+    // cross-section (the fixed-point range).
     float max_flux_per_area = 0.0f;
 };
 
@@ -33,7 +33,7 @@ struct Frame {
     SkyUniforms sky;  // Settings::sky_light
     float volume_scale = 1.0f;
     bool float_atomics = false;
-    // The emitters' points, injected into every cascade; null where there are none.
+    // The emitters' points, each cascade's set injected into it; null where there are none.
     std::shared_ptr<const EmitterBuffer> emitters;
 
     VkFormat volume_format() const {

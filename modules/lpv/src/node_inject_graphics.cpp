@@ -3,8 +3,8 @@
 // layered volumes.
 //
 // Reads rsm.flux, rsm.normal, rsm.depth (texelFetch). Writes lpv.injected.r/g/b/m (colour targets
-// 0-3, additive blending, cleared to 0): one point per RSM texel (and per emitter point and
-// cascade, lpv/emitters.hpp), which the geometry shader places
+// 0-3, additive blending, cleared to 0): one point per RSM texel (and per point of each
+// cascade's emitter set, lpv/emitters.hpp), which the geometry shader places
 // in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp), or, where the device can
 // write gl_Layer from a vertex shader, the vertex shader itself (inject_points_layer.vert). The
 // geometry volume comes from lpv.voxelize.
@@ -72,8 +72,8 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
                     eng::rg::Binding::static_buffer(5, f->emitters->buffer.handle()));
             }
             ctx.bind(ctx.graphics_pipeline(desc), bindings);
-            // One point per RSM texel, with translucency one more for its other side, then the
-            // emitters' points in every cascade (lpv/inject_point.glsl).
+            // One point per RSM texel, with translucency one more for its other side, then each
+            // cascade's emitter points (lpv/inject_point.glsl).
             ctx.draw(f->inject_points());
         });
     for (int i = 0; i < kVolumeImages; ++i) bb.put(f->names.injected[size_t(i)], data.out[i]);

@@ -28,7 +28,7 @@ int lpv_rsm_points() {
 #endif
 }
 
-// Every point to inject: the RSM's, then with LPV_EMISSION the emitters' in every cascade.
+// Every point to inject: the RSM's, then with LPV_EMISSION each cascade's emitter points.
 int lpv_inject_points() {
 #ifdef LPV_EMISSION
     return lpv_rsm_points() + int(lpv.emission.x);
