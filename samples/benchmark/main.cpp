@@ -251,6 +251,9 @@ int run(const Options& o) {
     for (int rsm : o.rsm_sizes) {
         samples::RenderSettings s = bench.base;
         s.lpv.rsm_size = uint32_t(rsm);
+        // The paper's table times an RSM of that many texels, each a VPL: rendered as it is,
+        // not finer and merged (Settings::rsm_supersample).
+        s.lpv.rsm_supersample = 1;
         lpv::apply_variant(s.lpv, "graphics-gather");
         s.extra_nodes = {"lpv.inject.compute"};
         auto m = bench.measure(s);

@@ -25,7 +25,7 @@ float sun_visibility(ivec3 t) {
     // Towards the sun by a tenth of a cell: a cell whose centre lies on a sunlit surface is lit.
     vec4 clip = lpv.cascade[c].rsm_view_proj * vec4(centre - 0.1 * s * lpv.sun_direction.xyz, 1.0);
     vec2 uv = clip.xy * 0.5 + 0.5;
-    int rsm = int(lpv.dims.z);
+    int rsm = textureSize(rsm_depth, 0).y;  // rendered texels per tile (Settings::rsm_supersample)
     float v = 1.0;
     if (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0))) && clip.z <= 1.0) {
         ivec2 texel = ivec2(uv * float(rsm)) + ivec2(c * rsm, 0);

@@ -3,7 +3,7 @@
 #extension GL_EXT_shader_atomic_float : enable
 #include "lpv/frame.glsl"
 #include "lpv/lpv_math.h"
-// Compute injection: one thread per RSM texel. Its VPL (lpv/inject_point.glsl: the cell
+// Compute injection: one thread per block of VPL texels (lpv.rsm.vpl, a cell's VPLs each). Its VPL (lpv/inject_point.glsl: the cell
 // containing p + s/2 n, coefficients sh_cos(n) F / pi and the emitter mask (n L, L), L its
 // luminance flux, lpv_math.h), and with LPV_TRANSLUCENCY the VPL of what a translucent sheet
 // passes to its other side, go into the volume's buffer with atomic adds (float atomics, or
@@ -35,23 +35,39 @@ void add(int at, float value) {
 
 #include "lpv/inject_point.glsl"
 
+void inject(int index) {
+    InjectedPoint point;
+    if (!lpv_inject_point(index, point)) return;
+    int base = lpv_index(lpv_cascade_of(point.texel), lpv_cell_of(point.texel)) * LPV_CELL_FLOATS;
+    for (int k = 0; k < 4; ++k) {
+        add(base + k, point.r[k]);
+        add(base + 4 + k, point.g[k]);
+        add(base + 8 + k, point.b[k]);
+        add(base + 12 + k, point.m[k]);
+    }
+}
+
 void main() {
     int rsm = int(lpv.dims.z);
+    int width = rsm * lpv_cascades();
     ivec2 t = ivec2(gl_GlobalInvocationID.xy);
-    if (t.x >= rsm * lpv_cascades() || t.y >= rsm) return;
-    int texels = rsm * rsm * lpv_cascades();
-    // The texel's point, then (translucency) its other side's, then (emission) emitter points.
-    for (int index = t.x + rsm * lpv_cascades() * t.y; index < lpv_inject_points();
-         index += texels) {
-        InjectedPoint point;
-        if (!lpv_inject_point(index, point)) continue;
-        int base = lpv_index(lpv_cascade_of(point.texel), lpv_cell_of(point.texel)) *
-                   LPV_CELL_FLOATS;
-        for (int k = 0; k < 4; ++k) {
-            add(base + k, point.r[k]);
-            add(base + 4 + k, point.g[k]);
-            add(base + 8 + k, point.b[k]);
-            add(base + 12 + k, point.m[k]);
-        }
+    if (t.x >= width || t.y >= rsm) return;
+    // One thread per block of lpv.rsm.vpl: its VPLs slot by slot, up to the first empty one
+    // (rsm_vpls.comp fills a block's slots in order, and most blocks need one or two), each
+    // with (translucency) its other side's; then (emission) the emitters' points.
+    int texels = width * lpv_vpl_rows();
+    int slots = lpv_vpl_rows() / rsm;
+    for (int m = 0; m < slots; ++m) {
+        int index = t.x + width * (t.y + m * rsm);
+        if (lpv_vpl_empty(index)) break;
+        inject(index);
+#ifdef LPV_TRANSLUCENCY
+        inject(index + texels);
+#endif
+    }
+    int threads = width * rsm;
+    for (int index = lpv_rsm_points() + t.x + width * t.y; index < lpv_inject_points();
+         index += threads) {
+        inject(index);
     }
 }

@@ -31,8 +31,10 @@ void main() {
     vec3 n = normalize(v_normal);
     if (dot(n, to_sun) < 0.0) n = -n;
     vec3 albedo = (material.base_color * texture(base_color_texture, v_uv)).rgb;
-    out_flux = vec4(albedo * lpv.sun_irradiance.rgb * lpv.cascade[v_cascade].rsm.x, 1.0);
-    out_normal = vec4(n, 1.0);
+    // Alpha 0: the VPL lies at the texel's centre (its offset in the injection's VPL images,
+    // which these are at Settings::rsm_supersample 1; lpv/inject_point.glsl).
+    out_flux = vec4(albedo * lpv.sun_irradiance.rgb * lpv.cascade[v_cascade].rsm.x, 0.0);
+    out_normal = vec4(n, 0.0);
 #ifdef LPV_TRANSLUCENCY
     out_transmitted = vec4(material.transmitted.rgb * lpv.sun_irradiance.rgb *
                                lpv.cascade[v_cascade].rsm.x,

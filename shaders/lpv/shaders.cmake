@@ -4,6 +4,8 @@ engine_add_shader(lpv/math_check.comp)
 engine_add_shader(lpv/rsm.vert)
 engine_add_shader(lpv/rsm.frag)
 engine_add_shader(lpv/rsm.frag VARIANT translucency DEFINES LPV_TRANSLUCENCY=1)
+engine_add_shader(lpv/rsm_vpls.comp)
+engine_add_shader(lpv/rsm_vpls.comp VARIANT translucency DEFINES LPV_TRANSLUCENCY=1)
 # Injection builds: float or fixed-point atomics, with or without translucency's second VPL per
 # texel, with or without the emitters' points (lpv/emitters.hpp; only for frames that have any).
 foreach(emission "" ".emission")

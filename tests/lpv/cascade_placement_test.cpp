@@ -45,7 +45,7 @@ TEST(CascadePlacement, ACameraOutsideTheSceneStillGetsCascadesOverIt) {
 TEST(CascadePlacement, TheRsmViewCoversTheCube) {
     lpv::CascadeGrid g{glm::vec3(-4.0f), 0.25f, 32};
     const glm::vec3 sun = glm::normalize(glm::vec3(0.3f, -0.9f, 0.2f));
-    const auto view = lpv::rsm_view(g, sun, 64, kScene);
+    const auto view = lpv::rsm_view(g, sun, 64, 1, kScene);
     for (int i = 0; i < 8; ++i) {
         const glm::vec3 corner =
             g.origin + g.extent() * glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1);
@@ -58,23 +58,86 @@ TEST(CascadePlacement, TheRsmViewCoversTheCube) {
     EXPECT_GT(view.texel_area, 0.0f);
 }
 
-TEST(CascadePlacement, TheRsmTexelAreaIsTheViewsWidthOverItsTexels) {
-    // texel_area sets every VPL's flux (albedo x irradiance x area): it must be the texel of the
-    // view the RSM is rendered with, at any size. (Where the texel grid lies as the cascade
-    // moves is not held here: the centre snaps to the footprint's texel, which is 2 / rsm
-    // smaller than the view's, so the grid shifts by up to a fifth of a texel per whole-cell
-    // move: src/cascades.cpp, rsm_view.)
+TEST(CascadePlacement, TheRsmTexelAreaIsTheViewsWidthOverItsRenderedTexels) {
+    // texel_area sets every rendered texel's flux (albedo x irradiance x area): it must be the
+    // texel of the view the RSM is rendered with, rsm x supersample texels across, at any size.
     const glm::vec3 sun = glm::normalize(glm::vec3(0.3f, -0.9f, 0.2f));
     for (const uint32_t rsm : {32u, 64u, 256u}) {
+        for (const uint32_t k : {1u, 4u}) {
+            const lpv::CascadeGrid g{glm::vec3(-4.0f), 0.25f, 32};
+            const lpv::RsmView v = lpv::rsm_view(g, sun, rsm, k, kScene);
+            // Clip x spans 2 over the view's width: the length of view_proj's first row is
+            // 2 / width.
+            const float width = 2.0f / glm::length(glm::vec3(glm::row(v.view_proj, 0)));
+            const float texel = width / float(rsm * k);
+            EXPECT_NEAR(v.texel_area, texel * texel, 1e-4f * v.texel_area) << rsm << " " << k;
+            // The cube's footprint (its diagonal across, 8 m x sqrt 3 at most) fits with a margin.
+            EXPECT_GT(width, 8.0f) << rsm;
+            EXPECT_LT(width, 8.0f * std::sqrt(3.0f) * 1.1f) << rsm;
+        }
+    }
+}
+
+TEST(CascadePlacement, TheRsmsVplGridStaysPutInLightSpaceAsTheCascadeMoves) {
+    // A cascade that moves by whole cells must see the same VPL grid in light space, or every
+    // move changes which VPL texels a sunlit area's edges fall in, and so its flux and where it
+    // is injected. Until 2026-12-21 the centre snapped to side / rsm while the view's texels
+    // were (side + 2 texel) / rsm: the grid slid by up to a fifth of a VPL per move.
+    const glm::vec3 sun = glm::normalize(glm::vec3(0.3f, -0.9f, 0.2f));
+    const glm::vec3 point(0.37f, 1.21f, -0.83f);  // any fixed world point
+    for (const uint32_t rsm : {32u, 48u, 64u}) {
         const lpv::CascadeGrid g{glm::vec3(-4.0f), 0.25f, 32};
-        const lpv::RsmView v = lpv::rsm_view(g, sun, rsm, kScene);
-        // Clip x spans 2 over the view's width: the length of view_proj's first row is 2 / width.
-        const float width = 2.0f / glm::length(glm::vec3(glm::row(v.view_proj, 0)));
-        EXPECT_NEAR(v.texel_area, (width / float(rsm)) * (width / float(rsm)), 1e-4f * v.texel_area)
-            << rsm;
-        // The cube's footprint (its diagonal across, 8 m x sqrt 3 at most) fits with a margin.
-        EXPECT_GT(width, 8.0f) << rsm;
-        EXPECT_LT(width, 8.0f * std::sqrt(3.0f) * 1.1f) << rsm;
+        const lpv::RsmView a = lpv::rsm_view(g, sun, rsm, 4, kScene);
+        const auto vpl_coordinate = [&](const lpv::RsmView& v) {
+            const glm::vec4 clip = v.view_proj * glm::vec4(point, 1.0f);
+            return (glm::vec2(clip) * 0.5f + 0.5f) * float(rsm);
+        };
+        float worst = 0.0f;
+        for (int move = 1; move <= 7; ++move) {
+            for (int axis = 0; axis < 3; ++axis) {
+                lpv::CascadeGrid moved = g;
+                moved.origin[axis] += float(move) * g.cell_size;
+                const glm::vec2 d =
+                    vpl_coordinate(lpv::rsm_view(moved, sun, rsm, 4, kScene)) - vpl_coordinate(a);
+                const glm::vec2 off = glm::abs(d - glm::round(d));
+                worst = std::max({worst, off.x, off.y});
+                ASSERT_TRUE(std::isfinite(d.x) && std::isfinite(d.y)) << rsm;
+            }
+        }
+        EXPECT_LT(worst, 2e-3f) << "RSM " << rsm << ": the VPL grid slid by " << worst
+                                << " of a VPL";
+    }
+}
+
+TEST(CascadePlacement, TheRsmIsRenderedAtLeast256TexelsWideUnlessToldOtherwise) {
+    lpv::Settings s;  // 64^2 VPLs
+    EXPECT_EQ(lpv::rsm_supersample(s), 4u);
+    EXPECT_EQ(lpv::rsm_render_size(s), 256u);
+    EXPECT_EQ(lpv::rsm_vpl_slots(s), 8u);
+    s.rsm_size = 48;  // not a divisor of 256: the next multiple above
+    EXPECT_EQ(lpv::rsm_render_size(s), 288u);
+    s.rsm_size = 512;
+    EXPECT_EQ(lpv::rsm_supersample(s), 1u);
+    EXPECT_EQ(lpv::rsm_vpl_slots(s), 1u) << "the rendered RSM is the VPLs";
+    s.rsm_size = 2048;
+    s.cascades = 4;  // 8192 wide already: no room to supersample, and none needed
+    EXPECT_EQ(lpv::rsm_supersample(s), 1u);
+    s = {};
+    s.rsm_supersample = 2;
+    EXPECT_EQ(lpv::rsm_render_size(s), 128u);
+    EXPECT_EQ(lpv::rsm_vpl_slots(s), 4u);
+    s.rsm_supersample = 16;
+    EXPECT_EQ(lpv::rsm_vpl_slots(s), 16u) << "at most LPV_VPL_MAX_SLOTS";
+    for (const auto& [size, k] : {std::pair{64u, 17u}, std::pair{1024u, 4u}}) {
+        s = {};
+        s.rsm_size = size;
+        s.rsm_supersample = k;
+        try {
+            lpv::validate(s);
+            FAIL() << "accepted " << size << " at " << k << "x";
+        } catch (const eng::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("supersampling"), std::string::npos) << e.what();
+        }
     }
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/util/error.hpp"
 #include "lpv_test_util.hpp"
 
 namespace {
@@ -96,6 +97,101 @@ TEST(Injection, DropsVplsOutsideTheGridAndNonFiniteOnes) {
         {glm::vec3(nan, 1.0f, 1.0f), glm::vec3(0, 0, 1), glm::vec3(1.0f)}};
     lpv::inject_vpls(grid, vpls);
     EXPECT_EQ(lpv::total_flux(grid), glm::vec3(0.0f));
+}
+
+// What inject_vpls puts into `grid` from texels, front sides and (translucency) far sides.
+ShGrid injected(const ShGrid& like, const std::vector<lpv::RsmTexel>& texels) {
+    ShGrid grid(like.n, like.cell_size, like.origin);
+    for (const lpv::RsmTexel& t : texels) {
+        const Vpl far{t.vpl.position, -t.vpl.normal, t.transmitted};
+        lpv::inject_vpls(grid, std::span<const Vpl>(&t.vpl, 1));
+        lpv::inject_vpls(grid, std::span<const Vpl>(&far, 1));
+    }
+    return grid;
+}
+
+TEST(Injection, MergingAnRsmBlockCellByCellInjectsWhatItsTexelsDo) {
+    // lpv.rsm.vpls's merge (merge_rsm_block): texels bound for the same cell become one VPL of
+    // their summed flux and luminance-weighted mean normal. The injection of the merged VPLs
+    // must be the texels' own in every cell: the DC terms (flux) and the mask exactly, the
+    // band-1 terms exactly where the texels share a colour, and nearly where they do not.
+    std::mt19937 rng(7);
+    const ShGrid grid(8, 0.25f, glm::vec3(-1.0f));
+    for (const bool grey : {true, false}) {
+        std::vector<lpv::RsmTexel> block;
+        // A 4 x 4 block on a floor and the foot of a wall, across a few cells: 16 texels.
+        for (int j = 0; j < 4; ++j) {
+            for (int i = 0; i < 4; ++i) {
+                const bool wall = i == 3;
+                const glm::vec3 p(-0.3f + 0.06f * float(i), wall ? 0.03f * float(j) : 0.0f,
+                                  0.1f + 0.06f * float(j));
+                const glm::vec3 n = wall ? glm::vec3(-1, 0, 0) : glm::vec3(0, 1, 0);
+                const float a = uniform(rng, 0.2f, 1.0f);
+                const glm::vec3 flux =
+                    grey ? glm::vec3(a) : glm::vec3(a, 0.3f * a, uniform(rng, 0.0f, 1.0f));
+                block.push_back({{p, n, flux}});
+            }
+        }
+        block.push_back({{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0.0f)}});  // unlit
+        const auto merged = lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16);
+        EXPECT_LT(merged.size(), 8u) << "16 texels over a few cells";
+        EXPECT_GT(merged.size(), 1u);
+        const ShGrid a = injected(grid, block), b = injected(grid, merged);
+        double dc = 0, band1 = 0, mask = 0, largest = 0;
+        for (size_t c = 0; c < a.cell_count(); ++c) {
+            for (int ch = 0; ch < 3; ++ch) {
+                const glm::vec4 x = (*a.channels()[size_t(ch)])[c],
+                                y = (*b.channels()[size_t(ch)])[c];
+                dc = std::max(dc, double(std::abs(x.x - y.x)));
+                band1 = std::max(band1,
+                                 double(glm::length(glm::vec3(x.y - y.y, x.z - y.z, x.w - y.w))));
+                largest = std::max(largest, double(std::abs(x.x)));
+            }
+            mask = std::max(mask, double(glm::length(a.m[c] - b.m[c])));
+        }
+        ASSERT_GT(largest, 0.0);
+        EXPECT_LT(dc, 1e-5 * largest) << grey;
+        EXPECT_LT(mask, 1e-5 * largest) << grey;
+        if (grey) {
+            EXPECT_LT(band1, 1e-5 * largest);
+        } else {
+            EXPECT_LT(band1, 0.2 * largest);
+        }
+        for (const lpv::RsmTexel& t : merged) EXPECT_LE(glm::length(t.vpl.normal), 1.0f + 1e-5f);
+        // What translucent sheets pass goes with the front's cell (its far side into the cell
+        // half a cell behind the merged VPL): the flux is kept, not where each texel's would go.
+        for (lpv::RsmTexel& t : block) t.transmitted = 0.25f * t.vpl.flux;
+        glm::vec3 passed(0.0f);
+        for (const auto& t : lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16)) {
+            passed += t.transmitted;
+        }
+        glm::vec3 expected(0.0f);
+        for (const auto& t : block) expected += t.transmitted;
+        EXPECT_NEAR(passed.x, expected.x, 1e-5f * expected.x);
+        EXPECT_NEAR(passed.z, expected.z, 1e-5f * expected.z);
+    }
+}
+
+TEST(Injection, AMergedBlockOfMoreCellsThanSlotsPutsTheRestIntoTheLast) {
+    // 6 texels in 6 cells along X, given out of order, 2 slots: the cells in increasing order
+    // (x here), the first keeps its own, the last takes the other five; every watt is still there.
+    const ShGrid grid(8, 0.25f, glm::vec3(0.0f));
+    std::vector<lpv::RsmTexel> block;
+    for (const int i : {3, 0, 5, 1, 4, 2}) {
+        block.push_back({{glm::vec3(0.125f + 0.25f * float(i), 0.0f, 0.125f), glm::vec3(0, 1, 0),
+                          glm::vec3(1.0f + float(i))}});
+    }
+    // A texel of nothing (a black surface) in a cell of its own, before all: it takes no slot.
+    block.push_back({{glm::vec3(0.125f, 0.0f, -0.125f), glm::vec3(0, 1, 0), glm::vec3(0.0f)}});
+    const auto merged = lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 2);
+    ASSERT_EQ(merged.size(), 2u);
+    EXPECT_FLOAT_EQ(merged[0].vpl.flux.x, 1.0f);
+    EXPECT_FLOAT_EQ(merged[1].vpl.flux.x, 2.0f + 3.0f + 4.0f + 5.0f + 6.0f);
+    // The last one lies in its first cell (x 1), where the injection puts it.
+    const glm::vec3 q = sh::vpl_target(merged[1].vpl.position, merged[1].vpl.normal, 0.25f);
+    EXPECT_EQ(int(std::floor(q.x / 0.25f)), 1);
+    EXPECT_THROW((void)lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 0),
+                 eng::Error);
 }
 
 TEST(Injection, ASurfelCoversTheFaceOfEachAxisBetweenTheCellCentresAroundIt) {

@@ -11,10 +11,12 @@
 // matches the compute variant's to the same tolerance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <tuple>
 
 #include "engine/scene/builtin.hpp"
 #include "gpu_fixture.hpp"
@@ -213,20 +215,28 @@ TEST_F(Injection, GraphicsInjectsTheAtriumsTranslucentCurtainLikeCompute) {
     EXPECT_GT(relative_error(compute.sh, opaque.sh, 3), 1e-3) << "the curtain passes light";
 }
 
-class RsmReference : public Injection, public ::testing::WithParamInterface<bool> {};
+// (translucency, Settings::rsm_supersample)
+class RsmReference : public Injection,
+                     public ::testing::WithParamInterface<std::tuple<bool, uint32_t>> {};
 
 TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
-    // The atrium's RSM read back and turned into VPLs on the CPU with the same maths as
-    // inject_rsm.comp (the texel's depth through its cascade's inverse light view, its normal,
-    // its flux; with translucency also its far side: the transmitted flux, the normal reversed),
-    // injected by lpv::inject_vpls into each cascade's grid: the GPU's injected coefficients
-    // and masks must be the reference's, to float atomics' rounding.
-    const bool translucency = GetParam();
+    // The atrium's RSM, as rendered, read back and turned into VPLs on the CPU with the same
+    // maths as the GPU (the texel's depth through its cascade's inverse light view, its normal,
+    // its flux; with translucency also its far side: the transmitted flux, the normal reversed);
+    // at supersampling k > 1 every k x k block of them merged cell by cell by
+    // lpv::merge_rsm_block, as lpv.rsm.vpls merges them; injected by lpv::inject_vpls into each
+    // cascade's grid: the GPU's injected coefficients and masks must be the reference's, to
+    // float atomics' rounding.
+    const auto [translucency, supersample] = GetParam();
     const scene::Scene atrium = scene::atrium();
     samples::Renderer r(context(), atrium);
     small_frame(r, lpv::VolumeFormat::Float32);
     lpv::apply_variant(r.settings.lpv, "compute-gather");
     r.settings.lpv.translucency = translucency;
+    r.settings.lpv.rsm_supersample = supersample;
+    // 16 x 16 texels per VPL at 16^2 VPLs: blocks of more cells than their 16 slots, whose last
+    // slot takes the rest.
+    if (supersample == 16) r.settings.lpv.rsm_size = 16;
     std::vector<std::string> capture = kSh;
     for (const char* layer : {"lpv.rsm.flux", "lpv.rsm.normal", "lpv.rsm.depth"})
         capture.push_back(layer);
@@ -237,35 +247,60 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
     const img::Image transmitted = translucency ? r.layer("lpv.rsm.transmitted") : img::Image();
     const auto& cascades = r.lpv().cascades();
     const lpv::Uniforms& u = r.lpv().uniforms();
-    const uint32_t size = r.settings.lpv.rsm_size;
+    const uint32_t vpls = r.settings.lpv.rsm_size, k = lpv::rsm_supersample(r.settings.lpv);
+    const uint32_t size = vpls * k;  // rendered texels per tile
+    ASSERT_EQ(depth.height, size);
+    const int slots = int(lpv::rsm_vpl_slots(r.settings.lpv));
     const int n = int(r.settings.lpv.grid);
     std::vector<lpv::ShGrid> cpu;
     for (const auto& c : cascades) cpu.emplace_back(n, c.cell_size, c.origin);
-    size_t vpls = 0, far_sides = 0;
-    for (uint32_t y = 0; y < depth.height; ++y) {
-        for (uint32_t x = 0; x < depth.width; ++x) {
-            const float d = depth.at(x, y)[0];
-            if (d >= 1.0f) continue;
-            const uint32_t c = x / size;
-            const glm::vec2 uv((float(x - c * size) + 0.5f) / float(size),
-                               (float(y) + 0.5f) / float(size));
-            const glm::vec4 w =
-                u.cascade[c].rsm_inv_view_proj * glm::vec4(uv * 2.0f - 1.0f, d, 1.0f);
-            const float* nn = normal.at(x, y);
-            const float* f = flux.at(x, y);
-            const lpv::Vpl vpl{glm::vec3(w) / w.w, glm::normalize(glm::vec3(nn[0], nn[1], nn[2])),
-                               glm::vec3(f[0], f[1], f[2])};
-            if (translucency) {
-                const float* t = transmitted.at(x, y);
-                const lpv::Vpl far{vpl.position, -vpl.normal, glm::vec3(t[0], t[1], t[2])};
-                if (far.flux != glm::vec3(0.0f)) {
+    size_t texels = 0, merged = 0, far_sides = 0, full = 0;
+    glm::dvec3 texel_flux(0.0), merged_flux(0.0);
+    for (uint32_t by = 0; by < vpls; ++by) {
+        for (uint32_t bx = 0; bx < vpls * uint32_t(cascades.size()); ++bx) {
+            const uint32_t c = bx / vpls;
+            std::vector<lpv::RsmTexel> block;
+            for (uint32_t j = 0; j < k; ++j) {
+                for (uint32_t i = 0; i < k; ++i) {
+                    const uint32_t x = bx * k + i, y = by * k + j;
+                    const float d = depth.at(x, y)[0];
+                    if (d >= 1.0f) continue;
+                    const glm::vec2 uv((float(x - c * size) + 0.5f) / float(size),
+                                       (float(y) + 0.5f) / float(size));
+                    const glm::vec4 w =
+                        u.cascade[c].rsm_inv_view_proj * glm::vec4(uv * 2.0f - 1.0f, d, 1.0f);
+                    const float* nn = normal.at(x, y);
+                    const float* f = flux.at(x, y);
+                    lpv::RsmTexel t{{glm::vec3(w) / w.w, glm::vec3(nn[0], nn[1], nn[2]),
+                                     glm::vec3(f[0], f[1], f[2])}};
+                    if (translucency) {
+                        const float* tr = transmitted.at(x, y);
+                        t.transmitted = glm::vec3(tr[0], tr[1], tr[2]);
+                    }
+                    texel_flux += glm::dvec3(t.vpl.flux);
+                    texels += t.vpl.flux != glm::vec3(0.0f);
+                    block.push_back(t);
+                }
+            }
+            if (k > 1) {
+                const size_t lit = size_t(std::count_if(block.begin(), block.end(), [](auto& t) {
+                    return t.vpl.flux != glm::vec3(0.0f) || t.transmitted != glm::vec3(0.0f);
+                }));
+                block = lpv::merge_rsm_block(block, cascades[c].origin, cascades[c].cell_size, n,
+                                             slots);
+                full += lit > 0 && block.size() == size_t(slots);
+            }
+            for (const lpv::RsmTexel& t : block) {
+                merged_flux += glm::dvec3(t.vpl.flux);
+                if (translucency && t.transmitted != glm::vec3(0.0f)) {
+                    const lpv::Vpl far{t.vpl.position, -t.vpl.normal, t.transmitted};
                     lpv::inject_vpls(cpu[c], std::span<const lpv::Vpl>(&far, 1));
                     ++far_sides;
                 }
+                if (t.vpl.flux == glm::vec3(0.0f)) continue;  // as the shader: nothing to inject
+                lpv::inject_vpls(cpu[c], std::span<const lpv::Vpl>(&t.vpl, 1));
+                ++merged;
             }
-            if (vpl.flux == glm::vec3(0.0f)) continue;  // as the shader: nothing to inject
-            lpv::inject_vpls(cpu[c], std::span<const lpv::Vpl>(&vpl, 1));
-            ++vpls;
         }
     }
     // The GPU's volumes, cascade by cascade (side by side along X).
@@ -281,20 +316,33 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
                         const glm::vec4 g =
                             gpu[size_t(c * n + xx) + size_t(n) * count * (yy + size_t(n) * z)];
                         const glm::vec4 e = ref[size_t(xx + n * (yy + n * z))];
-                        for (int k = 0; k < 4; ++k) {
-                            const double diff = std::abs(double(g[k]) - e[k]);
+                        for (int q = 0; q < 4; ++q) {
+                            const double diff = std::abs(double(g[q]) - e[q]);
                             worst = std::isfinite(diff) ? std::max(worst, diff)
                                                         : std::numeric_limits<double>::infinity();
-                            largest = std::max(largest, double(std::abs(e[k])));
+                            largest = std::max(largest, double(std::abs(e[q])));
                         }
                     }
         }
     }
     std::printf(
-        "compute injection vs the CPU reference: %zu VPLs and %zu far sides, worst difference "
-        "%.3g of the largest coefficient\n",
-        vpls, far_sides, worst / largest);
-    EXPECT_GT(vpls, 500u) << "the atrium's sun RSM should hold hundreds of lit texels";
+        "compute injection vs the CPU reference at %ux supersampling: %zu lit texels merged into "
+        "%zu VPLs, %zu far sides, worst difference %.3g of the largest coefficient\n",
+        k, texels, merged, far_sides, worst / largest);
+    EXPECT_GT(texels, 500u) << "the atrium's sun RSM should hold hundreds of lit texels";
+    if (k > 1) {
+        // Measured: 11046 lit texels into 2784 VPLs (a block of 16 spans about 4 cells of the
+        // atrium's finest cascade).
+        EXPECT_LT(merged, texels / 2) << "the merge keeps VPLs apart only by their cells";
+    }
+    if (supersample == 16) {
+        std::printf("%zu blocks used all %d slots\n", full, slots);
+        EXPECT_GT(full, 0u) << "no block filled its slots: the last slot's overflow is not tested";
+    }
+    // The merge moves flux, it does not make or lose it.
+    for (int ch = 0; ch < 3; ++ch) {
+        EXPECT_NEAR(merged_flux[ch], texel_flux[ch], 1e-5 * texel_flux[ch]) << ch;
+    }
     if (translucency) {
         // The sheer curtain covers a few texels of each cascade's 64^2 RSM (measured 8).
         EXPECT_GT(far_sides, 4u) << "the sunlit sheer curtain passes light";
@@ -302,9 +350,14 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
     EXPECT_LT(worst, 1e-5 * largest);
 }
 
-INSTANTIATE_TEST_SUITE_P(Translucency, RsmReference, ::testing::Bool(),
-                         [](const ::testing::TestParamInfo<bool>& p) {
-                             return p.param ? "translucent" : "opaque";
+INSTANTIATE_TEST_SUITE_P(TranslucencyAndSupersampling, RsmReference,
+                         ::testing::Combine(::testing::Bool(), ::testing::Values(1u, 0u, 16u)),
+                         [](const ::testing::TestParamInfo<std::tuple<bool, uint32_t>>& p) {
+                             const uint32_t k = std::get<1>(p.param);
+                             return std::string(std::get<0>(p.param) ? "translucent" : "opaque") +
+                                    (k == 1   ? "_rendered"
+                                     : k == 0 ? "_merged"
+                                              : "_merged_beyond_its_slots");
                          });
 
 // A scene of one quad of `size` x `size` m centred at `centre` with normal `n`, lit from above,

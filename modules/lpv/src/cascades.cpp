@@ -63,7 +63,11 @@ std::vector<CascadeGrid> place_cascades(glm::vec3 camera, float finest_cell, uin
 }
 
 RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
-                 const eng::scene::Bounds& scene) {
+                 uint32_t supersample, const eng::scene::Bounds& scene) {
+    if (rsm_size < 4 || supersample < 1) {
+        eng::fail("rsm_view: {} VPLs across at {}x supersampling (needs 4 or more, and 1x or more)",
+                  rsm_size, supersample);
+    }
     const glm::vec3 l = glm::normalize(light_direction);
     const glm::vec3 up = std::abs(l.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     const glm::mat4 view = glm::lookAt(glm::vec3(0.0f), l, up);
@@ -78,18 +82,16 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
         hi = glm::max(hi, p);
     }
     const float side = std::max(hi.x - lo.x, hi.y - lo.y);
-    const float texel = side / float(rsm_size);
+    // The view is the footprint and a VPL of margin on each side (for the snap), rsm_size VPLs
+    // of `vpl` metres: vpl (rsm_size - 2) = side. Its centre snaps to whole VPLs, so that the
+    // VPL grid (and the rendered texels in it) stays where it is in light space as the cascade
+    // moves. (Snapping to the footprint's side / rsm_size instead, as this did until
+    // 2026-12-21, moved the grid by up to a fifth of a VPL per move of a cell.)
+    const float vpl = side / float(rsm_size - 2);
     glm::vec2 centre = (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
-    // Snapped to whole footprint texels against VPL swimming. Not quite: the view is
-    // side + 2 texel wide (one texel of margin for the snap), so its own texels are 1 + 2 / rsm
-    // of these and its grid still moves by up to a fifth of a texel when the cascade moves a
-    // cell (tests/lpv/cascade_placement_test.cpp). Snapping to the view's texel stops that but
-    // moves the kit's scores by the sub-texel phase alone (cornell 0.89 -> 0.75 at 64^2; its
-    // energy over RSM 32^2-512^2 then spreads 0.68-0.92): the RSM-size row holds by the phase
-    // this snap gives. Left as it is until the injection no longer depends on the phase (a
-    // larger RSM averaged per cell); see the session note of 2026-12-21.
-    centre = glm::floor(centre / texel) * texel;
-    const float half = side * 0.5f + texel;
+    centre = glm::floor(centre / vpl) * vpl;
+    const float half = 0.5f * vpl * float(rsm_size);
+    const float texel = vpl;  // depth margin
     // Depth: the cube, and every scene caster between it and the sun.
     glm::vec3 slo = lo, shi = hi;
     for (int i = 0; i < 8; ++i) {
@@ -105,7 +107,7 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
     RsmView v;
     v.view_proj = proj * view;
     v.inv_view_proj = glm::inverse(v.view_proj);
-    const float rsm_texel = 2.0f * half / float(rsm_size);
+    const float rsm_texel = 2.0f * half / float(rsm_size * supersample);
     v.texel_area = rsm_texel * rsm_texel;
     return v;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lpv {
 
@@ -82,6 +83,46 @@ void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls) {
         grid.b[c] += shared::vpl_coeffs(vpl.normal, flux.b);
         grid.m[c] += shared::vpl_mask(vpl.normal, shared::luminance_of(flux));
     }
+}
+
+std::vector<RsmTexel> merge_rsm_block(std::span<const RsmTexel> texels, glm::vec3 origin, float s,
+                                      int n, int slots) {
+    if (slots < 1) eng::fail("merge_rsm_block: {} slots (needs 1 or more)", slots);
+    const auto key = [&](const RsmTexel& t) {
+        return shared::vpl_cell_key(shared::vpl_target(t.vpl.position, t.vpl.normal, s), origin, s,
+                                    n);
+    };
+    // The shader's scans, in the same order: the block's keys ascending, one slot each while
+    // the cell's texels carry light, the last slot taking every key from its own on.
+    std::vector<int> keys;
+    for (const RsmTexel& t : texels) keys.push_back(key(t));
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    std::vector<RsmTexel> out;
+    for (size_t k = 0; k < keys.size() && int(out.size()) < slots; ++k) {
+        const bool last = int(out.size()) == slots - 1;
+        RsmTexel sum{{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)}};
+        glm::vec3 target(0.0f);
+        float weight = 0.0f;
+        for (const RsmTexel& t : texels) {
+            const int tk = key(t);
+            if (!(tk == keys[k] || (last && tk > keys[k]))) continue;
+            const float w = shared::luminance_of(t.vpl.flux + t.transmitted);
+            if (!(w > 0.0f)) continue;
+            sum.vpl.flux += t.vpl.flux;
+            sum.transmitted += t.transmitted;
+            sum.vpl.normal += w * t.vpl.normal;
+            target += w * shared::vpl_target(t.vpl.position, t.vpl.normal, s);
+            weight += w;
+        }
+        if (!(weight > 0.0f)) continue;
+        sum.vpl.normal /= weight;
+        sum.vpl.position = shared::merged_vpl_position(
+            target / weight, sum.vpl.normal, shared::vpl_key_corner(keys[k], origin, s, n), s);
+        out.push_back(sum);
+        if (last) break;
+    }
+    return out;
 }
 
 void inject_geometry(GvGrid& gv, std::span<const Surfel> surfels) {

@@ -49,11 +49,12 @@ struct Frame {
     }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
-    // The injection's points: one per RSM texel (two with translucency), then the emitters'
+    // The injection's points: one per VPL texel (two with translucency), then the emitters'
     // points of every cascade (lpv/inject_point.glsl, lpv_inject_points).
     uint32_t inject_points() const {
         const uint32_t rsm = settings.rsm_size;
-        return rsm * rsm * settings.cascades * (settings.translucency ? 2u : 1u) +
+        return rsm * rsm * rsm_vpl_slots(settings) * settings.cascades *
+                   (settings.translucency ? 2u : 1u) +
                uint32_t(uniforms.emission.x);
     }
     // The volumes a frame keeps for reuse: the accumulation's four, the geometry volume and its

@@ -33,6 +33,10 @@ Names::Names(std::string_view name) : instance(name) {
     rsm_normal = (*this)("rsm.normal");
     rsm_transmitted = (*this)("rsm.transmitted");
     rsm_depth = (*this)("rsm.depth");
+    vpl_flux = (*this)("rsm.vpl.flux");
+    vpl_normal = (*this)("rsm.vpl.normal");
+    vpl_depth = (*this)("rsm.vpl.depth");
+    vpl_transmitted = (*this)("rsm.vpl.transmitted");
     gv = (*this)("gv");
     gv_offset = (*this)("gv.offset");
     sky = (*this)("sky");
@@ -268,8 +272,11 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
         registry.add_node(
             {n(what), rsm, volumes,
              [this, i, what](RenderGraph& g) { add_injection(g, frame_for_setup(what), i); },
-             i == Injection::Compute ? "VPLs into the volumes with compute atomics"
-                                     : "VPLs into the volumes as points with additive blending"});
+             i == Injection::Compute
+                 ? "the RSM merged into VPLs (Settings::rsm_supersample), and those into the "
+                   "volumes with compute atomics"
+                 : "the RSM merged into VPLs (Settings::rsm_supersample), and those into the "
+                   "volumes as points with additive blending"});
         registry.add_variant({stage + ".injection",
                               to_string(i),
                               {n(what)},
@@ -308,6 +315,11 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
 }
 
 void LpvModule::add_injection(RenderGraph& graph, const FramePtr& f, Injection injection) {
+    // The merge here, not with the RSM: after the voxelization, so that lavapipe rasterizes the
+    // RSM while it voxelizes (a compute pass that reads the RSM straight after it made the frame
+    // 1.4x slower, 345 against 240 ms on the atrium at 1024x600; the RSM at 256^2 and the
+    // voxelization swapped, 330 ms with nothing merged).
+    add_rsm_vpls(graph, f);
     if (injection == Injection::Compute) {
         add_inject_compute(graph, f);
     } else {
@@ -622,14 +634,15 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
         CascadeUniform& cu = u.cascade[c];
         cu.origin_cell = glm::vec4(g.origin, g.cell_size);
         if (f->geometry) {
-            const RsmView view = rsm_view(g, travel, settings.rsm_size, bounds);
+            const RsmView view =
+                rsm_view(g, travel, settings.rsm_size, rsm_supersample(settings), bounds);
             cu.rsm_view_proj = view.view_proj;
             cu.rsm_inv_view_proj = view.inv_view_proj;
             cu.rsm.x = view.texel_area;
             // Per unit of the cell's cross-section, as the volumes store it.
+            const float texels = float(rsm_render_size(settings));
             max_area =
-                std::max(max_area, view.texel_area * float(settings.rsm_size * settings.rsm_size) /
-                                       (g.cell_size * g.cell_size));
+                std::max(max_area, view.texel_area * texels * texels / (g.cell_size * g.cell_size));
         }
     }
     uint32_t flags = 0;

@@ -35,10 +35,10 @@ void LpvModule::add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& 
                 graph.create_buffer(f->names("inject.sh"), {cells * kCellFloats * sizeof(float)});
             sh = node.pass(0).write(sh, Usage::TransferDst);
             eng::rg::NodeBuilder rsm = node.pass(1);
-            d.flux = rsm.read(bb.image(f->names.rsm_flux));
-            d.normal = rsm.read(bb.image(f->names.rsm_normal));
-            d.depth = rsm.read(bb.image(f->names.rsm_depth));
-            if (translucency) d.transmitted = rsm.read(bb.image(f->names.rsm_transmitted));
+            d.flux = rsm.read(bb.image(f->names.vpl_flux));
+            d.normal = rsm.read(bb.image(f->names.vpl_normal));
+            d.depth = rsm.read(bb.image(f->names.vpl_depth));
+            if (translucency) d.transmitted = rsm.read(bb.image(f->names.vpl_transmitted));
             sh = rsm.modify(sh, Usage::Atomic);
             eng::rg::NodeBuilder pack = node.pass(2);
             d.sh = pack.read(sh, Usage::StorageRead);

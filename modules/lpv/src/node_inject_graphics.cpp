@@ -2,7 +2,7 @@
 // paper's "GS" injection), as one graphics pass rendering points into the 2D-array views of the
 // layered volumes.
 //
-// Reads rsm.flux, rsm.normal, rsm.depth (texelFetch). Writes lpv.injected.r/g/b/m (colour targets
+// Reads rsm.vpl.flux, .normal, .depth (texelFetch). Writes lpv.injected.r/g/b/m (colour targets
 // 0-3, additive blending, cleared to 0): one point per RSM texel (and per point of each
 // cascade's emitter set, lpv/emitters.hpp), which the geometry shader places
 // in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp), or, where the device can
@@ -36,10 +36,10 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
     const Data& data = graph.add_graphics_node<Data>(
         node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
-            d.flux = b.read(bb.image(f->names.rsm_flux));
-            d.normal = b.read(bb.image(f->names.rsm_normal));
-            d.depth = b.read(bb.image(f->names.rsm_depth));
-            if (translucency) d.transmitted = b.read(bb.image(f->names.rsm_transmitted));
+            d.flux = b.read(bb.image(f->names.vpl_flux));
+            d.normal = b.read(bb.image(f->names.vpl_normal));
+            d.depth = b.read(bb.image(f->names.vpl_depth));
+            if (translucency) d.transmitted = b.read(bb.image(f->names.vpl_transmitted));
             // Declared cleared although the pipeline blends into them: a cleared target does
             // not read its previous contents (Attachment::blended would declare a read of a
             // version nobody wrote).

@@ -1,8 +1,10 @@
 #include "lpv/settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/util/error.hpp"
+#include "lpv/lpv_math.hpp"
 
 namespace lpv {
 
@@ -139,6 +141,18 @@ void validate(const Settings& s) {
         eng::fail("LPV RSM size = {}^2 per cascade: choose 4 to 2048 (and cascades x size <= 8192)",
                   s.rsm_size);
     }
+    if (s.rsm_supersample > 16) {
+        eng::fail(
+            "LPV RSM supersampling = {}: choose 1 to 16 RSM texels per VPL per axis, or 0 "
+            "for automatic",
+            s.rsm_supersample);
+    }
+    if (rsm_render_size(s) * s.cascades > 8192) {
+        eng::fail(
+            "LPV RSM of {}^2 VPLs rendered at {}x supersampling needs a {}-texel-wide tile row for "
+            "{} cascades; keep cascades x size x supersampling <= 8192",
+            s.rsm_size, rsm_supersample(s), rsm_render_size(s) * s.cascades, s.cascades);
+    }
     if (!(s.cell_size >= 0.0f) || !std::isfinite(s.cell_size)) {
         eng::fail("LPV cell size = {}: give a positive size in metres, or 0 for automatic",
                   s.cell_size);
@@ -169,6 +183,27 @@ void validate(const Settings& s) {
     if (s.format != VolumeFormat::Float16 && s.format != VolumeFormat::Float32) {
         eng::fail("LPV volume format {} is neither Float16 nor Float32", int(s.format));
     }
+}
+
+uint32_t rsm_supersample(const Settings& s) {
+    if (s.rsm_supersample != 0) return s.rsm_supersample;
+    const uint32_t size = std::max(s.rsm_size, 1u);
+    uint32_t k = (kRsmAutoRenderSize + size - 1) / size;
+    // Within the widest tile row validate() allows.
+    while (k > 1 && size * k * std::max(s.cascades, 1u) > 8192) --k;
+    return std::max(k, 1u);
+}
+
+uint32_t rsm_render_size(const Settings& s) {
+    return s.rsm_size * rsm_supersample(s);
+}
+
+uint32_t rsm_vpl_slots(const Settings& s) {
+    // A block of k x k texels spans about k / 4 cells of the kit's finest cascades each way at
+    // 64^2 VPLs: against 16 slots, 2k kept the kit's energies within 0.006 at k = 4 (64^2) and
+    // equal at k = 8 (32^2); k slots were 3 % and 6 % off (tests/truth/README.md).
+    const uint32_t k = rsm_supersample(s);
+    return k > 1 ? std::min(2u * k, uint32_t(shared::LPV_VPL_MAX_SLOTS)) : 1u;
 }
 
 bool same_volumes(const Settings& a, const Settings& b) {

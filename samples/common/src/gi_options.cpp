@@ -51,6 +51,14 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
     });
     cli.option("--rsm", "N", "RSM size per cascade: N^2 VPLs [64]",
                [&](const std::string& v) { r.lpv.rsm_size = Cli::to_uint("--rsm", v, 4, 2048); });
+    cli.option("--rsm-supersample", "K|auto",
+               "RSM texels per VPL along each axis: the RSM is rendered K times finer and merged "
+               "into its VPLs cell by cell, so that the flux of sunlit areas is resolved finely "
+               "[auto: at least 256^2 texels per cascade]",
+               [&](const std::string& v) {
+                   r.lpv.rsm_supersample =
+                       v == "auto" ? 0u : Cli::to_uint("--rsm-supersample", v, 1, 16);
+               });
     cli.option("--cell-size", "METRES", "finest cascade's cell [from the scene's size]",
                [&](const std::string& v) {
                    r.lpv.cell_size = Cli::to_float("--cell-size", v, 1e-4f, 1e4f);

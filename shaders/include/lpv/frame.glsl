@@ -19,12 +19,12 @@ struct LpvCascade {
     vec4 origin_cell;        // xyz: world min corner, w: cell size
     mat4 rsm_view_proj;
     mat4 rsm_inv_view_proj;
-    vec4 rsm;                // x: RSM texel area (m^2 perpendicular to the light)
+    vec4 rsm;                // x: rendered RSM texel area (m^2 perpendicular to the light)
 };
 
 layout(std140, binding = 0) uniform LpvFrame {
     LpvCascade cascade[LPV_MAX_CASCADES];
-    uvec4 dims;                 // x: N, y: cascades, z: RSM size per cascade, w: flags
+    uvec4 dims;                 // x: N, y: cascades, z: VPLs per axis per cascade, w: flags
     vec4 sun_direction;         // xyz: direction of travel (unit)
     vec4 sun_irradiance;        // rgb: colour * irradiance / volume scale (peak channel 1)
     vec4 params;                // x: GI intensity * volume scale (W/m^2), y: camera GV stride,

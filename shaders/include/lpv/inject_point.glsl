@@ -1,6 +1,8 @@
 // Injection of one VPL (compute: inject_rsm.comp; graphics: inject_rsm.geom and
-// inject_points_layer.vert). Point i < texels (texels = rsm * rsm * cascades) is RSM texel
-// (i mod rsm * cascades, i / (rsm * cascades)): its VPL goes into the cell containing p + s/2 n,
+// inject_points_layer.vert). Point i < texels (texels = rsm * cascades x rows, rows = rsm per
+// VPL slot) is texel (i mod rsm * cascades, i / (rsm * cascades)) of lpv.rsm.vpl
+// (Names::vpl_flux; p from its depth at its block's centre moved by the offset in the alphas of
+// its flux and normal, rsm_vpls.comp): its VPL goes into the cell containing p + s/2 n,
 // carrying sh_cos(n) F / pi and its emitter mask. With LPV_TRANSLUCENCY (Settings::translucency)
 // point texels + i is the same texel's other side: the flux its translucent sheet passes
 // (rsm_transmitted), facing away from the sun, into the cell containing p - s/2 n. With
@@ -18,9 +20,13 @@ struct InjectedPoint {
     vec4 r, g, b, m;
 };
 
-// How many points the RSM's texels make: one per texel, two with translucency.
+// The VPL images' rows per cascade tile: rsm per slot (lpv.rsm.vpls: up to 4 VPLs per block of
+// rendered texels, one per cell; 1 slot where the rendered RSM is the VPLs).
+int lpv_vpl_rows() { return textureSize(rsm_depth, 0).y; }
+
+// How many points the RSM's VPLs make: one per VPL texel, two with translucency.
 int lpv_rsm_points() {
-    int texels = int(lpv.dims.z) * int(lpv.dims.z) * lpv_cascades();
+    int texels = int(lpv.dims.z) * lpv_vpl_rows() * lpv_cascades();
 #ifdef LPV_TRANSLUCENCY
     return 2 * texels;
 #else
@@ -56,6 +62,13 @@ bool lpv_vpl_point(int c, vec3 p, vec3 n, vec3 flux, out InjectedPoint point) {
     return true;
 }
 
+// Whether VPL texel `index` (< the front points' count) holds nothing: no surface, or a merged
+// block's unused slot.
+bool lpv_vpl_empty(int index) {
+    int width = int(lpv.dims.z) * lpv_cascades();
+    return texel_at(rsm_depth, ivec2(index % width, index / width)).r >= 1.0;
+}
+
 // False where the point holds no VPL (nothing drawn, no flux, outside the cascade).
 bool lpv_inject_point(int index, out InjectedPoint point) {
 #ifdef LPV_EMISSION
@@ -76,21 +89,26 @@ bool lpv_inject_point(int index, out InjectedPoint point) {
 #endif
     int rsm = int(lpv.dims.z);
     int width = rsm * lpv_cascades();
-    int texels = width * rsm;
+    int texels = width * lpv_vpl_rows();
     bool back = index >= texels;
     index -= back ? texels : 0;
     ivec2 t = ivec2(index % width, index / width);
     float depth = texel_at(rsm_depth, t).r;
     if (depth >= 1.0) return false;  // nothing there
     int c = t.x / rsm;
-    vec2 uv = (vec2(t.x - c * rsm, t.y) + 0.5) / float(rsm);
+    vec4 front = texel_at(rsm_flux, t);
+    vec4 normal = texel_at(rsm_normal, t);
+    // Alpha: the VPL's offset from its block's centre, in VPL texels (rsm_vpls.comp).
+    vec2 uv = (vec2(t.x - c * rsm, t.y % rsm) + 0.5 + vec2(front.a, normal.a)) / float(rsm);
     vec4 world = lpv.cascade[c].rsm_inv_view_proj * vec4(uv * 2.0 - 1.0, depth, 1.0);
-    vec3 n = normalize(texel_at(rsm_normal, t).xyz);
+    // Not normalised: a merged VPL's is its texels' mean normal, whose lobe and mask are the
+    // sum of theirs (rsm_vpls.comp); a rendered texel's is a unit normal (rsm.frag).
+    vec3 n = normal.xyz;
 #ifdef LPV_TRANSLUCENCY
-    vec3 flux = back ? texel_at(rsm_transmitted, t).rgb : texel_at(rsm_flux, t).rgb;
+    vec3 flux = back ? texel_at(rsm_transmitted, t).rgb : front.rgb;
     if (back) n = -n;
 #else
-    vec3 flux = texel_at(rsm_flux, t).rgb;
+    vec3 flux = front.rgb;
 #endif
     return lpv_vpl_point(c, world.xyz / world.w, n, flux, point);
 }

@@ -404,6 +404,41 @@ LPV_FN LpvCell propagate_neighbour(int i, LpvCell src, float visibility, int mod
 
 // ---- injection -------------------------------------------------------------------------------
 
+// The most VPLs a block of rendered RSM texels may become, one per cell its texels go into
+// (Settings::rsm_supersample, shaders/lpv/rsm_vpls.comp; lpv::rsm_vpl_slots gives a block of
+// k x k texels 2k, at most this many; the last one takes the texels of the cells beyond).
+const int LPV_VPL_MAX_SLOTS = 16;
+
+// Where a VPL at p of normal n goes: the cell containing this point (half a cell along n).
+LPV_FN vec3 vpl_target(vec3 p, vec3 n, float s) {
+    return p + 0.5f * s * n;
+}
+
+// The cell of a grid of n cells per axis (min corner `origin`, cell size s) that holds point q,
+// each coordinate clamped to [-1, n] (every cell outside is one of those, which the injection
+// drops), packed so that keys increase with z, then y, then x: the order in which lpv.rsm.vpls
+// gives a block's cells their VPLs.
+LPV_FN int vpl_cell_key(vec3 q, vec3 origin, float s, int n) {
+    ivec3 c = clamp(ivec3(floor((q - origin) / s)), ivec3(-1), ivec3(n));
+    int w = n + 2;
+    return (c.x + 1) + w * ((c.y + 1) + w * (c.z + 1));
+}
+
+// The min corner of the cell of key `key` (vpl_cell_key).
+LPV_FN vec3 vpl_key_corner(int key, vec3 origin, float s, int n) {
+    int w = n + 2;
+    ivec3 c = ivec3(key % w, (key / w) % w, key / (w * w)) - ivec3(1);
+    return origin + vec3(c) * s;
+}
+
+// The position of the VPL merged from texels whose luminance-weighted mean target is q and mean
+// normal n, all bound for the cell of min corner `lo` (size s): q kept inside that cell by a
+// hundredth of it (so that rounding on the way to the injection cannot move it out), less
+// s/2 n, so that vpl_target of it with normal n is that point of the cell.
+LPV_FN vec3 merged_vpl_position(vec3 q, vec3 n, vec3 lo, float s) {
+    return clamp(q, lo + 0.01f * s, lo + 0.99f * s) - 0.5f * s * n;
+}
+
 // Coefficients of a VPL of flux F (one channel) and unit normal n: I(w) = F / pi * max(0, <n, w>).
 LPV_FN vec4 vpl_coeffs(vec3 n, float flux) {
     return sh_cos(n) * (flux * LPV_INV_PI);

@@ -50,13 +50,15 @@ std::vector<CascadeGrid> place_cascades(glm::vec3 camera, float finest_cell, uin
 struct RsmView {
     glm::mat4 view_proj{1.0f};
     glm::mat4 inv_view_proj{1.0f};
-    float texel_area = 0.0f;  // m^2 perpendicular to the light covered by one RSM texel
+    float texel_area = 0.0f;  // m^2 perpendicular to the light covered by one rendered texel
 };
 
 // `light_direction`: direction of travel. The view covers the cascade's cube and the scene's
-// depth range along the light (casters outside the cube still shadow it).
+// depth range along the light (casters outside the cube still shadow it), `rsm_size` VPLs
+// across, each `supersample` rendered texels wide (Settings::rsm_supersample). Its VPL grid is
+// fixed in light space: the view moves by whole VPLs as the cascade moves.
 RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
-                 const eng::scene::Bounds& scene);
+                 uint32_t supersample, const eng::scene::Bounds& scene);
 
 // The directions towards the sky that the sky light looks along: kSkyDirections of equal solid
 // angle (2 pi / kSkyDirections) over the upper hemisphere (+Y), spread by the golden angle in

@@ -8,6 +8,7 @@
 #include "engine/util/glm.hpp"
 
 #include <span>
+#include <vector>
 
 namespace lpv {
 
@@ -27,6 +28,23 @@ struct Vpl {
     glm::vec3 normal{0.0f, 0.0f, 1.0f};
     glm::vec3 flux{0.0f};
 };
+
+// A rendered RSM texel (or a merged VPL) as lpv.rsm.vpls sees it: its VPL and the flux its
+// translucent sheet passes to its other side (Settings::translucency; zero without).
+struct RsmTexel {
+    Vpl vpl;
+    glm::vec3 transmitted{0.0f};
+};
+
+// lpv.rsm.vpls's merge of one block of rendered texels (shaders/lpv/rsm_vpls.comp): the texels
+// whose VPLs go into the same cell (inject_vpls: the cell containing p + s/2 n) of a grid of n
+// cells per axis, cell size s and min corner `origin` become one, of their summed flux and
+// transmitted flux, their luminance-weighted mean normal (not unit), at
+// shared::merged_vpl_position; the cells in increasing shared::vpl_cell_key order, at most
+// `slots` of them, the last taking the texels of every cell after it too. Texels with no flux
+// and no transmitted flux add nothing, and a cell of only those takes no slot.
+[[nodiscard]] std::vector<RsmTexel> merge_rsm_block(std::span<const RsmTexel> texels,
+                                                    glm::vec3 origin, float s, int n, int slots);
 
 // A blocker sample for the geometry volume (an RSM or G-buffer texel): area in world units^2.
 struct Surfel {

@@ -78,8 +78,14 @@ inline constexpr float kMaxSkyRadiance = eng::scene::kMaxIrradiance / 3.14159265
 struct Names {
     explicit Names(std::string_view instance = kDefaultInstance);
     std::string instance;
+    // The RSM as rendered (rsm_render_size texels per cascade): flux, normal, depth.
     std::string rsm_flux, rsm_normal, rsm_depth;
     std::string rsm_transmitted;  // what translucent sheets pass (Settings::translucency)
+    // The VPLs the injection reads, rsm_size per axis per cascade: lpv.rsm.vpls's merge of the
+    // rendered texels (the rendered images themselves at Settings::rsm_supersample 1). Flux
+    // (alpha: the VPL's offset from its texel's centre along U, in texels), normal (alpha: along
+    // V), depth (R32), transmitted flux; shaders/lpv/rsm_vpls.comp.
+    std::string vpl_flux, vpl_normal, vpl_depth, vpl_transmitted;
     // The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
     std::array<std::string, 4> injected;
     std::string gv;
@@ -230,6 +236,9 @@ private:
     FramePtr frame_for_setup(std::string_view node) const;
 
     void add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f);
+    // lpv.rsm.vpls: the rendered RSM merged into the injection's VPLs (Names::vpl_flux), or the
+    // rendered images named as them where nothing is merged; part of the injection's nodes.
+    void add_rsm_vpls(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_inject_compute(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr& f);

@@ -58,7 +58,17 @@ struct Settings {
     // 16, not the paper's 8: light moves one cell per step, and the truth kit's indirect light
     // needs 16 to cross a scene's smallest extent and back (tests/truth/README.md).
     uint32_t propagations = 16;
-    uint32_t rsm_size = 64;  // VPLs per axis per cascade (RSM tile size)
+    uint32_t rsm_size = 64;  // VPLs per axis per cascade
+    // RSM texels per VPL along each axis: lpv.rsm renders each cascade's tile at
+    // rsm_size x rsm_supersample texels (rsm_render_size) and lpv.rsm.vpls merges every block of
+    // rsm_supersample^2 of them into one VPL per cell their light goes into, carrying their
+    // summed flux (up to rsm_vpl_slots per block). The flux a sunlit area sends is then resolved
+    // at the finer texel: a 0.3 m patch of sun is six texels of a 64^2 RSM in the kit's Cornell
+    // box, and which six moved its indirect energy by 0.75-0.93x of the truth with the texel
+    // grid's phase; merged from 256^2, 0.89-0.92x at every RSM size (tests/truth/README.md).
+    // 0: the smallest factor that renders at least kRsmAutoRenderSize texels per tile (1 from
+    // 256^2 VPLs).
+    uint32_t rsm_supersample = 0;
     float cell_size = 0.0f;  // finest cascade's cell (metres); 0: from the scene's size
     float intensity = 1.0f;  // scales the indirect light (1 = physically based units)
     // Kaplanyan's light-bleeding damping at resolve. Off by default: the geometry volume's face
@@ -127,6 +137,19 @@ struct Settings {
 
     bool operator==(const Settings&) const = default;
 };
+
+// Settings::rsm_supersample = 0 renders at least this many RSM texels per axis per cascade.
+inline constexpr uint32_t kRsmAutoRenderSize = 256;
+
+// The RSM texels per VPL per axis that lpv.rsm renders with (Settings::rsm_supersample, 0
+// resolved), and the tile size it renders at (rsm_size times that).
+uint32_t rsm_supersample(const Settings& s);
+uint32_t rsm_render_size(const Settings& s);
+
+// The VPLs per block of rendered texels that lpv.rsm.vpls keeps apart, one per cell they go
+// into (lpv_math.h, LPV_VPL_SLOTS), where the texels are merged; 1 where the rendered RSM is the
+// VPLs. The VPL images have this many rows of rsm_size per cascade.
+uint32_t rsm_vpl_slots(const Settings& s);
 
 // The most a flux-compensated propagation step can multiply a volume's total flux by (the 30-face
 // quadrature's error; measured bound with margin, tests/lpv/propagation_test.cpp).

@@ -17,12 +17,12 @@ struct CascadeUniform {
     glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size
     glm::mat4 rsm_view_proj{1.0f};
     glm::mat4 rsm_inv_view_proj{1.0f};
-    glm::vec4 rsm{0.0f};  // x: RSM texel area
+    glm::vec4 rsm{0.0f};  // x: rendered RSM texel area (m^2)
 };
 
 struct Uniforms {
     CascadeUniform cascade[kMaxCascades]{};
-    glm::uvec4 dims{0u};  // N, cascades, RSM size, flags
+    glm::uvec4 dims{0u};  // N, cascades, VPLs per axis per cascade (Settings::rsm_size), flags
     glm::vec4 sun_direction{0.0f};
     glm::vec4 sun_irradiance{0.0f};  // colour x irradiance / LpvModule::volume_scale()
     // GI intensity x volume scale, camera GV stride, pixel angle, fixed-point scale
