@@ -315,10 +315,10 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
 }
 
 void LpvModule::add_injection(RenderGraph& graph, const FramePtr& f, Injection injection) {
-    // The merge here, not with the RSM: after the voxelization, so that lavapipe rasterizes the
-    // RSM while it voxelizes (a compute pass that reads the RSM straight after it made the frame
-    // 1.4x slower, 345 against 240 ms on the atrium at 1024x600; the RSM at 256^2 and the
-    // voxelization swapped, 330 ms with nothing merged).
+    // The merge here, not with the RSM: after the voxelization, so that lavapipe can still
+    // rasterize the RSM while it voxelizes. Straight after the RSM (a compute pass that waits
+    // for it), the atrium's frame at 1024x600 took 340-370 ms against 240 (5 runs each); with
+    // nothing merged but the voxelization put before the RSM, 320-355 ms.
     add_rsm_vpls(graph, f);
     if (injection == Injection::Compute) {
         add_inject_compute(graph, f);

@@ -199,9 +199,8 @@ uint32_t rsm_render_size(const Settings& s) {
 }
 
 uint32_t rsm_vpl_slots(const Settings& s) {
-    // A block of k x k texels spans about k / 4 cells of the kit's finest cascades each way at
-    // 64^2 VPLs: against 16 slots, 2k kept the kit's energies within 0.006 at k = 4 (64^2) and
-    // equal at k = 8 (32^2); k slots were 3 % and 6 % off (tests/truth/README.md).
+    // Against 16 slots, 2k kept the kit's energies within 0.006 at k = 4 (64^2 VPLs) and equal
+    // at k = 8 (32^2); k slots were 3 % and 6 % off (tests/truth/README.md).
     const uint32_t k = rsm_supersample(s);
     return k > 1 ? std::min(2u * k, uint32_t(shared::LPV_VPL_MAX_SLOTS)) : 1u;
 }
