@@ -3,12 +3,13 @@
 #extension GL_EXT_shader_atomic_float : enable
 #include "lpv/frame.glsl"
 #include "lpv/lpv_math.h"
-// Compute injection: one thread per block of VPL texels (lpv.rsm.vpl, a cell's VPLs each). Its VPL (lpv/inject_point.glsl: the cell
-// containing p + s/2 n, coefficients sh_cos(n) F / pi and the emitter mask (n L, L), L its
-// luminance flux, lpv_math.h), and with LPV_TRANSLUCENCY the VPL of what a translucent sheet
-// passes to its other side, go into the volume's buffer with atomic adds (float atomics, or
-// fixed point with the INTEGER_ATOMICS variant); with LPV_EMISSION the threads go on to the
-// emitters' points. The geometry volume comes from voxelize.frag, not from the RSM.
+// Compute injection: one thread per block of lpv.rsm.vpl (its VPLs, one per cell the block's
+// rendered texels go into). Each VPL (lpv/inject_point.glsl: the cell containing p + s/2 n,
+// coefficients sh_cos(n) F / pi and the emitter mask (n L, L), L its luminance flux,
+// lpv_math.h), and with LPV_TRANSLUCENCY the VPL of what a translucent sheet passes to its
+// other side, go into the volume's buffer with atomic adds (float atomics, or fixed point with
+// the INTEGER_ATOMICS variant); with LPV_EMISSION the threads go on to the emitters' points. The
+// geometry volume comes from voxelize.frag, not from the RSM.
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 1) uniform sampler2D rsm_flux;
@@ -52,9 +53,9 @@ void main() {
     int width = rsm * lpv_cascades();
     ivec2 t = ivec2(gl_GlobalInvocationID.xy);
     if (t.x >= width || t.y >= rsm) return;
-    // One thread per block of lpv.rsm.vpl: its VPLs slot by slot, up to the first empty one
-    // (rsm_vpls.comp fills a block's slots in order, and most blocks need one or two), each
-    // with (translucency) its other side's; then (emission) the emitters' points.
+    // The block's VPLs slot by slot, up to the first empty one (rsm_vpls.comp fills a block's
+    // slots in order, and most blocks fill a few of them), each with (translucency) its other
+    // side's; then (emission) the emitters' points.
     int texels = width * lpv_vpl_rows();
     int slots = lpv_vpl_rows() / rsm;
     for (int m = 0; m < slots; ++m) {

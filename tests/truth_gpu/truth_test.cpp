@@ -105,8 +105,8 @@ TEST_F(Truth, TheKitIsThereAndLinesUpWithTheEngine) {
 }
 
 TEST_F(Truth, IndirectEnergyOfEveryKitSceneIsWithinTheGoal) {
-    // Goal: 0.8-1.25 of the truth. Measured: cornell 0.89, divided 0.98, courtyard 1.02,
-    // town 1.19, plaza 1.14.
+    // Goal: 0.8-1.25 of the truth. Measured: cornell 0.91, divided 0.95, courtyard 0.95,
+    // town 1.18, plaza 1.21.
     for (const char* name : kScenes) {
         const truth::Score s = score(name);
         EXPECT_GE(s.energy, 0.8) << name;
@@ -149,8 +149,9 @@ TEST_F(Truth, TheCeilingLampLightsItsRoomAsCyclesDoesButFallsShortOnTheFloorThre
 
 TEST_F(Truth, TheGallerysPolishedFloorReflectsTheWallsAsCyclesDoes) {
     // The glossy reflections' goal: a correlation of at least 0.7 with Cycles' glossy light
-    // inside the reflection (the gallery's metal floor, which reflects only). Measured: 0.74,
-    // and 1.02 of its energy (half-resolution resolve, the default).
+    // inside the reflection (the gallery's metal floor, which reflects only). Measured: 0.83,
+    // and 1.15 of its energy (half-resolution resolve, the default; 0.74 and 1.02 before the RSM
+    // was merged from 256^2).
     const truth::Score s = score("gallery");
     const auto& floor = s.regions.at("floor");
     EXPECT_GE(floor.correlation, 0.7);
@@ -167,7 +168,7 @@ TEST_F(Truth, TheSecondBounceCarriesTheEnergyCyclesGivesIt) {
     // --bounces 2 against Cycles with exactly two diffuse bounces (indirect2.exr): the second
     // bounce alone, ours (two bounces less one) against the truth's (indirect2 - indirect), in
     // luminance over the surface pixels. Goal 0.7-1.4 on the Cornell box and the courtyard;
-    // measured 1.26 and 0.94 (Cycles' second bounce is 0.29 and 0.35 of its first there).
+    // measured 1.21 and 0.88 (Cycles' second bounce is 0.29 and 0.35 of its first there).
     for (const char* name : {"courtyard", "cornell"}) {
         const Loaded& l = kit(name);
         ASSERT_FALSE(l.truth.indirect2.pixels.empty()) << name << ": no indirect2.exr";
@@ -199,14 +200,14 @@ TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {
     const Loaded l{t, s};
     const truth::Score sc = truth::score(render(l), t);
     std::printf("shared cornell: energy %.3f, correlation %.3f\n", sc.energy, sc.correlation);
-    EXPECT_GE(sc.energy, 0.8);  // measured 0.98
+    EXPECT_GE(sc.energy, 0.8);  // measured 0.95
     EXPECT_LE(sc.energy, 1.25);
     EXPECT_GE(sc.correlation, 0.8);  // measured 0.88
 }
 
 TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
     // Goal: Cornell >= 0.85, courtyard >= 0.8, divided room >= 0.6. Measured 0.86, 0.94, 0.88;
-    // the town 0.93 and the plaza 0.92.
+    // the town 0.95 and the plaza 0.93.
     EXPECT_GE(score("cornell").correlation, 0.85);
     EXPECT_GE(score("courtyard").correlation, 0.8);
     EXPECT_GE(score("divided").correlation, 0.6);
@@ -216,11 +217,11 @@ TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
 
 TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFallShort) {
     // Goal: ours / truth within 0.75-1.33 on sunlit and on shadowed pixels, each. It holds for
-    // the courtyard (measured 1.04 and 0.97) and the town (1.19, 1.20), and on the shadowed
+    // the courtyard (measured 0.95 and 0.96) and the town (1.16, 1.19), and on the shadowed
     // pixels everywhere. Sunlit pixels that are floors facing the sky, whose truth comes from
     // the few sunlit walls beside them, get less: their cells' light comes mostly from
     // themselves, and the emitter mask that keeps a floor from lighting itself also dims the
-    // walls' light there (measured: the Cornell box's sunlit floor 0.20, the plaza's 0.53).
+    // walls' light there (measured: the Cornell box's sunlit floor 0.20, the plaza's 0.56).
     for (const char* name : {"courtyard", "town"}) {
         const truth::Score s = score(name);
         EXPECT_GE(s.sunlit.ratio(), 0.75) << name;
@@ -236,7 +237,7 @@ TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFall
 }
 
 TEST_F(Truth, TheThinDividersDarkFaceStaysDark) {
-    // Goal: the divider's dark face (truth: 0) under 5 % of the lit half's mean. Measured 0.95 %.
+    // Goal: the divider's dark face (truth: 0) under 5 % of the lit half's mean. Measured 0.99 %.
     const truth::Score s = score("divided");
     const double ratio = s.regions.at("divider_dark").ours / s.regions.at("lit_half").ours;
     std::printf("divider's dark face: %.4f of the lit half\n", ratio);
@@ -250,8 +251,8 @@ TEST_F(Truth, TheThinDividerHoldsAtEveryCellSizeNearTheDefault) {
     // Where the walls fall on the grid moves the light by up to 30 % (lpv/cascades.hpp), but
     // light must not come through the roof or the divider at any cell size: with cells of
     // 0.8-1.25x the default, the divided room's correlation stays high and the divider's dark
-    // face dark (measured: correlation 0.88-0.92, the dark face at most 1.9 % of the lit half,
-    // energy 0.46-1.40). Before the resolve left out the cells beyond the GV's blockers, five of
+    // face dark (measured: correlation 0.87-0.93, the dark face at most 2.3 % of the lit half,
+    // energy 0.50-1.43). Before the resolve left out the cells beyond the GV's blockers, five of
     // these ten sizes had the sunlit roof's light on the top of the dark half's walls
     // (correlation 0.18-0.73, energy up to 2.6x).
     const Loaded& l = kit("divided");
@@ -282,8 +283,10 @@ double mean_luminance(const img::Image& im) {
 TEST_F(Truth, TheIndirectLightDoesNotDependOnTheRsmSize) {
     // Goal: the energy over RSM 32^2 - 512^2 within +-5 % (flux per texel is albedo x irradiance
     // x texel area, so the injected flux does not depend on it; what moves is where the texels
-    // fall). Measured: cornell +-4.9 % (its 32^2 RSM resolves the sunlit patch with a few
-    // texels: 0.97 of the truth against 0.88-0.93 at 64^2-512^2), courtyard +-3.9 %.
+    // fall, which the RSM rendered at 256^2 or more and merged into the VPLs keeps fine:
+    // Settings::rsm_supersample). Measured: cornell +-1.8 %, courtyard +-0.6 % (+-4.9 % and
+    // +-3.9 % before the merge, by the phase a mis-snapped texel grid gave these five sizes;
+    // tests/truth/README.md).
     for (const char* name : {"cornell", "courtyard"}) {
         double lo = 1e30, hi = 0;
         for (uint32_t rsm : {32u, 64u, 128u, 256u, 512u}) {
@@ -331,7 +334,7 @@ TEST_F(Truth, CoarserCascadesServeFartherBandsAndDistantBuildingsGetBounceLight)
     // Goal, for a scene of 300 m or more: each cascade serves its distance band, and distant
     // buildings get bounce light. The town is 800 m across with towers 150-350 m from the
     // camera: the street is resolved from the finest cascade, the towers from coarser ones,
-    // each band farther than the last, and the towers get about their truth (measured 1.07x;
+    // each band farther than the last, and the towers get about their truth (measured 1.06x;
     // with one cascade they get nothing). With its 4.2 m cells (from its street's buildings,
     // not its towers: lpv/cascades.hpp) the finest cascade serves the street (measured: 62320
     // pixels, 22 m away on average), the second the street's far end (2139, 88 m), the third

@@ -20,8 +20,8 @@ struct InjectedPoint {
     vec4 r, g, b, m;
 };
 
-// The VPL images' rows per cascade tile: rsm per slot (lpv.rsm.vpls: up to 4 VPLs per block of
-// rendered texels, one per cell; 1 slot where the rendered RSM is the VPLs).
+// The VPL images' rows per cascade tile: rsm per slot (lpv.rsm.vpls: up to lpv::rsm_vpl_slots
+// VPLs per block of rendered texels, one per cell; 1 slot where the rendered RSM is the VPLs).
 int lpv_vpl_rows() { return textureSize(rsm_depth, 0).y; }
 
 // How many points the RSM's VPLs make: one per VPL texel, two with translucency.
