@@ -57,33 +57,20 @@ TEST_F(Ui, EverySettingAndExtensionHasAControlAndEveryNodeAGraph) {
     samples::RenderSettings s;
     s.lpv.sky_light = true;  // its radiance shows with it
     frame(s);
-    for (const char* label : {"sun elevation",
-                              "sun azimuth",
-                              "exposure",
-                              "GI on",
-                              "variant",
-                              "injection",
-                              "propagator",
-                              "propagation",
-                              "cascades",
-                              "grid",
-                              "propagations",
-                              "RSM size",
-                              "cell size",
-                              "GI intensity",
-                              "occlusion",
-                              "emitter mask",
-                              "damping",
-                              "reuse volumes",
-                              "half-res resolve",
-                              "f32 volumes",
-                              "sky light",
-                              "sky radiance",
-                              "fog (1/m)",
-                              "bounces",
-                              "glossy reflections",
-                              "translucency",
-                              "lpv.rsm",
+    for (const char* label : {"sun elevation",     "sun azimuth",
+                              "exposure",          "GI on",
+                              "variant",           "injection",
+                              "propagator",        "propagation",
+                              "cascades",          "grid",
+                              "propagations",      "RSM size",
+                              "RSM supersampling", "cell size",
+                              "GI intensity",      "occlusion",
+                              "emitter mask",      "damping",
+                              "reuse volumes",     "half-res resolve",
+                              "f32 volumes",       "sky light",
+                              "sky radiance",      "fog (1/m)",
+                              "bounces",           "glossy reflections",
+                              "translucency",      "lpv.rsm",
                               "lpv.resolve"}) {
         ASSERT_TRUE(layout_.count(label)) << label;
         const glm::vec4 r = layout_.at(label);
@@ -109,6 +96,21 @@ TEST_F(Ui, AClickOnACheckboxTurnsItsSettingOnAndNothingElse) {
     expected.lpv.glossy = true;
     EXPECT_TRUE(s.lpv == expected.lpv) << "only the glossy reflections changed";
     EXPECT_EQ(s.gi, before.gi);
+}
+
+TEST_F(Ui, AnRsmSupersamplingTooWideForItsCascadesFallsBackToAutomatic) {
+    // 512^2 VPLs at 4x in 8 cascades would be a 16384-texel tile row, which lpv::validate
+    // refuses: the window sets automatic (which fits) and reports the change.
+    samples::RenderSettings s;
+    s.lpv.rsm_size = 512;
+    s.lpv.cascades = 4;
+    s.lpv.rsm_supersample = 4;  // 8192 wide: kept
+    EXPECT_FALSE(frame(s));
+    EXPECT_EQ(s.lpv.rsm_supersample, 4u);
+    s.lpv.cascades = 8;
+    EXPECT_TRUE(frame(s));
+    EXPECT_EQ(s.lpv.rsm_supersample, 0u);
+    EXPECT_NO_THROW(lpv::validate(s.lpv));
 }
 
 TEST_F(Ui, TheTimingHistoryKeepsTheLastFramesWithZeroWhereANodeDidNotRun) {

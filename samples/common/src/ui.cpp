@@ -146,6 +146,19 @@ bool settings_window(RenderSettings& s, UiControls& c, const TimingHistory& hist
         ui.power_of_two("grid", gi.grid, 8, 128);
         ui.slider("propagations", gi.propagations, 0, 64);
         ui.power_of_two("RSM size", gi.rsm_size, 16, 512);
+        // Rendered RSM texels per VPL per axis, 0 for automatic (at least 256^2 per cascade). A
+        // factor that would make the tile row wider than lpv::validate allows falls back to it.
+        {
+            int k = int(gi.rsm_supersample);
+            const bool did =
+                ImGui::SliderInt("RSM supersampling", &k, 0, 8, k == 0 ? "auto" : "%dx");
+            gi.rsm_supersample = uint32_t(std::clamp(k, 0, 8));
+            ui.note("RSM supersampling", did);
+        }
+        if (lpv::rsm_render_size(gi) * gi.cascades > 8192) {
+            gi.rsm_supersample = 0;
+            ui.changed = true;
+        }
         // The finest cascade's cell; 0 sizes it from the scene.
         ui.note("cell size", ImGui::DragFloat("cell size", &gi.cell_size, 0.01f, 0.0f, 100.0f,
                                               gi.cell_size > 0.0f ? "%.2f m" : "auto"));
