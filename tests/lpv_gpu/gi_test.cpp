@@ -366,68 +366,80 @@ TEST_F(Gi, TheFourVariantsRenderTheAtriumAlike) {
     }
 }
 
-TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixel) {
+TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixelWithAndWithoutTheEmitterMask) {
     // The Cornell box with one f32 cascade: the indirect layer against lpv::resolve of the read
-    // back accumulation at each pixel's position and normal (and the albedo, like resolve.comp).
-    // The GPU filters the volumes in hardware, with trilinear weights quantized to its sub-texel
-    // precision (8 bits on lavapipe): ~0.4 % of a pixel's light; stated 2 % + 1e-3 of the mean.
+    // back accumulation at each pixel's position and normal (and the albedo, like resolve.comp),
+    // with the emitter mask on (the default) and off. The GPU filters the volumes in hardware,
+    // with trilinear weights quantized to its sub-texel precision (8 bits on lavapipe): ~0.4 %
+    // of a pixel's light; stated 2 % + 1e-3 of the mean.
     const scene::Scene cornell = scene::cornell_box();
-    samples::Renderer r(context(), cornell);
-    r.settings = cornell_settings(160, 120);
-    r.settings.lpv.resolve = lpv::Resolve::Full;  // every pixel resolved, as the CPU does
-    r.settings.lpv.cascades = 1;
-    r.render(cornell.cameras[0], cornell.lights[0],
-             {"indirect", "albedo", "normal", "depth", "lpv.accum.r", "lpv.accum.g", "lpv.accum.b",
-              "lpv.accum.m", "lpv.gv", "lpv.gv.offset"});
-    const lpv::CascadeGrid& cascade = r.lpv().cascades()[0];
-    lpv::ShGrid acc(int(cascade.n), cascade.cell_size, cascade.origin);
-    const char* names[4] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b", "lpv.accum.m"};
-    for (int c = 0; c < 4; ++c) *acc.channels()[size_t(c)] = cells_of(r.readback(names[c]));
-    lpv::GvGrid gv(int(cascade.n), cascade.cell_size, cascade.origin);
-    gv.coverage = cells_of(r.readback("lpv.gv"));
-    gv.offset = cells_of(r.readback("lpv.gv.offset"));
-    const img::Image ours = r.layer("indirect"), albedo = r.layer("albedo"),
-                     normal = r.layer("normal"), depth = r.layer("depth");
-    const auto m = scene::camera_matrices(cornell.cameras[0], 160.0f / 120.0f);
-    img::Image expected(ours.width, ours.height);
-    for (uint32_t y = 0; y < ours.height; ++y) {
-        for (uint32_t x = 0; x < ours.width; ++x) {
-            float* e = expected.at(x, y);
-            e[3] = 1.0f;
-            const float d = depth.at(x, y)[0];
-            if (d >= 1.0f) continue;
-            const glm::vec2 ndc((x + 0.5f) / ours.width * 2 - 1, (y + 0.5f) / ours.height * 2 - 1);
-            const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, d, 1.0f);
-            const glm::vec3 p = glm::vec3(w) / w.w;
-            const glm::vec3 q = (p - cascade.origin) / cascade.cell_size;
-            const glm::vec3 border = glm::min(q, glm::vec3(float(cascade.n)) - q);
-            if (std::min({border.x, border.y, border.z}) < 1.0f) continue;  // outside
-            const glm::vec3 n = glm::normalize(
-                glm::vec3(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]));
-            const glm::vec3 irradiance = lpv::resolve(acc, gv, p, n, true) * r.lpv().volume_scale();
-            const float* a = albedo.at(x, y);
-            for (int c = 0; c < 3; ++c)
-                e[c] = a[c] * (1.0f - a[3]) * lpv::shared::LPV_INV_PI * irradiance[c];
+    double means[2] = {0, 0};
+    for (const bool mask : {true, false}) {
+        samples::Renderer r(context(), cornell);
+        r.settings = cornell_settings(160, 120);
+        r.settings.lpv.resolve = lpv::Resolve::Full;  // every pixel resolved, as the CPU does
+        r.settings.lpv.cascades = 1;
+        r.settings.lpv.emitter_mask = mask;
+        r.render(cornell.cameras[0], cornell.lights[0],
+                 {"indirect", "albedo", "normal", "depth", "lpv.accum.r", "lpv.accum.g",
+                  "lpv.accum.b", "lpv.accum.m", "lpv.gv", "lpv.gv.offset"});
+        const lpv::CascadeGrid& cascade = r.lpv().cascades()[0];
+        lpv::ShGrid acc(int(cascade.n), cascade.cell_size, cascade.origin);
+        const char* names[4] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b", "lpv.accum.m"};
+        for (int c = 0; c < 4; ++c) *acc.channels()[size_t(c)] = cells_of(r.readback(names[c]));
+        lpv::GvGrid gv(int(cascade.n), cascade.cell_size, cascade.origin);
+        gv.coverage = cells_of(r.readback("lpv.gv"));
+        gv.offset = cells_of(r.readback("lpv.gv.offset"));
+        const img::Image ours = r.layer("indirect"), albedo = r.layer("albedo"),
+                         normal = r.layer("normal"), depth = r.layer("depth");
+        const auto m = scene::camera_matrices(cornell.cameras[0], 160.0f / 120.0f);
+        img::Image expected(ours.width, ours.height);
+        for (uint32_t y = 0; y < ours.height; ++y) {
+            for (uint32_t x = 0; x < ours.width; ++x) {
+                float* e = expected.at(x, y);
+                e[3] = 1.0f;
+                const float d = depth.at(x, y)[0];
+                if (d >= 1.0f) continue;
+                const glm::vec2 ndc((x + 0.5f) / ours.width * 2 - 1,
+                                    (y + 0.5f) / ours.height * 2 - 1);
+                const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, d, 1.0f);
+                const glm::vec3 p = glm::vec3(w) / w.w;
+                const glm::vec3 q = (p - cascade.origin) / cascade.cell_size;
+                const glm::vec3 border = glm::min(q, glm::vec3(float(cascade.n)) - q);
+                if (std::min({border.x, border.y, border.z}) < 1.0f) continue;  // outside
+                const glm::vec3 n = glm::normalize(
+                    glm::vec3(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]));
+                const glm::vec3 irradiance =
+                    lpv::resolve(acc, gv, p, n, mask) * r.lpv().volume_scale();
+                const float* a = albedo.at(x, y);
+                for (int c = 0; c < 3; ++c)
+                    e[c] = a[c] * (1.0f - a[3]) * lpv::shared::LPV_INV_PI * irradiance[c];
+            }
         }
+        const img::Mean mean = img::mean(expected);
+        const double scale = (mean.r + mean.g + mean.b) / 3.0;
+        size_t bad = 0, lit = 0;
+        double worst = 0;
+        for (size_t i = 0; i < ours.pixels.size(); ++i) {
+            if (i % 4 == 3) continue;
+            const double a = ours.pixels[i], b = expected.pixels[i];
+            const double ratio = std::abs(a - b) / (0.02 * std::abs(b) + 1e-3 * scale);
+            worst = std::isfinite(ratio) ? std::max(worst, ratio)
+                                         : std::numeric_limits<double>::infinity();
+            bad += !(ratio <= 1.0);
+            lit += b > 0.0;
+        }
+        std::printf(
+            "resolve vs the CPU reference, emitter mask %s: worst pixel %.3g of the tolerance, %zu "
+            "over, %zu lit\n",
+            mask ? "on" : "off", worst, bad, lit);
+        EXPECT_GT(lit, 10000u) << mask;
+        EXPECT_EQ(bad, 0u) << mask;
+        means[mask ? 0 : 1] = scale;
     }
-    const img::Mean mean = img::mean(expected);
-    const double scale = (mean.r + mean.g + mean.b) / 3.0;
-    size_t bad = 0, lit = 0;
-    double worst = 0;
-    for (size_t i = 0; i < ours.pixels.size(); ++i) {
-        if (i % 4 == 3) continue;
-        const double a = ours.pixels[i], b = expected.pixels[i];
-        const double ratio = std::abs(a - b) / (0.02 * std::abs(b) + 1e-3 * scale);
-        worst =
-            std::isfinite(ratio) ? std::max(worst, ratio) : std::numeric_limits<double>::infinity();
-        bad += !(ratio <= 1.0);
-        lit += b > 0.0;
-    }
-    std::printf(
-        "resolve vs the CPU reference: worst pixel %.3g of the tolerance, %zu over, %zu lit\n",
-        worst, bad, lit);
-    EXPECT_GT(lit, 10000u);
-    EXPECT_EQ(bad, 0u);
+    // Off, the sunlit floor lights itself too (README: the mask's row): more light, not the same.
+    std::printf("mean indirect light, mask off / on: %.3f\n", means[1] / means[0]);
+    EXPECT_GT(means[1], 1.1 * means[0]);
 }
 
 }  // namespace
