@@ -91,7 +91,6 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
     glm::vec2 centre = (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
     centre = glm::floor(centre / vpl) * vpl;
     const float half = 0.5f * vpl * float(rsm_size);
-    const float texel = vpl;  // depth margin
     // Depth: the cube, and every scene caster between it and the sun.
     glm::vec3 slo = lo, shi = hi;
     for (int i = 0; i < 8; ++i) {
@@ -101,7 +100,7 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
         slo = glm::min(slo, p);
         shi = glm::max(shi, p);
     }
-    const float z_near = -shi.z - texel, z_far = -lo.z + texel;
+    const float z_near = -shi.z - vpl, z_far = -lo.z + vpl;  // a VPL of margin
     const glm::mat4 proj = glm::orthoRH_ZO(centre.x - half, centre.x + half, centre.y - half,
                                            centre.y + half, std::min(z_near, -hi.z), z_far);
     RsmView v;

@@ -147,8 +147,8 @@ uint32_t rsm_supersample(const Settings& s);
 uint32_t rsm_render_size(const Settings& s);
 
 // The VPLs per block of rendered texels that lpv.rsm.vpls keeps apart, one per cell they go
-// into (lpv_math.h, LPV_VPL_SLOTS), where the texels are merged; 1 where the rendered RSM is the
-// VPLs. The VPL images have this many rows of rsm_size per cascade.
+// into (at most lpv_math.h's LPV_VPL_MAX_SLOTS), where the texels are merged; 1 where the
+// rendered RSM is the VPLs. The VPL images have this many rows of rsm_size per cascade.
 uint32_t rsm_vpl_slots(const Settings& s);
 
 // The most a flux-compensated propagation step can multiply a volume's total flux by (the 30-face
