@@ -400,10 +400,8 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixelWithAndWithoutTheEmitterM
                 e[3] = 1.0f;
                 const float d = depth.at(x, y)[0];
                 if (d >= 1.0f) continue;
-                const glm::vec2 ndc((x + 0.5f) / ours.width * 2 - 1,
-                                    (y + 0.5f) / ours.height * 2 - 1);
-                const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, d, 1.0f);
-                const glm::vec3 p = glm::vec3(w) / w.w;
+                const glm::vec3 p =
+                    pixel_position(m.inv_view_proj, x, y, ours.width, ours.height, d);
                 const glm::vec3 q = (p - cascade.origin) / cascade.cell_size;
                 const glm::vec3 border = glm::min(q, glm::vec3(float(cascade.n)) - q);
                 if (std::min({border.x, border.y, border.z}) < 1.0f) continue;  // outside

@@ -111,10 +111,7 @@ void check_mirror(const Frame& on, const Frame& off, const scene::Camera& camera
         for (uint32_t x = 0; x < w; ++x) {
             const float depth = on.depth.at(x, y)[0];
             if (depth >= 1.0f) continue;
-            const glm::vec2 ndc((float(x) + 0.5f) / float(w) * 2.0f - 1.0f,
-                                (float(y) + 0.5f) / float(h) * 2.0f - 1.0f);
-            const glm::vec4 q = m.inv_view_proj * glm::vec4(ndc, depth, 1.0f);
-            const glm::vec3 p = glm::vec3(q) / q.w;
+            const glm::vec3 p = pixel_position(m.inv_view_proj, x, y, w, h, depth);
             if (p.y > 0.01f || p.z < kWallZ + 0.5f) continue;  // the floor, off the wall's foot
             const glm::vec3 r =
                 glm::reflect(glm::normalize(p - camera.position), glm::vec3(0, 1, 0));

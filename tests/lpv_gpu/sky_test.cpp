@@ -262,10 +262,8 @@ TEST_F(Sky, FogAttenuatesTheFrameAndScattersTheSunAsTheAnalyticMediumDoes) {
             for (uint32_t x = 0; x < 96; ++x) {
                 const float depth = clear[1].at(x, y)[0];
                 if (depth >= 1.0f) continue;  // the background
-                const glm::vec2 ndc((float(x) + 0.5f) / 96.0f * 2.0f - 1.0f,
-                                    (float(y) + 0.5f) / 64.0f * 2.0f - 1.0f);
-                const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, depth, 1.0f);
-                const float d = glm::distance(glm::vec3(w) / w.w, camera.position);
+                const float d = glm::distance(pixel_position(m.inv_view_proj, x, y, 96, 64, depth),
+                                              camera.position);
                 const float t = std::exp(-sigma * d);
                 for (int c = 0; c < 3; ++c) {
                     const float frame = clear[0].at(x, y)[c], fogged = foggy[0].at(x, y)[c];

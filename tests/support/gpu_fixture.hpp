@@ -10,11 +10,22 @@
 #include <string>
 
 #include "engine/util/error.hpp"
+#include "engine/util/glm.hpp"
 #include "engine/vk/context.hpp"
 #include "engine/vk/pipeline.hpp"
 #include "engine/vk/shaders.hpp"
 
 namespace eng::test {
+
+// The world position seen at pixel (x, y) of a width x height image at (standard) depth
+// `depth`: the pixel centre's NDC through the camera's inverse view-projection.
+inline glm::vec3 pixel_position(const glm::mat4& inv_view_proj, uint32_t x, uint32_t y,
+                                uint32_t width, uint32_t height, float depth) {
+    const glm::vec2 ndc((float(x) + 0.5f) / float(width) * 2.0f - 1.0f,
+                        (float(y) + 0.5f) / float(height) * 2.0f - 1.0f);
+    const glm::vec4 w = inv_view_proj * glm::vec4(ndc, depth, 1.0f);
+    return glm::vec3(w) / w.w;
+}
 
 struct Gpu {
     std::unique_ptr<vk::Context> context;

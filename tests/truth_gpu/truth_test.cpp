@@ -354,10 +354,7 @@ TEST_F(Truth, CoarserCascadesServeFartherBandsAndDistantBuildingsGetBounceLight)
         for (uint32_t x = 0; x < depth.width; ++x) {
             const float d = depth.at(x, y)[0];
             if (d >= 1.0f) continue;
-            const glm::vec2 ndc((x + 0.5f) / depth.width * 2 - 1,
-                                (y + 0.5f) / depth.height * 2 - 1);
-            const glm::vec4 w = m.inv_view_proj * glm::vec4(ndc, d, 1.0f);
-            const glm::vec3 p = glm::vec3(w) / w.w;
+            const glm::vec3 p = pixel_position(m.inv_view_proj, x, y, depth.width, depth.height, d);
             size_t c = 0;
             // The resolve's rule (resolve.comp): the finest cascade with a cell of margin.
             for (; c < cascades.size(); ++c) {
