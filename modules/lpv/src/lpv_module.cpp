@@ -288,8 +288,8 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
             "compute: every cell gathers from its 6 neighbours",
             "compute: every cell adds into its 6 neighbours with atomics",
             "compute: every cell writes its 6 contributions into slots, a pass sums them",
-            "graphics: a layered pass per iteration over the tiles that have work, every cell "
-            "gathers",
+            ("graphics: a layered pass per iteration over the tiles that have work, every cell "
+             "gathers"),
             "graphics: a point per cell of the lit tiles per iteration, scattered with blending"};
         registry.add_node({n(what), injected, accum,
                            [this, p, what](RenderGraph& g) {
