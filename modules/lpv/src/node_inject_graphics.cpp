@@ -3,7 +3,8 @@
 // layered volumes.
 //
 // Reads rsm.vpl.flux, .normal, .depth (texelFetch). Writes lpv.injected.r/g/b/m (colour targets
-// 0-3, additive blending, cleared to 0): one point per RSM texel (and per point of each
+// 0-3, additive blending, cleared to 0): one point per VPL texel, every slot of every block
+// (and per point of each
 // cascade's emitter set, lpv/emitters.hpp), which the geometry shader places
 // in the VPL's cell (inject_rsm.geom, the maths of inject_rsm.comp), or, where the device can
 // write gl_Layer from a vertex shader, the vertex shader itself (inject_points_layer.vert). The
@@ -72,7 +73,7 @@ void LpvModule::add_inject_graphics(eng::rg::RenderGraph& graph, const FramePtr&
                     eng::rg::Binding::static_buffer(5, f->emitters->buffer.handle()));
             }
             ctx.bind(ctx.graphics_pipeline(desc), bindings);
-            // One point per RSM texel, with translucency one more for its other side, then each
+            // One point per VPL texel, with translucency one more for its other side, then each
             // cascade's emitter points (lpv/inject_point.glsl).
             ctx.draw(f->inject_points());
         });

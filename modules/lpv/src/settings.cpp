@@ -137,9 +137,9 @@ void validate(const Settings& s) {
             s.cascades, s.grid, s.grid * s.cascades);
     }
     if (s.propagations > 256) eng::fail("LPV propagations = {}: choose 0 to 256", s.propagations);
-    if (s.rsm_size < 4 || s.rsm_size > 2048 || s.rsm_size * s.cascades > 8192) {
-        eng::fail("LPV RSM size = {}^2 per cascade: choose 4 to 2048 (and cascades x size <= 8192)",
-                  s.rsm_size);
+    if (s.rsm_size < 4 || s.rsm_size > 2048 || s.rsm_size * s.cascades > kMaxRsmRowTexels) {
+        eng::fail("LPV RSM size = {}^2 per cascade: choose 4 to 2048 (and cascades x size <= {})",
+                  s.rsm_size, kMaxRsmRowTexels);
     }
     if (s.rsm_supersample > 16) {
         eng::fail(
@@ -147,11 +147,12 @@ void validate(const Settings& s) {
             "for automatic",
             s.rsm_supersample);
     }
-    if (rsm_render_size(s) * s.cascades > 8192) {
+    if (rsm_render_size(s) * s.cascades > kMaxRsmRowTexels) {
         eng::fail(
             "LPV RSM of {}^2 VPLs rendered at {}x supersampling needs a {}-texel-wide tile row for "
-            "{} cascades; keep cascades x size x supersampling <= 8192",
-            s.rsm_size, rsm_supersample(s), rsm_render_size(s) * s.cascades, s.cascades);
+            "{} cascades; keep cascades x size x supersampling <= {}",
+            s.rsm_size, rsm_supersample(s), rsm_render_size(s) * s.cascades, s.cascades,
+            kMaxRsmRowTexels);
     }
     if (!(s.cell_size >= 0.0f) || !std::isfinite(s.cell_size)) {
         eng::fail("LPV cell size = {}: give a positive size in metres, or 0 for automatic",
@@ -190,7 +191,7 @@ uint32_t rsm_supersample(const Settings& s) {
     const uint32_t size = std::max(s.rsm_size, 1u);
     uint32_t k = (kRsmAutoRenderSize + size - 1) / size;
     // Within the widest tile row validate() allows.
-    while (k > 1 && size * k * std::max(s.cascades, 1u) > 8192) --k;
+    while (k > 1 && size * k * std::max(s.cascades, 1u) > kMaxRsmRowTexels) --k;
     return std::max(k, 1u);
 }
 

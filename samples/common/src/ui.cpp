@@ -155,7 +155,7 @@ bool settings_window(RenderSettings& s, UiControls& c, const TimingHistory& hist
             gi.rsm_supersample = uint32_t(std::clamp(k, 0, 8));
             ui.note("RSM supersampling", did);
         }
-        if (lpv::rsm_render_size(gi) * gi.cascades > 8192) {
+        if (lpv::rsm_render_size(gi) * gi.cascades > lpv::kMaxRsmRowTexels) {
             gi.rsm_supersample = 0;
             ui.changed = true;
         }

@@ -81,10 +81,11 @@ struct Names {
     // The RSM as rendered (rsm_render_size texels per cascade): flux, normal, depth.
     std::string rsm_flux, rsm_normal, rsm_depth;
     std::string rsm_transmitted;  // what translucent sheets pass (Settings::translucency)
-    // The VPLs the injection reads, rsm_size per axis per cascade: lpv.rsm.vpls's merge of the
-    // rendered texels (the rendered images themselves at Settings::rsm_supersample 1). Flux
-    // (alpha: the VPL's offset from its texel's centre along U, in texels), normal (alpha: along
-    // V), depth (R32), transmitted flux; shaders/lpv/rsm_vpls.comp.
+    // The VPLs the injection reads, rsm_size per axis per cascade in rsm_vpl_slots rows of
+    // blocks: lpv.rsm.vpls's merge of the rendered texels (the rendered images themselves at
+    // Settings::rsm_supersample 1). Flux (alpha: the VPL's offset from its block's centre along
+    // U, in VPL texels), normal (alpha: along V), depth (R32), transmitted flux;
+    // shaders/lpv/rsm_vpls.comp.
     std::string vpl_flux, vpl_normal, vpl_depth, vpl_transmitted;
     // The four volumes of a light volume: R, G, B coefficients and the emitter mask (lpv_math.h).
     std::array<std::string, 4> injected;

@@ -138,6 +138,9 @@ struct Settings {
     bool operator==(const Settings&) const = default;
 };
 
+// The widest row of RSM tiles (cascades x rendered texels per tile) that validate() accepts.
+inline constexpr uint32_t kMaxRsmRowTexels = 8192;
+
 // Settings::rsm_supersample = 0 renders at least this many RSM texels per axis per cascade.
 inline constexpr uint32_t kRsmAutoRenderSize = 256;
 
