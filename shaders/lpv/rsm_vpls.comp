@@ -15,11 +15,14 @@
 //  - at the point P = q - s/2 N, q the texels' luminance-weighted mean of p + s/2 n (inside their
 //    cell, which is convex; lpv_math.h, merged_vpl_position), so that the injection's P + s/2 N
 //    puts it into that cell.
-// So the injection receives what it would from every rendered texel, cell by cell, at the VPLs'
-// count. A block gives up to `slots` VPLs (lpv::rsm_vpl_slots; the rows of slot m follow those
-// of slot m - 1: the images are (rsm x cascades) x (rsm x slots)), its cells in increasing
-// order of vpl_cell_key (lpv_math.h); where it has more cells, the last slot takes the
-// remaining cells' texels too (their flux stays, in that slot's cell). The CPU reference is
+// Each texel's flux is first weighed by rsm_grazing_weight and the block's rescaled to its
+// rendered sum per channel (lpv_math.h): a face the sun grazes gives its texels' light to the
+// block's other texels. So the injection receives what it would from every rendered texel, cell
+// by cell, at the VPLs' count, less the grazing faces' coin tosses. A block gives up to `slots`
+// VPLs (lpv::rsm_vpl_slots; the rows of slot m follow those of slot m - 1: the images are
+// (rsm x cascades) x (rsm x slots)), its cells in increasing order of vpl_cell_key
+// (lpv_math.h); where it has more cells, the last slot takes the remaining cells' texels too
+// (their flux stays, in that slot's cell). The CPU reference is
 // lpv::merge_rsm_block.
 // P goes to the injection as its depth in the light's view and its offset from the block's
 // centre in VPL texels, U in the flux's alpha and V in the normal's (the rendered RSM's texels
@@ -58,6 +61,10 @@ void main() {
     // cell, so that nothing is kept per cell: the first scan finds the smallest key, each next
     // one sums the lit texels of the current key (at the last slot, of it and every key after
     // it) and finds the next key. A cell whose texels carry nothing takes no slot.
+    // The same scan sums the block's flux, as rendered and weighed by rsm_grazing_weight, for
+    // the rescale that keeps the block's flux where its grazing texels give theirs up.
+    vec3 to_sun = -lpv.sun_direction.xyz;
+    vec3 total = vec3(0.0), weighted = vec3(0.0), total_tr = vec3(0.0), weighted_tr = vec3(0.0);
     int current = NONE;
     for (int j = 0; j < k; ++j) {
         for (int i = 0; i < k; ++i) {
@@ -66,10 +73,22 @@ void main() {
             if (d >= 1.0) continue;
             vec2 uv = (vec2(h.x - c * tile, h.y) + 0.5) / float(tile);
             vec4 p = inv * vec4(uv * 2.0 - 1.0, d, 1.0);
-            vec3 q = vpl_target(p.xyz / p.w, texel_at(rsm_normal, h, size).xyz, s);
+            vec3 nh = texel_at(rsm_normal, h, size).xyz;
+            vec3 q = vpl_target(p.xyz / p.w, nh, s);
             current = min(current, vpl_cell_key(q, origin, s, n));
+            float g = rsm_grazing_weight(nh, to_sun);
+            vec3 f = texel_at(rsm_flux, h, size).rgb;
+            total += f;
+            weighted += g * f;
+#ifdef LPV_TRANSLUCENCY
+            vec3 tr = texel_at(rsm_transmitted, h, size).rgb;
+            total_tr += tr;
+            weighted_tr += g * tr;
+#endif
         }
     }
+    vec3 rescale = rsm_grazing_rescale(total, weighted);
+    vec3 rescale_tr = rsm_grazing_rescale(total_tr, weighted_tr);
     int m = 0;
     while (current != NONE && m < slots) {
         bool last = m == slots - 1;
@@ -87,10 +106,11 @@ void main() {
                 vec3 q = vpl_target(p.xyz / p.w, nh, s);
                 int key = vpl_cell_key(q, origin, s, n);
                 if (key == current || (last && key > current)) {
-                    vec3 f = texel_at(rsm_flux, h, size).rgb;
+                    float g = rsm_grazing_weight(nh, to_sun);
+                    vec3 f = g * rescale * texel_at(rsm_flux, h, size).rgb;
                     vec3 tr = vec3(0.0);
 #ifdef LPV_TRANSLUCENCY
-                    tr = texel_at(rsm_transmitted, h, size).rgb;
+                    tr = g * rescale_tr * texel_at(rsm_transmitted, h, size).rgb;
 #endif
                     float w = luminance_of(f + tr);
                     if (!(w > 0.0)) continue;

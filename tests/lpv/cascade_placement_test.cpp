@@ -78,6 +78,39 @@ TEST(CascadePlacement, TheRsmTexelAreaIsTheViewsWidthOverItsRenderedTexels) {
     }
 }
 
+TEST(CascadePlacement, TheRsmViewCoversOnlyTheSceneWhereTheSceneIsSmallerThanTheCube) {
+    // A 1 m box in a 4 m cascade: the view covers the box's footprint, so its texels are about
+    // 3x finer than the cube's would be, and its texels do not move while the cascade does
+    // (both sides depend on the light's direction alone).
+    const eng::scene::Bounds box{{-0.5f, 0.0f, -1.0f}, {0.5f, 1.0f, 0.0f}};
+    const glm::vec3 sun = glm::normalize(glm::vec3(-0.1f, -0.94f, 0.32f));
+    const lpv::CascadeGrid g{glm::vec3(-2.0f, -2.0f, -2.5f), 0.125f, 32};
+    const lpv::RsmView v = lpv::rsm_view(g, sun, 64, 4, box);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner =
+            glm::mix(box.min, box.max, glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+        const glm::vec4 clip = v.view_proj * glm::vec4(corner, 1.0f);
+        EXPECT_LE(std::abs(clip.x), 1.0f) << i;
+        EXPECT_LE(std::abs(clip.y), 1.0f) << i;
+        EXPECT_GE(clip.z, 0.0f) << i;
+        EXPECT_LE(clip.z, 1.0f) << i;
+    }
+    const float width = 2.0f / glm::length(glm::vec3(glm::row(v.view_proj, 0)));
+    EXPECT_LT(width, 2.0f) << "the box's footprint is under 1.8 m across";
+    EXPECT_GT(width, 1.0f);
+    lpv::CascadeGrid moved = g;
+    moved.origin += glm::vec3(0.125f, 0.25f, -0.375f);
+    const lpv::RsmView w = lpv::rsm_view(moved, sun, 64, 4, box);
+    // Its texels stay where they are (the rows of clip x and y; its depth range is the cube's).
+    EXPECT_EQ(glm::row(w.view_proj, 0), glm::row(v.view_proj, 0));
+    EXPECT_EQ(glm::row(w.view_proj, 1), glm::row(v.view_proj, 1));
+    EXPECT_EQ(w.texel_area, v.texel_area);
+    // A scene larger than the cube: the cube's footprint, as before.
+    const float cube =
+        2.0f / glm::length(glm::vec3(glm::row(lpv::rsm_view(g, sun, 64, 4, kScene).view_proj, 0)));
+    EXPECT_GT(cube, 4.0f);
+}
+
 TEST(CascadePlacement, TheRsmsVplGridStaysPutInLightSpaceAsTheCascadeMoves) {
     // A cascade that moves by whole cells must see the same VPL grid in light space, or every
     // move changes which VPL texels a sunlit area's edges fall in, and so its flux and where it

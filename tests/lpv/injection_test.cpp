@@ -110,6 +110,10 @@ ShGrid injected(const ShGrid& like, const std::vector<lpv::RsmTexel>& texels) {
     return grid;
 }
 
+// Towards a sun that grazes none of these tests' floors and walls (45 degrees to both), so
+// that the merge weighs every texel 1 (lpv_math.h, rsm_grazing_weight).
+const glm::vec3 kHighSun = glm::normalize(glm::vec3(-1.0f, 1.0f, 0.0f));
+
 TEST(Injection, MergingAnRsmBlockCellByCellInjectsWhatItsTexelsDo) {
     // lpv.rsm.vpls's merge (merge_rsm_block): texels bound for the same cell become one VPL of
     // their summed flux and luminance-weighted mean normal. The injection of the merged VPLs
@@ -133,7 +137,8 @@ TEST(Injection, MergingAnRsmBlockCellByCellInjectsWhatItsTexelsDo) {
             }
         }
         block.push_back({{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0.0f)}});  // unlit
-        const auto merged = lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16);
+        const auto merged =
+            lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16, kHighSun);
         EXPECT_LT(merged.size(), 8u) << "16 texels over a few cells";
         EXPECT_GT(merged.size(), 1u);
         const ShGrid a = injected(grid, block), b = injected(grid, merged);
@@ -162,7 +167,8 @@ TEST(Injection, MergingAnRsmBlockCellByCellInjectsWhatItsTexelsDo) {
         // half a cell behind the merged VPL): the flux is kept, not where each texel's would go.
         for (lpv::RsmTexel& t : block) t.transmitted = 0.25f * t.vpl.flux;
         glm::vec3 passed(0.0f);
-        for (const auto& t : lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16)) {
+        for (const auto& t :
+             lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16, kHighSun)) {
             passed += t.transmitted;
         }
         glm::vec3 expected(0.0f);
@@ -183,15 +189,56 @@ TEST(Injection, AMergedBlockOfMoreCellsThanSlotsPutsTheRestIntoTheLast) {
     }
     // A texel of nothing (a black surface) in a cell of its own, before all: it takes no slot.
     block.push_back({{glm::vec3(0.125f, 0.0f, -0.125f), glm::vec3(0, 1, 0), glm::vec3(0.0f)}});
-    const auto merged = lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 2);
+    const auto merged =
+        lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 2, kHighSun);
     ASSERT_EQ(merged.size(), 2u);
     EXPECT_FLOAT_EQ(merged[0].vpl.flux.x, 1.0f);
     EXPECT_FLOAT_EQ(merged[1].vpl.flux.x, 2.0f + 3.0f + 4.0f + 5.0f + 6.0f);
     // The last one lies in its first cell (x 1), where the injection puts it.
     const glm::vec3 q = sh::vpl_target(merged[1].vpl.position, merged[1].vpl.normal, 0.25f);
     EXPECT_EQ(int(std::floor(q.x / 0.25f)), 1);
-    EXPECT_THROW((void)lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 0),
-                 eng::Error);
+    EXPECT_THROW(
+        (void)lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 0, kHighSun),
+        eng::Error);
+}
+
+TEST(Injection, AFaceTheSunGrazesGivesItsTexelsLightToTheRestOfItsBlock) {
+    // 15 floor texels and one of a wall the sun grazes (its cosine 0.02: weight 0.2), in a cell
+    // of its own. The wall keeps 0.2 of its texel's share, the floor takes the rest: the block's
+    // flux stays, per channel.
+    const ShGrid grid(8, 0.25f, glm::vec3(0.0f));
+    const glm::vec3 to_sun = glm::normalize(glm::vec3(0.02f, 1.0f, 0.0f));
+    const glm::vec3 wall_n(1, 0, 0);
+    ASSERT_NEAR(sh::rsm_grazing_weight(wall_n, to_sun), 0.2f, 1e-3f);
+    std::vector<lpv::RsmTexel> block;
+    for (int i = 0; i < 15; ++i) {
+        block.push_back({{glm::vec3(0.3f + 0.01f * float(i), 0.0f, 0.3f), glm::vec3(0, 1, 0),
+                          glm::vec3(1.0f, 0.5f, 0.25f)}});
+    }
+    block.push_back({{glm::vec3(1.1f, 0.6f, 0.3f), wall_n, glm::vec3(1.0f, 0.5f, 0.25f)}});
+    const auto merged =
+        lpv::merge_rsm_block(block, grid.origin, grid.cell_size, grid.n, 16, to_sun);
+    ASSERT_EQ(merged.size(), 2u);
+    const float g = sh::rsm_grazing_weight(wall_n, to_sun);
+    const float rescale = 16.0f / (15.0f + g);
+    glm::vec3 sum(0.0f);
+    for (const auto& t : merged) {
+        const bool wall = t.vpl.normal.x > 0.5f;
+        EXPECT_NEAR(t.vpl.flux.x, wall ? g * rescale : 15.0f * rescale, 1e-5f);
+        sum += t.vpl.flux;
+    }
+    EXPECT_NEAR(sum.x, 16.0f, 1e-4f);
+    EXPECT_NEAR(sum.y, 8.0f, 1e-4f);
+    EXPECT_NEAR(sum.z, 4.0f, 1e-4f);
+    // A block of grazing texels alone keeps their light; one edge-on (cosine 0) stays finite.
+    std::vector<lpv::RsmTexel> grazing(block.end() - 1, block.end());
+    grazing.push_back({{glm::vec3(1.1f, 0.65f, 0.3f), glm::vec3(0, 0, 1), glm::vec3(2.0f)}});
+    const auto kept =
+        lpv::merge_rsm_block(grazing, grid.origin, grid.cell_size, grid.n, 16, to_sun);
+    ASSERT_EQ(kept.size(), 1u);
+    EXPECT_NEAR(kept[0].vpl.flux.x, 3.0f, 1e-5f);
+    EXPECT_NEAR(kept[0].vpl.flux.z, 2.25f, 1e-5f);
+    EXPECT_TRUE(std::isfinite(kept[0].vpl.normal.x));
 }
 
 TEST(Injection, ASurfelCoversTheFaceOfEachAxisBetweenTheCellCentresAroundIt) {

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <tuple>
 
 #include "engine/scene/builtin.hpp"
@@ -287,7 +288,7 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
                     return t.vpl.flux != glm::vec3(0.0f) || t.transmitted != glm::vec3(0.0f);
                 }));
                 block = lpv::merge_rsm_block(block, cascades[c].origin, cascades[c].cell_size, n,
-                                             slots);
+                                             slots, -glm::vec3(u.sun_direction));
                 full += lit > 0 && block.size() == size_t(slots);
             }
             for (const lpv::RsmTexel& t : block) {
@@ -497,19 +498,62 @@ TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
     }
 }
 
+// How many VPLs land in each cell of the volumes (width n x cascades, the cascades side by
+// side along X), the VPL images decoded as the injection decodes them (lpv/inject_point.glsl:
+// the depth at the block's centre moved by the offset in the alphas, through the cascade's
+// inverse light view; the cell of p + s/2 n).
+std::vector<size_t> vpls_per_cell(samples::Renderer& r) {
+    const img::Image flux = r.layer("lpv.rsm.vpl.flux"), normal = r.layer("lpv.rsm.vpl.normal"),
+                     depth = r.layer("lpv.rsm.vpl.depth");
+    const auto& cascades = r.lpv().cascades();
+    const lpv::Uniforms& u = r.lpv().uniforms();
+    const uint32_t rsm = r.settings.lpv.rsm_size;
+    const int n = int(r.settings.lpv.grid), width = n * int(cascades.size());
+    std::vector<size_t> count(size_t(width) * size_t(n) * size_t(n), 0);
+    for (uint32_t y = 0; y < depth.height; ++y) {
+        for (uint32_t x = 0; x < depth.width; ++x) {
+            const float d = depth.at(x, y)[0];
+            if (d >= 1.0f) continue;
+            const uint32_t c = x / rsm;
+            const float* f = flux.at(x, y);
+            const float* nn = normal.at(x, y);
+            const glm::vec2 uv(float(x - c * rsm) + 0.5f + f[3], float(y % rsm) + 0.5f + nn[3]);
+            const glm::vec4 w =
+                u.cascade[c].rsm_inv_view_proj * glm::vec4(uv / float(rsm) * 2.0f - 1.0f, d, 1.0f);
+            const float s = cascades[c].cell_size;
+            const glm::vec3 q =
+                lpv::shared::vpl_target(glm::vec3(w) / w.w, glm::vec3(nn[0], nn[1], nn[2]), s);
+            const glm::ivec3 cell(glm::floor((q - cascades[c].origin) / s));
+            if (glm::any(glm::lessThan(cell, glm::ivec3(0))) ||
+                glm::any(glm::greaterThanEqual(cell, glm::ivec3(n)))) {
+                continue;  // outside the grid: the injection drops it
+            }
+            ++count[size_t(int(c) * n + cell.x) + size_t(width) * size_t(cell.y + n * cell.z)];
+        }
+    }
+    return count;
+}
+
 TEST_F(Injection, HalfFloatVolumesAreBlendedWithinHalfPrecision) {
-    // f16 volumes (the default): every blended add rounds to f16 (11-bit significand), where the
-    // compute injection sums in f32 buffers and rounds once, so the graphics path differs by the
-    // rounding of its partial sums, up to 2^-12 of a cell's value per VPL landing in it (measured
-    // on lavapipe: 6e-5 of the largest coefficient). 2e-3 leaves 30x headroom and still catches a
-    // lost or doubled VPL.
+    // f16 volumes (the default): every blended add rounds to f16 (10 stored bits; lavapipe's
+    // blending rounds toward zero, so an add may lose up to 2^-10 of the running sum), where the
+    // compute injection sums in f32 buffers and rounds once. So in a cell where N VPLs land the
+    // graphics path may differ by (N + 1) 2^-10 of the running sums, which the cell's DC term
+    // bounds (a cosine lobe's band-1 terms are at most 2/sqrt(3) of its DC term; the mask's
+    // normal sum at most its flux): checked cell by cell, so that the many VPLs in the coarse
+    // cascades' cells (the RSM is fitted to the built-in box, smaller than every cascade) do not
+    // loosen the bound of the few in the finest cascade's.
     const scene::Scene cornell = scene::cornell_box();
     samples::Renderer r(context(), cornell);
     small_frame(r, lpv::VolumeFormat::Float16);
-    const std::vector<std::string> capture = kSh;
+    std::vector<std::string> capture = kSh;
+    for (const char* layer : {"lpv.rsm.vpl.flux", "lpv.rsm.vpl.normal", "lpv.rsm.vpl.depth"})
+        capture.push_back(layer);
+    std::vector<size_t> count;
     auto half_frame = [&](const std::string& variant) {
         lpv::apply_variant(r.settings.lpv, variant);
         r.render(cornell.cameras[0], cornell.lights[0], capture);
+        count = vpls_per_cell(r);
         Frame f;
         auto read = [&](const std::string& layer) {
             const auto& rb = r.readback(layer);
@@ -524,9 +568,35 @@ TEST_F(Injection, HalfFloatVolumesAreBlendedWithinHalfPrecision) {
     };
     const Frame compute = half_frame("compute-gather");
     const Frame graphics = half_frame("graphics-scatter");
-    const double error = relative_error(graphics.sh, compute.sh, 4);
-    std::printf("f16 injection graphics vs compute: SH and mask relative error %.3g\n", error);
-    EXPECT_LT(error, 2e-3);
+    ASSERT_EQ(count.size(), compute.sh[0].size());
+    double worst = 0;  // the largest difference as a fraction of its cell's bound
+    size_t lit = 0, most = 0;
+    for (size_t i = 0; i < count.size(); ++i) {
+        most = std::max(most, count[i]);
+        for (int ch = 0; ch < 4; ++ch) {
+            const glm::vec4 a = graphics.sh[ch][i], b = compute.sh[ch][i];
+            const float scale = ch < 3 ? 1.1547f * std::abs(b.x) : std::abs(b.w);
+            const double bound = (double(count[i]) + 1.0) * std::ldexp(1.0, -10) * scale +
+                                 std::ldexp(1.0, -24);  // f16's smallest step
+            lit += ch == 0 && b.x != 0.0f;
+            for (int k = 0; k < 4; ++k) {
+                const double diff = std::abs(double(a[k]) - double(b[k]));
+                // Fails on a NaN, which a comparison would pass.
+                if (!(diff <= bound)) {
+                    ADD_FAILURE() << "cell " << i << " channel " << ch << " coefficient " << k
+                                  << ": graphics " << a[k] << ", compute " << b[k] << ", "
+                                  << count[i] << " VPLs";
+                    return;
+                }
+                worst = std::max(worst, diff / bound);
+            }
+        }
+    }
+    std::printf(
+        "f16 injection graphics vs compute: SH and mask relative error %.3g; up to %zu "
+        "VPLs in a cell, the largest difference %.2f of its cell's bound\n",
+        relative_error(graphics.sh, compute.sh, 4), most, worst);
+    EXPECT_GT(lit, 50u) << "the box's light is injected (81 cells measured)";
 }
 
 }  // namespace

@@ -71,35 +71,44 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
     const glm::vec3 l = glm::normalize(light_direction);
     const glm::vec3 up = std::abs(l.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     const glm::mat4 view = glm::lookAt(glm::vec3(0.0f), l, up);
-    // The cube's footprint in light space: its size depends only on the light direction, so the
-    // VPL density does not change as the camera moves.
-    glm::vec3 lo(1e30f), hi(-1e30f);
+    // The footprints of the cascade's cube and of the scene in light space. Their sizes depend
+    // only on the light direction, so the VPL density does not change as the camera moves.
+    glm::vec3 lo(1e30f), hi(-1e30f), slo(1e30f), shi(-1e30f);
     for (int i = 0; i < 8; ++i) {
-        const glm::vec3 corner =
-            cascade.origin + cascade.extent() * glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-        const glm::vec3 p = glm::vec3(view * glm::vec4(corner, 1.0f));
+        const glm::vec3 corner(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+        const glm::vec3 p =
+            glm::vec3(view * glm::vec4(cascade.origin + cascade.extent() * corner, 1.0f));
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
+        const glm::vec3 q =
+            glm::vec3(view * glm::vec4(glm::mix(scene.min, scene.max, corner), 1.0f));
+        slo = glm::min(slo, q);
+        shi = glm::max(shi, q);
     }
-    const float side = std::max(hi.x - lo.x, hi.y - lo.y);
+    // The view covers what the cube holds of the scene: where the scene is smaller than the
+    // cube (a room, a box inside the finest cascade), the scene's footprint, so that the texels
+    // go where the geometry is (the kit's Cornell box, 1 m in a 4 m cascade, gets 4x finer
+    // texels: its sunlit patch had been a dozen texels across, and their count moved the
+    // indirect light by 2-3 % per 0.5 degree of sun; tests/truth/README.md). Neither side
+    // depends on the camera; the centre, that of the footprints' overlap, snaps as below.
+    const float cube_side = std::max(hi.x - lo.x, hi.y - lo.y);
+    const float scene_side = std::max(shi.x - slo.x, shi.y - slo.y);
+    const float side = std::min(cube_side, std::max(scene_side, cascade.cell_size));
+    const glm::vec2 olo = glm::max(glm::vec2(lo), glm::vec2(slo));
+    const glm::vec2 ohi = glm::min(glm::vec2(hi), glm::vec2(shi));
+    const bool overlap = olo.x < ohi.x && olo.y < ohi.y;
     // The view is the footprint and a VPL of margin on each side (for the snap), rsm_size VPLs
     // of `vpl` metres: vpl (rsm_size - 2) = side. Its centre snaps to whole VPLs, so that the
     // VPL grid (and the rendered texels in it) stays where it is in light space as the cascade
     // moves. (Snapping to the footprint's side / rsm_size instead, as this did until
     // 2026-12-21, moved the grid by up to a fifth of a VPL per move of a cell.)
     const float vpl = side / float(rsm_size - 2);
-    glm::vec2 centre = (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
+    glm::vec2 centre = overlap ? (olo + ohi) * 0.5f : (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
     centre = glm::floor(centre / vpl) * vpl;
     const float half = 0.5f * vpl * float(rsm_size);
     // Depth: the cube, and every scene caster between it and the sun.
-    glm::vec3 slo = lo, shi = hi;
-    for (int i = 0; i < 8; ++i) {
-        const glm::vec3 corner =
-            glm::mix(scene.min, scene.max, glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-        const glm::vec3 p = glm::vec3(view * glm::vec4(corner, 1.0f));
-        slo = glm::min(slo, p);
-        shi = glm::max(shi, p);
-    }
+    slo = glm::min(slo, lo);
+    shi = glm::max(shi, hi);
     const float z_near = -shi.z - vpl, z_far = -lo.z + vpl;  // a VPL of margin
     const glm::mat4 proj = glm::orthoRH_ZO(centre.x - half, centre.x + half, centre.y - half,
                                            centre.y + half, std::min(z_near, -hi.z), z_far);

@@ -85,8 +85,19 @@ void inject_vpls(ShGrid& grid, std::span<const Vpl> vpls) {
 }
 
 std::vector<RsmTexel> merge_rsm_block(std::span<const RsmTexel> texels, glm::vec3 origin, float s,
-                                      int n, int slots) {
+                                      int n, int slots, glm::vec3 to_sun) {
     if (slots < 1) eng::fail("merge_rsm_block: {} slots (needs 1 or more)", slots);
+    // The grazing texels' weights, and the block's rescale that keeps its flux per channel.
+    glm::vec3 total(0.0f), weighted(0.0f), total_tr(0.0f), weighted_tr(0.0f);
+    for (const RsmTexel& t : texels) {
+        const float g = shared::rsm_grazing_weight(t.vpl.normal, to_sun);
+        total += t.vpl.flux;
+        weighted += g * t.vpl.flux;
+        total_tr += t.transmitted;
+        weighted_tr += g * t.transmitted;
+    }
+    const glm::vec3 rescale = shared::rsm_grazing_rescale(total, weighted);
+    const glm::vec3 rescale_tr = shared::rsm_grazing_rescale(total_tr, weighted_tr);
     const auto key = [&](const RsmTexel& t) {
         return shared::vpl_cell_key(shared::vpl_target(t.vpl.position, t.vpl.normal, s), origin, s,
                                     n);
@@ -106,10 +117,13 @@ std::vector<RsmTexel> merge_rsm_block(std::span<const RsmTexel> texels, glm::vec
         for (const RsmTexel& t : texels) {
             const int tk = key(t);
             if (!(tk == keys[k] || (last && tk > keys[k]))) continue;
-            const float w = shared::luminance_of(t.vpl.flux + t.transmitted);
+            const float g = shared::rsm_grazing_weight(t.vpl.normal, to_sun);
+            const glm::vec3 flux = g * rescale * t.vpl.flux;
+            const glm::vec3 transmitted = g * rescale_tr * t.transmitted;
+            const float w = shared::luminance_of(flux + transmitted);
             if (!(w > 0.0f)) continue;
-            sum.vpl.flux += t.vpl.flux;
-            sum.transmitted += t.transmitted;
+            sum.vpl.flux += flux;
+            sum.transmitted += transmitted;
             sum.vpl.normal += w * t.vpl.normal;
             target += w * shared::vpl_target(t.vpl.position, t.vpl.normal, s);
             weight += w;

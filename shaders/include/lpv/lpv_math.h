@@ -439,6 +439,29 @@ LPV_FN vec3 merged_vpl_position(vec3 q, vec3 n, vec3 lo, float s) {
     return clamp(q, lo + 0.01f * s, lo + 0.99f * s) - 0.5f * s * n;
 }
 
+// A face the sun grazes is a sliver in the RSM, thinner than a rendered texel, and each texel
+// whose centre falls on it carries a whole texel's flux (the light crossing the texel's area,
+// most of which passes the sliver and lands behind it): right on average, but a coin toss per
+// texel, and one that the emitter mask amplifies where such a face stands in a sunlit floor's
+// cells (a side's light unmasks the floor's own: the Cornell box's indirect mean once jumped by
+// 20 % in one 0.5 degree step of the sun, where Cycles' moved 0.2 %; tests/truth/README.md).
+// So lpv.rsm.vpls weighs a texel by min(1, <n, l> / LPV_RSM_GRAZING), l towards the sun (84.3
+// degrees of incidence and beyond fade), and rescales its block so that the block keeps its
+// flux, per channel: a grazing texel's light goes to the block's other texels, as the light
+// passing a sliver falls on what lies behind it, and a block of grazing texels alone keeps its
+// own. The floor keeps every weight positive, so that the rescale stays finite.
+const float LPV_RSM_GRAZING = 0.1f;
+LPV_FN float rsm_grazing_weight(vec3 n, vec3 to_sun) {
+    return clamp(dot(n, to_sun) / LPV_RSM_GRAZING, 1.0f / 256.0f, 1.0f);
+}
+
+// The factor per channel that returns a block's weighted flux `weighted` to its sum `total`.
+LPV_FN vec3 rsm_grazing_rescale(vec3 total, vec3 weighted) {
+    return vec3(weighted.x > 0.0f ? total.x / weighted.x : 1.0f,
+                weighted.y > 0.0f ? total.y / weighted.y : 1.0f,
+                weighted.z > 0.0f ? total.z / weighted.z : 1.0f);
+}
+
 // Coefficients of a VPL of flux F (one channel) and unit normal n: I(w) = F / pi * max(0, <n, w>).
 LPV_FN vec4 vpl_coeffs(vec3 n, float flux) {
     return sh_cos(n) * (flux * LPV_INV_PI);

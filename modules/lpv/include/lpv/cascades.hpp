@@ -53,10 +53,12 @@ struct RsmView {
     float texel_area = 0.0f;  // m^2 perpendicular to the light covered by one rendered texel
 };
 
-// `light_direction`: direction of travel. The view covers the cascade's cube and the scene's
-// depth range along the light (casters outside the cube still shadow it), `rsm_size` VPLs
-// across, each `supersample` rendered texels wide (Settings::rsm_supersample). Its VPL grid is
-// fixed in light space: the view moves by whole VPLs as the cascade moves.
+// `light_direction`: direction of travel. The view covers what the cascade's cube holds of the
+// scene (the cube's footprint in the light's view, or the scene's where that is smaller) and the
+// scene's depth range along the light (casters outside the cube still shadow it), `rsm_size`
+// VPLs across, each `supersample` rendered texels wide (Settings::rsm_supersample). Its size
+// depends on the light's direction alone, and its VPL grid is fixed in light space: the view
+// moves by whole VPLs as the cascade moves.
 RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
                  uint32_t supersample, const eng::scene::Bounds& scene);
 

@@ -42,9 +42,12 @@ struct RsmTexel {
 // transmitted flux, their luminance-weighted mean normal (not unit), at
 // shared::merged_vpl_position; the cells in increasing shared::vpl_cell_key order, at most
 // `slots` of them, the last taking the texels of every cell after it too. Texels with no flux
-// and no transmitted flux add nothing, and a cell of only those takes no slot.
+// and no transmitted flux add nothing, and a cell of only those takes no slot. Each texel's flux
+// is first weighed by shared::rsm_grazing_weight of its normal and `to_sun` (the unit direction
+// towards the sun) and the block's rescaled to its sum per channel (lpv_math.h).
 [[nodiscard]] std::vector<RsmTexel> merge_rsm_block(std::span<const RsmTexel> texels,
-                                                    glm::vec3 origin, float s, int n, int slots);
+                                                    glm::vec3 origin, float s, int n, int slots,
+                                                    glm::vec3 to_sun);
 
 // A blocker sample for the geometry volume (an RSM or G-buffer texel): area in world units^2.
 struct Surfel {

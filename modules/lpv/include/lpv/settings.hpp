@@ -66,6 +66,8 @@ struct Settings {
     // at the finer texel: a 0.3 m patch of sun is six texels of a 64^2 RSM in the kit's Cornell
     // box, and which six moved its indirect energy by 0.75-0.93x of the truth with the texel
     // grid's phase; merged from 256^2, 0.89-0.92x at every RSM size (tests/truth/README.md).
+    // The merge also fades the texels of faces the sun grazes into their block's others
+    // (lpv_math.h, rsm_grazing_weight); at 1 the rendered texels are the VPLs, unfaded.
     // 0: the smallest factor that renders at least kRsmAutoRenderSize texels per tile (1 from
     // 256^2 VPLs).
     uint32_t rsm_supersample = 0;
