@@ -264,6 +264,11 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
     std::ofstream(dir / "kit" / "half" / "scene.json")
         << R"({"regions":{"floor":2.5},"groups":{},"sun":{"irradiance_W_per_m2":1},)"
         << R"("files":{"gltf":"half.gltf"}})";
+    // A kit scene whose sun turns (make_truth.py --sun-turns) list more turns than means.
+    std::filesystem::copy(std::filesystem::path(LPV_TRUTH_KIT_DIR) / "cornell",
+                          dir / "kit" / "turns", std::filesystem::copy_options::recursive);
+    std::ofstream(dir / "kit" / "turns" / "sun_turns.json")
+        << R"({"turns_deg":[0,0.5],"indirect_mean":[0.004]})";
     // Truths in the shared layout: one with two scenes, one whose normals are of another size.
     for (const char* name : {"two", "sizes"}) {
         std::filesystem::create_directories(dir / name / "truth");
@@ -296,6 +301,8 @@ TEST(App, TheScorersBadInputIsRefusedBeforeRenderingWithWhatToDo) {
              {"/regions/floor is 2.5, not a whole number of at least 1"}},
             {"--kit " + (dir / "kit").string() + " --scenes bad",
              {"scene.json is not a valid scene description: at /sun/irradiance_W_per_m2"}},
+            {"--kit " + (dir / "kit").string() + " --scenes turns",
+             {"sun_turns.json: 2 turns but 1 means"}},
         },
         {"device:", "lpv_score: lpv_score"});
     // An earlier run's JSON survives a run that fails after the output checks (no truth of

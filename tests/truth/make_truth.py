@@ -3,10 +3,12 @@
 # one diffuse bounce, plus albedo, world normal and a region index per pixel.
 #
 #   blender -b --factory-startup -P tests/truth/make_truth.py -- [--scenes a,b] [--samples N]
-#       [--seed S] [--out DIR] [--noise-check] [--two-bounces]
+#       [--seed S] [--out DIR] [--noise-check] [--two-bounces] [--sun-turns D1,D2,...]
 #
 # --two-bounces renders only <scene>/indirect2.exr, two diffuse bounces (for the GI's --bounces),
-# and leaves the scene's other files as they are.
+# and leaves the scene's other files as they are. --sun-turns renders the scene again with its
+# sun turned about +Y by each of those degrees (as the engine's sun-step test turns it) in a
+# scratch folder and writes only <scene>/sun_turns.json: the mean indirect luminance of each.
 #
 # Without --out it writes into tests/truth/<scene>/ (what the tests read). --noise-check renders
 # every chosen scene twice with seeds 1 and 2 into a scratch folder and prints how much their
@@ -702,8 +704,14 @@ def make_two_bounces(name, out_root, samples, seed):
           flush=True)
 
 
-def make(name, out_root, samples, seed):
+def make(name, out_root, samples, seed, sun_turn=0.0):
     kit = SCENES[name]()
+    if sun_turn:
+        # Turned about +Y by `sun_turn` degrees, as glm::rotate turns it in the engine's test:
+        # the azimuth (from -Z towards +X) falls by as much.
+        sun = kit.sun
+        kit.set_sun(sun["elevation_deg"], sun["azimuth_deg"] - sun_turn,
+                    sun["irradiance_W_per_m2"], sun["color"])
     folder = os.path.join(out_root, name)
     os.makedirs(folder, exist_ok=True)
     mats = build(kit)
@@ -714,6 +722,26 @@ def make(name, out_root, samples, seed):
     with open(os.path.join(folder, "scene.json"), "w") as f:
         json.dump(info(kit, samples, seed), f, indent=2)
     print(f"truth kit: {name} -> {folder} ({samples} spp, seed {seed})", flush=True)
+
+
+def sun_turns(name, out_root, samples, seed, turns):
+    """<out_root>/<name>/sun_turns.json: the mean indirect luminance over all pixels (what the
+    engine's sun-step test averages) with the sun turned by each of `turns` degrees."""
+    scratch = tempfile.mkdtemp(prefix="truth-turns-")
+    means = []
+    for t in turns:
+        make(name, scratch, samples, seed, t)
+        lum = read_exr_luminance(os.path.join(scratch, name, "indirect.exr"))
+        means.append(sum(lum) / len(lum))
+    shutil.rmtree(scratch)
+    folder = os.path.join(out_root, name)
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "sun_turns.json"), "w") as f:
+        json.dump({"description": "mean indirect luminance over all pixels, W/(m^2 sr), with "
+                                  "the sun turned about +Y (glTF axes) by each turn",
+                   "samples": samples, "seed": seed, "turns_deg": turns,
+                   "indirect_mean": means}, f, indent=2)
+    print(f"truth kit: {name} sun turns {turns} -> {folder}/sun_turns.json", flush=True)
 
 
 def noise_check(names, samples_override):
@@ -745,6 +773,7 @@ def noise_check(names, samples_override):
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     names, samples, seed, out, check, two = list(SCENES), 0, 1, HERE, False, False
+    turns = None
     i = 0
     while i < len(argv):
         a = argv[i]
@@ -760,6 +789,9 @@ def main():
         elif a == "--out":
             out = os.path.abspath(argv[i + 1])
             i += 1
+        elif a == "--sun-turns":
+            turns = [float(t) for t in argv[i + 1].split(",")]
+            i += 1
         elif a == "--noise-check":
             check = True
         elif a == "--two-bounces":
@@ -774,7 +806,9 @@ def main():
         noise_check(names, samples)
         return
     for name in names:
-        if two:
+        if turns:
+            sun_turns(name, out, samples or SAMPLES[name], seed, turns)
+        elif two:
             make_two_bounces(name, out, samples or SAMPLES[name], seed)
         else:
             make(name, out, samples or SAMPLES[name], seed)

@@ -5,6 +5,7 @@
 // improvement updates it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -303,30 +304,45 @@ TEST_F(Truth, TheIndirectLightDoesNotDependOnTheRsmSize) {
     }
 }
 
-TEST_F(Truth, TurningTheSunByHalfADegreeChangesTheIndirectLightByUnderThreePercent) {
-    // Goal: < 2 % per 0.5 degree step; not met in the Cornell box. What changes is which
-    // rendered RSM texels see which surface: a step moves the sun's patch in the box by 3 mm
-    // and turns the light's view, so every texel samples a new point, and a face the sun
-    // grazes (a block's side) is one rendered texel of full flux or none. Measured, the largest
-    // change over these 5 steps (and over 9, to 4.5 degrees): cornell 2.6 % (2.6 %), courtyard
-    // 0.6 % (0.6 %) with the RSM rendered at 256^2 and merged into 64^2 VPLs; 1.5 % in the
-    // Cornell box at 512^2 (Settings::rsm_supersample 8). Before the merge, at 64^2 texels:
-    // 0.9 % and 1.8 % over these steps, but 11 % and 2.6 % over 9 (tests/truth/README.md).
+TEST_F(Truth, TurningTheSunByHalfADegreeChangesTheIndirectLightByUnderTwoPercent) {
+    // Goal: < 2 % per 0.5 degree step, over 14 steps (7 degrees). Cycles' own means for the
+    // Cornell box (sun_turns.json) move by 0.2-0.5 % a step; ours must follow them, its ratio to
+    // them within 5 % over all the turns. What once moved ours: where the rendered RSM texels
+    // fall on the sunlit patch's edges (a dozen texels across when the RSM covered the finest
+    // cascade, 4x the box: 2.6 % steps; now fitted to the scene, cascades.hpp), and a block's
+    // side that the sun grazes, one texel of full flux or none, whose light the emitter mask
+    // then let onto the floor (a 20 % step; now faded, lpv_math.h rsm_grazing_weight).
+    // Measured: cornell 1.4 % at most, its ratio 0.89-0.93; courtyard 0.8 % (tests/truth/
+    // README.md).
     for (const char* name : {"cornell", "courtyard"}) {
-        double previous = 0, worst = 0;
-        for (int k = 0; k < 6; ++k) {
-            const double e = mean_luminance(render(kit(name), {}, [&](scene::DirectionalLight& l) {
-                const glm::mat3 turn(glm::rotate(glm::mat4(1.0f), glm::radians(0.5f * float(k)),
-                                                 glm::vec3(0, 1, 0)));
-                l.direction = glm::normalize(turn * l.direction);
+        const Loaded& l = kit(name);
+        double previous = 0, worst = 0, lo = 1e30, hi = 0;
+        for (int k = 0; k < 15; ++k) {
+            const float turn = 0.5f * float(k);
+            const double e = mean_luminance(render(l, {}, [&](scene::DirectionalLight& sun) {
+                const glm::mat3 rotation(
+                    glm::rotate(glm::mat4(1.0f), glm::radians(turn), glm::vec3(0, 1, 0)));
+                sun.direction = glm::normalize(rotation * sun.direction);
             }));
             // A NaN (or a black frame's 0 / 0) would be dropped by std::max.
             ASSERT_TRUE(std::isfinite(e) && e > 0.0) << name << " step " << k << ": " << e;
             if (k > 0) worst = std::max(worst, std::abs(e / previous - 1.0));
             previous = e;
+            const auto& truth = l.truth.sun_turns;
+            const auto at = std::find_if(truth.begin(), truth.end(), [&](const truth::SunTurn& t) {
+                return t.degrees == turn;
+            });
+            if (at == truth.end()) continue;
+            lo = std::min(lo, e / at->indirect_mean);
+            hi = std::max(hi, e / at->indirect_mean);
         }
         std::printf("%s: the largest change per 0.5 degree of sun: %.2f %%\n", name, 100 * worst);
-        EXPECT_LT(worst, 0.03) << name;
+        EXPECT_LT(worst, 0.02) << name;
+        if (std::string(name) == "cornell") {
+            ASSERT_EQ(l.truth.sun_turns.size(), 15u) << "tests/truth/cornell/sun_turns.json";
+            std::printf("cornell: ours / Cycles over the turns %.3f-%.3f\n", lo, hi);
+            EXPECT_LT(hi / lo, 1.05);
+        }
     }
 }
 

@@ -35,6 +35,37 @@ void check_sizes(const TruthScene& s, const char* fix) {
     }
 }
 
+// <folder>/sun_turns.json (make_truth.py --sun-turns): equally long lists of turns and of
+// finite, positive means.
+std::vector<SunTurn> read_sun_turns(const fs::path& folder) {
+    const fs::path path = folder / "sun_turns.json";
+    std::ifstream in(path);
+    if (!in) eng::fail("truth kit: {} cannot be read", path.string());
+    std::vector<SunTurn> turns;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        const auto degrees = j.at("turns_deg").get<std::vector<float>>();
+        const auto means = j.at("indirect_mean").get<std::vector<double>>();
+        if (degrees.size() != means.size() || degrees.empty()) {
+            eng::fail("truth kit: {}: {} turns but {} means", path.string(), degrees.size(),
+                      means.size());
+        }
+        for (size_t i = 0; i < degrees.size(); ++i) {
+            if (!std::isfinite(degrees[i]) || !(means[i] > 0.0) || !std::isfinite(means[i])) {
+                eng::fail("truth kit: {}: turn {} ({} degrees) has mean {}, not a positive number",
+                          path.string(), i, degrees[i], means[i]);
+            }
+            turns.push_back({degrees[i], means[i]});
+        }
+    } catch (const nlohmann::json::exception& e) {
+        eng::fail(
+            "truth kit: {} is not a list of sun turns: {}; regenerate it with make_truth.py "
+            "--sun-turns (tests/truth/README.md)",
+            path.string(), e.what());
+    }
+    return turns;
+}
+
 }  // namespace
 
 fs::path default_kit() {
@@ -158,6 +189,7 @@ TruthScene load_scene(const fs::path& kit, const std::string& name) {
         s.indirect = s.direct;
     }
     check_sizes(s, kRegenerate);
+    if (fs::is_regular_file(s.folder / "sun_turns.json")) s.sun_turns = read_sun_turns(s.folder);
     return s;
 }
 

@@ -13,6 +13,11 @@
 
 namespace truth {
 
+struct SunTurn {
+    float degrees = 0.0f;
+    double indirect_mean = 0.0;  // W/(m^2 sr), luminance
+};
+
 struct TruthScene {
     std::string name;
     std::filesystem::path folder;
@@ -41,6 +46,10 @@ struct TruthScene {
     // Exactly two diffuse bounces (indirect2.exr, make_truth.py --two-bounces), where the kit has
     // them: the second bounce is indirect2 - indirect. Empty elsewhere.
     eng::img::Image indirect2;
+    // The mean indirect luminance over all pixels with the sun turned about +Y by each turn
+    // (sun_turns.json, make_truth.py --sun-turns), where the kit has it: the truth of the
+    // sun-step test. Empty elsewhere.
+    std::vector<SunTurn> sun_turns;
 
     uint32_t width() const { return indirect.width; }
     uint32_t height() const { return indirect.height; }
