@@ -109,6 +109,20 @@ TEST(CascadePlacement, TheRsmViewCoversOnlyTheSceneWhereTheSceneIsSmallerThanThe
     const float cube =
         2.0f / glm::length(glm::vec3(glm::row(lpv::rsm_view(g, sun, 64, 4, kScene).view_proj, 0)));
     EXPECT_GT(cube, 4.0f);
+    // A cube that overhangs the scene's edge: the view still covers what it holds of it.
+    const eng::scene::Bounds field{{-3.0f, 0.0f, -3.0f}, {3.0f, 0.5f, 3.0f}};
+    const lpv::CascadeGrid edge{glm::vec3(1.0f, -1.0f, 1.0f), 0.125f, 32};
+    const lpv::RsmView e = lpv::rsm_view(edge, sun, 64, 4, field);
+    const glm::vec3 lo = glm::max(field.min, edge.origin);
+    const glm::vec3 hi = glm::min(field.max, edge.origin + edge.extent());
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner = glm::mix(lo, hi, glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+        const glm::vec4 clip = e.view_proj * glm::vec4(corner, 1.0f);
+        EXPECT_LE(std::abs(clip.x), 1.0f) << i;
+        EXPECT_LE(std::abs(clip.y), 1.0f) << i;
+        EXPECT_GE(clip.z, 0.0f) << i;
+        EXPECT_LE(clip.z, 1.0f) << i;
+    }
 }
 
 TEST(CascadePlacement, TheRsmsVplGridStaysPutInLightSpaceAsTheCascadeMoves) {

@@ -2,7 +2,8 @@
 // Placement of the LPV cascades (CLPV): nested grids of the same resolution, each twice the cell
 // size of the previous, centred on the camera and snapped to whole cells of their own size so
 // that the light does not swim as the camera moves; and, per cascade, the light's orthographic
-// view for its reflective shadow map, fitted to the cascade's cube and snapped to RSM texels.
+// view for its reflective shadow map, fitted to what the cascade's cube holds of the scene and
+// snapped to whole VPLs.
 #include <vector>
 
 #include "engine/util/glm.hpp"
