@@ -312,11 +312,12 @@ TEST_F(Truth, TurningTheSunByHalfADegreeChangesTheIndirectLightByUnderTwoPercent
     // cascade, 4x the box: 2.6 % steps; now fitted to the scene, cascades.hpp), and a block's
     // side that the sun grazes, one texel of full flux or none, whose light the emitter mask
     // then let onto the floor (a 20 % step; now faded, lpv_math.h rsm_grazing_weight).
-    // Measured: cornell 1.4 % at most, its ratio 0.89-0.93; courtyard 0.8 % (tests/truth/
+    // Measured: cornell 1.4 % at most, its ratio 0.89-0.93; courtyard 1.0 % (tests/truth/
     // README.md).
     for (const char* name : {"cornell", "courtyard"}) {
         const Loaded& l = kit(name);
         double previous = 0, worst = 0, lo = 1e30, hi = 0;
+        size_t matched = 0;  // turns with a Cycles mean
         for (int k = 0; k < 15; ++k) {
             const float turn = 0.5f * float(k);
             const double e = mean_luminance(render(l, {}, [&](scene::DirectionalLight& sun) {
@@ -333,13 +334,14 @@ TEST_F(Truth, TurningTheSunByHalfADegreeChangesTheIndirectLightByUnderTwoPercent
                 return t.degrees == turn;
             });
             if (at == truth.end()) continue;
+            ++matched;
             lo = std::min(lo, e / at->indirect_mean);
             hi = std::max(hi, e / at->indirect_mean);
         }
         std::printf("%s: the largest change per 0.5 degree of sun: %.2f %%\n", name, 100 * worst);
         EXPECT_LT(worst, 0.02) << name;
         if (std::string(name) == "cornell") {
-            ASSERT_EQ(l.truth.sun_turns.size(), 15u) << "tests/truth/cornell/sun_turns.json";
+            ASSERT_EQ(matched, 15u) << "tests/truth/cornell/sun_turns.json: turns 0, 0.5, ..., 7";
             std::printf("cornell: ours / Cycles over the turns %.3f-%.3f\n", lo, hi);
             EXPECT_LT(hi / lo, 1.05);
         }
