@@ -90,6 +90,19 @@ void small_frame(samples::Renderer& r, lpv::VolumeFormat format) {
     r.settings.lpv.format = format;
 }
 
+// The world position of texel (x, y) of an image of RSM tiles `tile` texels wide, one per
+// cascade along X (rows beyond `tile` are the VPL images' further slots of the same blocks), at
+// light-view depth d, `offset` texels from the texel's centre (the VPL images' alphas; none in
+// the rendered RSM): as rsm_vpls.comp and lpv/inject_point.glsl reconstruct it.
+glm::vec3 rsm_texel_position(const lpv::Uniforms& u, uint32_t x, uint32_t y, uint32_t tile, float d,
+                             glm::vec2 offset = glm::vec2(0.0f)) {
+    const uint32_t c = x / tile;
+    const glm::vec2 uv =
+        (glm::vec2(float(x - c * tile), float(y % tile)) + 0.5f + offset) / float(tile);
+    const glm::vec4 w = u.cascade[c].rsm_inv_view_proj * glm::vec4(uv * 2.0f - 1.0f, d, 1.0f);
+    return glm::vec3(w) / w.w;
+}
+
 class Injection : public GpuTest {};
 
 TEST_F(Injection, GraphicsInjectsTheCornellBoxLikeCompute) {
@@ -266,14 +279,10 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
                     const uint32_t x = bx * k + i, y = by * k + j;
                     const float d = depth.at(x, y)[0];
                     if (d >= 1.0f) continue;
-                    const glm::vec2 uv((float(x - c * size) + 0.5f) / float(size),
-                                       (float(y) + 0.5f) / float(size));
-                    const glm::vec4 w =
-                        u.cascade[c].rsm_inv_view_proj * glm::vec4(uv * 2.0f - 1.0f, d, 1.0f);
                     const float* nn = normal.at(x, y);
                     const float* f = flux.at(x, y);
-                    lpv::RsmTexel t{{glm::vec3(w) / w.w, glm::vec3(nn[0], nn[1], nn[2]),
-                                     glm::vec3(f[0], f[1], f[2])}};
+                    lpv::RsmTexel t{{rsm_texel_position(u, x, y, size, d),
+                                     glm::vec3(nn[0], nn[1], nn[2]), glm::vec3(f[0], f[1], f[2])}};
                     if (translucency) {
                         const float* tr = transmitted.at(x, y);
                         t.transmitted = glm::vec3(tr[0], tr[1], tr[2]);
@@ -517,12 +526,10 @@ std::vector<size_t> vpls_per_cell(samples::Renderer& r) {
             const uint32_t c = x / rsm;
             const float* f = flux.at(x, y);
             const float* nn = normal.at(x, y);
-            const glm::vec2 uv(float(x - c * rsm) + 0.5f + f[3], float(y % rsm) + 0.5f + nn[3]);
-            const glm::vec4 w =
-                u.cascade[c].rsm_inv_view_proj * glm::vec4(uv / float(rsm) * 2.0f - 1.0f, d, 1.0f);
             const float s = cascades[c].cell_size;
             const glm::vec3 q =
-                lpv::shared::vpl_target(glm::vec3(w) / w.w, glm::vec3(nn[0], nn[1], nn[2]), s);
+                lpv::shared::vpl_target(rsm_texel_position(u, x, y, rsm, d, glm::vec2(f[3], nn[3])),
+                                        glm::vec3(nn[0], nn[1], nn[2]), s);
             const glm::ivec3 cell(glm::floor((q - cascades[c].origin) / s));
             if (glm::any(glm::lessThan(cell, glm::ivec3(0))) ||
                 glm::any(glm::greaterThanEqual(cell, glm::ivec3(n)))) {
