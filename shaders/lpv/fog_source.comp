@@ -28,7 +28,7 @@ float sun_visibility(ivec3 t) {
     int rsm = textureSize(rsm_depth, 0).y;  // rendered texels per tile (Settings::rsm_supersample)
     float v = 1.0;
     if (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0))) && clip.z <= 1.0) {
-        ivec2 texel = ivec2(uv * float(rsm)) + ivec2(c * rsm, 0);
+        ivec2 texel = ivec2(uv * float(rsm)) + ivec2(lpv_rsm_tile(c) * rsm, 0);
         v = clip.z <= texel_at(rsm_depth, texel).r ? 1.0 : 0.0;
     }
     return v;

@@ -1,8 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/frame.glsl"
-// Reflective shadow maps of every cascade in one instanced draw: instance c renders cascade c's
-// light view into tile c of one wide texture, clipped to its tile.
+// Reflective shadow maps of every cascade in one instanced draw: instance t renders tile t of
+// one wide texture, clipped to it, in the light view of the cascade that tile serves
+// (lpv::assign_rsm_tiles: cascades with identical views share one tile).
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
@@ -23,13 +24,13 @@ out gl_PerVertex {
 };
 
 void main() {
-    int c = gl_InstanceIndex;
+    int tile = gl_InstanceIndex, c = int(lpv.cascade[tile].rsm.z);
     vec4 clip = lpv.cascade[c].rsm_view_proj * (draw.model * vec4(in_position, 1.0));  // orthographic: w = 1
     gl_ClipDistance[0] = clip.x + 1.0;
     gl_ClipDistance[1] = 1.0 - clip.x;
     gl_ClipDistance[2] = clip.y + 1.0;
     gl_ClipDistance[3] = 1.0 - clip.y;
-    clip.x = (clip.x + 1.0 + 2.0 * float(c)) / float(lpv_cascades()) - 1.0;
+    clip.x = (clip.x + 1.0 + 2.0 * float(tile)) / float(lpv_rsm_tiles()) - 1.0;
     gl_Position = clip;
     v_normal = transpose(inverse(mat3(draw.model))) * in_normal;
     v_uv = in_uv;

@@ -50,11 +50,14 @@ void main() {
     int k = int(size.y) / rsm;
     int c = block.x / rsm;
     int tile = rsm * k;  // rendered texels per tile side
+    // The rendered tile's first column: the cascade's view's, which it may share with another
+    // cascade (lpv::assign_rsm_tiles); the block's own column in it.
+    int tile_x = lpv_rsm_tile(c) * tile;
     mat4 inv = lpv.cascade[c].rsm_inv_view_proj;
     vec3 origin = lpv.cascade[c].origin_cell.xyz;
     float s = lpv.cascade[c].origin_cell.w;
     int n = lpv_n();
-    ivec2 first = block * k;
+    ivec2 first = ivec2(tile_x + (block.x - c * rsm) * k, block.y * k);
     int slots = imageSize(vpl_depth).y / rsm;  // lpv::rsm_vpl_slots
 
     // The block's cells in increasing key order (vpl_cell_key), one scan of its texels per
@@ -71,7 +74,7 @@ void main() {
             ivec2 h = first + ivec2(i, j);
             float d = texel_at(rsm_depth, h, size).r;
             if (d >= 1.0) continue;
-            vec2 uv = (vec2(h.x - c * tile, h.y) + 0.5) / float(tile);
+            vec2 uv = (vec2(h.x - tile_x, h.y) + 0.5) / float(tile);
             vec4 p = inv * vec4(uv * 2.0 - 1.0, d, 1.0);
             vec3 nh = texel_at(rsm_normal, h, size).xyz;
             vec3 q = vpl_target(p.xyz / p.w, nh, s);
@@ -100,7 +103,7 @@ void main() {
                 ivec2 h = first + ivec2(i, j);
                 float d = texel_at(rsm_depth, h, size).r;
                 if (d >= 1.0) continue;
-                vec2 uv = (vec2(h.x - c * tile, h.y) + 0.5) / float(tile);
+                vec2 uv = (vec2(h.x - tile_x, h.y) + 0.5) / float(tile);
                 vec4 p = inv * vec4(uv * 2.0 - 1.0, d, 1.0);
                 vec3 nh = texel_at(rsm_normal, h, size).xyz;
                 vec3 q = vpl_target(p.xyz / p.w, nh, s);

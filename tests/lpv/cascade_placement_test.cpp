@@ -101,9 +101,9 @@ TEST(CascadePlacement, TheRsmViewCoversOnlyTheSceneWhereTheSceneIsSmallerThanThe
     lpv::CascadeGrid moved = g;
     moved.origin += glm::vec3(0.125f, 0.25f, -0.375f);
     const lpv::RsmView w = lpv::rsm_view(moved, sun, 64, 4, box);
-    // Its texels stay where they are (the rows of clip x and y; its depth range is the cube's).
-    EXPECT_EQ(glm::row(w.view_proj, 0), glm::row(v.view_proj, 0));
-    EXPECT_EQ(glm::row(w.view_proj, 1), glm::row(v.view_proj, 1));
+    // Its texels stay where they are; both cubes hold the box, so even its depth range (the
+    // scene's) is the same: the whole view.
+    EXPECT_EQ(w.view_proj, v.view_proj);
     EXPECT_EQ(w.texel_area, v.texel_area);
     // A scene larger than the cube: the cube's footprint, as before.
     const float cube =
@@ -123,6 +123,56 @@ TEST(CascadePlacement, TheRsmViewCoversOnlyTheSceneWhereTheSceneIsSmallerThanThe
         EXPECT_GE(clip.z, 0.0f) << i;
         EXPECT_LE(clip.z, 1.0f) << i;
     }
+}
+
+TEST(CascadePlacement, TheCascadesThatHoldTheWholeSceneShareOneRsmTile) {
+    // Cascades whose cubes hold the whole scene have identical views (the scene's footprint and
+    // depth range), so lpv.rsm renders their tile once; the others keep their own.
+    const glm::vec3 sun = glm::normalize(glm::vec3(-0.3f, -0.9f, 0.2f));
+    const auto tiles_of = [&](const eng::scene::Bounds& scene, float cell, bool share,
+                              lpv::Uniforms& u, bool holds_scene) {
+        const auto grids = lpv::place_cascades(0.5f * (scene.min + scene.max), cell, 4, 32, scene);
+        for (size_t c = 0; c < grids.size(); ++c) {
+            const lpv::RsmView v = lpv::rsm_view(grids[c], sun, 64, 4, scene);
+            u.cascade[c].rsm_view_proj = v.view_proj;
+            u.cascade[c].rsm.x = v.texel_area;
+            // Nothing of the scene nearer the sun is clipped (it may shadow the cube); where
+            // the cubes hold the scene, none of it at all.
+            for (int i = 0; i < 8; ++i) {
+                const glm::vec3 corner =
+                    glm::mix(scene.min, scene.max, glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+                const float z = (v.view_proj * glm::vec4(corner, 1.0f)).z;
+                EXPECT_GE(z, 0.0f) << c << " " << i;
+                if (holds_scene) {
+                    EXPECT_LE(z, 1.0f) << c << " " << i;
+                }
+            }
+        }
+        return lpv::assign_rsm_tiles(u, uint32_t(grids.size()), share);
+    };
+    // A 1 m box: the 4, 8, 16 and 32 m cascades all hold it.
+    const eng::scene::Bounds box{{-0.5f, 0.0f, -1.0f}, {0.5f, 1.0f, 0.0f}};
+    lpv::Uniforms u;
+    ASSERT_EQ(tiles_of(box, 0.125f, true, u, true), 1u);
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(u.cascade[c].rsm.y, 0.0f) << c;
+        EXPECT_EQ(u.cascade[c].rsm.w, 1.0f) << c;
+    }
+    EXPECT_EQ(u.cascade[0].rsm.z, 0.0f);
+    // Not sharing (rsm_supersample 1, whose tiles are the VPL images): a tile each.
+    lpv::Uniforms own;
+    ASSERT_EQ(tiles_of(box, 0.125f, false, own, true), 4u);
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(own.cascade[c].rsm.y, float(c)) << c;
+        EXPECT_EQ(own.cascade[c].rsm.z, float(c)) << c;
+    }
+    // A 40 m scene at 0.5 m cells: the 16 and 32 m cascades see parts of it, the 64 and 128 m
+    // ones all of it, and share the 64 m one's tile.
+    const eng::scene::Bounds yard{{-20.0f, 0.0f, -20.0f}, {20.0f, 10.0f, 20.0f}};
+    lpv::Uniforms w;
+    ASSERT_EQ(tiles_of(yard, 0.5f, true, w, false), 3u);
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(w.cascade[c].rsm.y, float(std::min(c, 2))) << c;
+    for (int t = 0; t < 3; ++t) EXPECT_EQ(w.cascade[t].rsm.z, float(t)) << t;
 }
 
 TEST(CascadePlacement, TheRsmsVplGridStaysPutInLightSpaceAsTheCascadeMoves) {

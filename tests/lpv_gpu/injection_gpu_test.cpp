@@ -90,15 +90,14 @@ void small_frame(samples::Renderer& r, lpv::VolumeFormat format) {
     r.settings.lpv.format = format;
 }
 
-// The world position of texel (x, y) of an image of RSM tiles `tile` texels wide, one per
-// cascade along X (rows beyond `tile` are the VPL images' further slots of the same blocks), at
-// light-view depth d, `offset` texels from the texel's centre (the VPL images' alphas; none in
-// the rendered RSM): as rsm_vpls.comp and lpv/inject_point.glsl reconstruct it.
-glm::vec3 rsm_texel_position(const lpv::Uniforms& u, uint32_t x, uint32_t y, uint32_t tile, float d,
-                             glm::vec2 offset = glm::vec2(0.0f)) {
-    const uint32_t c = x / tile;
-    const glm::vec2 uv =
-        (glm::vec2(float(x - c * tile), float(y % tile)) + 0.5f + offset) / float(tile);
+// The world position of texel (x, y) of cascade c's tile of an image of tiles `tile` texels
+// wide side by side along X (x counted from the tile's first column; rows beyond `tile` are
+// the VPL images' further slots of the same blocks), at light-view depth d, `offset` texels
+// from the texel's centre (the VPL images' alphas; none in the rendered RSM): as rsm_vpls.comp
+// and lpv/inject_point.glsl reconstruct it.
+glm::vec3 rsm_texel_position(const lpv::Uniforms& u, uint32_t c, uint32_t x, uint32_t y,
+                             uint32_t tile, float d, glm::vec2 offset = glm::vec2(0.0f)) {
+    const glm::vec2 uv = (glm::vec2(float(x), float(y % tile)) + 0.5f + offset) / float(tile);
     const glm::vec4 w = u.cascade[c].rsm_inv_view_proj * glm::vec4(uv * 2.0f - 1.0f, d, 1.0f);
     return glm::vec3(w) / w.w;
 }
@@ -264,6 +263,12 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
     const uint32_t vpls = r.settings.lpv.rsm_size, k = lpv::rsm_supersample(r.settings.lpv);
     const uint32_t size = vpls * k;  // rendered texels per tile
     ASSERT_EQ(depth.height, size);
+    // One tile per distinct view (lpv::assign_rsm_tiles): the atrium is smaller than every
+    // cascade, so at k > 1 its four cascades share one.
+    ASSERT_EQ(depth.width, size * uint32_t(u.cascade[0].rsm.w));
+    if (k > 1) {
+        EXPECT_EQ(u.cascade[0].rsm.w, 1.0f);
+    }
     const int slots = int(lpv::rsm_vpl_slots(r.settings.lpv));
     const int n = int(r.settings.lpv.grid);
     std::vector<lpv::ShGrid> cpu;
@@ -276,12 +281,14 @@ TEST_P(RsmReference, ComputeInjectionMatchesTheCpuReferenceOfTheRsmsTexels) {
             std::vector<lpv::RsmTexel> block;
             for (uint32_t j = 0; j < k; ++j) {
                 for (uint32_t i = 0; i < k; ++i) {
-                    const uint32_t x = bx * k + i, y = by * k + j;
+                    // In the rendered tile that cascade c reads (lpv::assign_rsm_tiles).
+                    const uint32_t in_tile = (bx - c * vpls) * k + i, y = by * k + j;
+                    const uint32_t x = uint32_t(u.cascade[c].rsm.y) * size + in_tile;
                     const float d = depth.at(x, y)[0];
                     if (d >= 1.0f) continue;
                     const float* nn = normal.at(x, y);
                     const float* f = flux.at(x, y);
-                    lpv::RsmTexel t{{rsm_texel_position(u, x, y, size, d),
+                    lpv::RsmTexel t{{rsm_texel_position(u, c, in_tile, y, size, d),
                                      glm::vec3(nn[0], nn[1], nn[2]), glm::vec3(f[0], f[1], f[2])}};
                     if (translucency) {
                         const float* tr = transmitted.at(x, y);
@@ -527,9 +534,9 @@ std::vector<size_t> vpls_per_cell(samples::Renderer& r) {
             const float* f = flux.at(x, y);
             const float* nn = normal.at(x, y);
             const float s = cascades[c].cell_size;
-            const glm::vec3 q =
-                lpv::shared::vpl_target(rsm_texel_position(u, x, y, rsm, d, glm::vec2(f[3], nn[3])),
-                                        glm::vec3(nn[0], nn[1], nn[2]), s);
+            const glm::vec3 q = lpv::shared::vpl_target(
+                rsm_texel_position(u, c, x - c * rsm, y, rsm, d, glm::vec2(f[3], nn[3])),
+                glm::vec3(nn[0], nn[1], nn[2]), s);
             const glm::ivec3 cell(glm::floor((q - cascades[c].origin) / s));
             if (glm::any(glm::lessThan(cell, glm::ivec3(0))) ||
                 glm::any(glm::greaterThanEqual(cell, glm::ivec3(n)))) {

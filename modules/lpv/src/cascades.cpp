@@ -106,18 +106,43 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
     glm::vec2 centre = overlap ? (olo + ohi) * 0.5f : (glm::vec2(lo) + glm::vec2(hi)) * 0.5f;
     centre = glm::floor(centre / vpl) * vpl;
     const float half = 0.5f * vpl * float(rsm_size);
-    // Depth: the cube, and every scene caster between it and the sun.
-    slo = glm::min(slo, lo);
-    shi = glm::max(shi, hi);
-    const float z_near = -shi.z - vpl, z_far = -lo.z + vpl;  // a VPL of margin
+    // Depth (distance towards the light's travel is -z): from the scene's nearest point to the
+    // sun, every caster that can shadow the cube, to the nearer of the cube's and the scene's far
+    // ends, with a VPL of margin. Nothing outside the scene is drawn, so a cube reaching beyond
+    // it needs no more; and a cube that holds the scene gets the scene's range, so that the
+    // cascades holding the whole scene get identical views and share one rendered tile
+    // (assign_rsm_tiles).
+    const float z_near = -shi.z - vpl;
+    const float z_far = std::max(std::min(-lo.z, -slo.z) + vpl, z_near + 2.0f * vpl);
     const glm::mat4 proj = glm::orthoRH_ZO(centre.x - half, centre.x + half, centre.y - half,
-                                           centre.y + half, std::min(z_near, -hi.z), z_far);
+                                           centre.y + half, z_near, z_far);
     RsmView v;
     v.view_proj = proj * view;
     v.inv_view_proj = glm::inverse(v.view_proj);
     const float rsm_texel = 2.0f * half / float(rsm_size * supersample);
     v.texel_area = rsm_texel * rsm_texel;
     return v;
+}
+
+uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share) {
+    if (cascades > uint32_t(kMaxCascades)) {
+        eng::fail("assign_rsm_tiles: {} cascades, at most {}", cascades, kMaxCascades);
+    }
+    uint32_t tiles = 0;
+    for (uint32_t c = 0; c < cascades; ++c) {
+        uint32_t tile = tiles;
+        for (uint32_t e = 0; share && e < c; ++e) {
+            // Bit-identical views render bit-identical tiles (the texel area follows the view).
+            if (u.cascade[e].rsm_view_proj == u.cascade[c].rsm_view_proj) {
+                tile = uint32_t(u.cascade[e].rsm.y);
+                break;
+            }
+        }
+        if (tile == tiles) u.cascade[tiles++].rsm.z = float(c);
+        u.cascade[c].rsm.y = float(tile);
+    }
+    for (uint32_t c = 0; c < cascades; ++c) u.cascade[c].rsm.w = float(tiles);
+    return tiles;
 }
 
 std::vector<glm::vec3> sky_directions() {

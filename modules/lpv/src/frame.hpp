@@ -2,6 +2,8 @@
 // Internal to the LPV module: what one frame's nodes read at record time, captured by value when
 // they are set up (LpvModule::add / set_frame), so that a later frame's inputs never reach an
 // earlier frame's graph.
+#include <algorithm>
+
 #include "engine/vk/resources.hpp"
 #include "lpv/emitters.hpp"
 #include "lpv/lpv_module.hpp"
@@ -49,6 +51,8 @@ struct Frame {
     }
     // "float." or "int.": the atomics of compute injection, voxelization and scatter.
     const char* atomics_kind() const { return float_atomics ? "float." : "int."; }
+    // The tiles lpv.rsm renders (assign_rsm_tiles), each rsm_render_size texels wide.
+    uint32_t rsm_tiles() const { return std::max(1u, uint32_t(uniforms.cascade[0].rsm.w)); }
     // The injection's points: one per VPL texel (two with translucency), then the emitters'
     // points of every cascade (lpv/inject_point.glsl, lpv_inject_points).
     uint32_t inject_points() const {

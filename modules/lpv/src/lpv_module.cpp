@@ -348,8 +348,9 @@ namespace {
 // The frame restricted to some of its cascades, for a build that keeps the others: the same
 // settings and uniforms (the fixed-point scale included, so that a cascade built alone holds the
 // numbers it holds when built with the rest), its cascades renumbered in the given order. A
-// cascade's light depends on nothing but its own placement: each has its own RSM tile,
-// voxelization and volume, and no propagation crosses from one into another.
+// cascade's light depends on nothing but its own placement: each has its own RSM view (a tile
+// rendered for it, or one it shares with a cascade of the same view), voxelization and volume,
+// and no propagation crosses from one into another.
 std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<uint32_t>& which) {
     auto s = std::make_shared<Frame>(f);
     s->settings.cascades = uint32_t(which.size());
@@ -368,6 +369,10 @@ std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<ui
         set_emitter_range(s->uniforms, uint32_t(j), glm::uvec2(0u));
     }
     s->uniforms.emission.x = float(emitter_points);
+    // The subset's own tiles: the shared ones may have been another cascade's.
+    if (f.geometry) {
+        assign_rsm_tiles(s->uniforms, uint32_t(which.size()), rsm_supersample(f.settings) > 1);
+    }
     s->uniforms.dims.y = s->sky.dims.y = uint32_t(which.size());
     return s;
 }
@@ -644,6 +649,9 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
             max_area =
                 std::max(max_area, view.texel_area * texels * texels / (g.cell_size * g.cell_size));
         }
+    }
+    if (f->geometry) {
+        assign_rsm_tiles(u, uint32_t(f->cascades.size()), rsm_supersample(settings) > 1);
     }
     uint32_t flags = 0;
     if (settings.occlusion) flags |= kFlagOcclusion;

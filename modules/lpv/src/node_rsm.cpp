@@ -30,7 +30,8 @@ using eng::rg::Usage;
 void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const std::string node = f->names("rsm");
     if (!f->geometry) eng::fail("{} needs geometry (FrameInputs::scene or ::geometry)", node);
-    const uint32_t size = rsm_render_size(f->settings), count = f->settings.cascades;
+    // One tile per distinct view: cascades that share a view share its tile (assign_rsm_tiles).
+    const uint32_t size = rsm_render_size(f->settings), tiles = f->rsm_tiles();
 
     struct White {
         ImageHandle image;
@@ -58,7 +59,7 @@ void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
         node,
         [&](eng::rg::NodeBuilder& b, Data& d) {
             const auto info = [&](VkFormat format) {
-                return ImageInfo::image_2d(format, size * count, size);
+                return ImageInfo::image_2d(format, size * tiles, size);
             };
             d.white = b.read(white.image);
             d.flux = b.color(b.create_image(f->names.rsm_flux, info(VK_FORMAT_R16G16B16A16_SFLOAT)),
@@ -74,13 +75,13 @@ void LpvModule::add_rsm(eng::rg::RenderGraph& graph, const FramePtr& f) {
             d.depth = b.depth(b.create_image(f->names.rsm_depth, info(VK_FORMAT_D32_SFLOAT)),
                               Attachment::cleared_depth(1.0f));
         },
-        [this, f, count, node, translucency](const Data& d, eng::rg::NodeContext& ctx) {
+        [this, f, tiles, node, translucency](const Data& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/rsm.vert";
             desc.fragment = translucency ? "lpv/rsm.translucency.frag" : "lpv/rsm.frag";
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
-            ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, count, true);
+            ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, tiles, true);
             pass.set_white(d.white, point_.handle());
             f->geometry->draw(pass);
         });

@@ -19,7 +19,9 @@ struct LpvCascade {
     vec4 origin_cell;        // xyz: world min corner, w: cell size
     mat4 rsm_view_proj;
     mat4 rsm_inv_view_proj;
-    vec4 rsm;                // x: rendered RSM texel area (m^2 perpendicular to the light)
+    vec4 rsm;                // x: rendered RSM texel area (m^2 perpendicular to the light),
+                             // y: the RSM tile the cascade reads, z (element t): the cascade
+                             // whose view tile t renders, w: the tile count (assign_rsm_tiles)
 };
 
 layout(std140, binding = 0) uniform LpvFrame {
@@ -49,6 +51,10 @@ int lpv_propagation_mode() {
     return (lpv.dims.w & LPV_FLAG_PENCIL) != 0u ? 1 : 0;
 }
 int lpv_cascades() { return int(lpv.dims.y); }
+// The tile of lpv.rsm's images that cascade c reads, and how many tiles they hold
+// (lpv::assign_rsm_tiles: cascades with one view share one).
+int lpv_rsm_tile(int c) { return int(lpv.cascade[c].rsm.y); }
+int lpv_rsm_tiles() { return int(lpv.cascade[0].rsm.w); }
 bool lpv_inside(ivec3 cell) { return all(greaterThanEqual(cell, ivec3(0))) && all(lessThan(cell, ivec3(lpv_n()))); }
 ivec3 lpv_texel(int c, ivec3 cell) { return ivec3(c * lpv_n() + cell.x, cell.y, cell.z); }
 int lpv_index(int c, ivec3 cell) {

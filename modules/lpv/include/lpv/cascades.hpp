@@ -55,13 +55,24 @@ struct RsmView {
 };
 
 // `light_direction`: direction of travel. The view covers what the cascade's cube holds of the
-// scene (the cube's footprint in the light's view, or the scene's where that is smaller) and the
-// scene's depth range along the light (casters outside the cube still shadow it), `rsm_size`
+// scene (the cube's footprint in the light's view, or the scene's where that is smaller) and, in
+// depth along the light, the scene from its nearest point to the sun (casters outside the cube
+// still shadow it) to the cube's or the scene's far end, whichever is nearer, `rsm_size`
 // VPLs across, each `supersample` rendered texels wide (Settings::rsm_supersample). Its size
 // depends on the light's direction alone, and its VPL grid is fixed in light space: the view
 // moves by whole VPLs as the cascade moves.
 RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
                  uint32_t supersample, const eng::scene::Bounds& scene);
+
+// The RSM's rendered tiles for a frame's first `cascades` cascades, from their views in `u`
+// (rsm_view): a cascade whose view is an earlier one's, as every cascade that holds the whole
+// scene's footprint has, reads that cascade's tile instead of rendering one of its own (the
+// atrium's four cascades render one tile). Sets every cascade's rsm.y (the tile it reads) and
+// rsm.w (the tile count), and for each tile t, cascade[t].rsm.z (the cascade whose view tile t
+// renders); returns the tile count. Tiles sit side by side along X in lpv.rsm's images, each
+// rsm_render_size texels wide. `share` false, for Settings::rsm_supersample 1, where the
+// rendered tiles are the injection's VPL images, one per cascade: a tile per cascade.
+uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share);
 
 // The directions towards the sky that the sky light looks along: kSkyDirections of equal solid
 // angle (2 pi / kSkyDirections) over the upper hemisphere (+Y), spread by the golden angle in

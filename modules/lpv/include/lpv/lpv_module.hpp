@@ -2,7 +2,7 @@
 // The Light Propagation Volumes module. Its nodes and their contract (blackboard names, for the
 // default instance "lpv"; another instance's names start with its own name, see Names):
 //
-//   lpv.rsm              (graphics, instanced per cascade)     -> lpv.rsm.flux/normal/depth
+//   lpv.rsm              (graphics, instanced per RSM tile)    -> lpv.rsm.flux/normal/depth
 //                        the frame's geometry                  (+ lpv.rsm.transmitted with
 //                                                              Settings::translucency)
 //   lpv.voxelize         (transfer, graphics instanced per cascade and axis, compute)
@@ -78,7 +78,8 @@ inline constexpr float kMaxSkyRadiance = eng::scene::kMaxIrradiance / 3.14159265
 struct Names {
     explicit Names(std::string_view instance = kDefaultInstance);
     std::string instance;
-    // The RSM as rendered (rsm_render_size texels per cascade): flux, normal, depth.
+    // The RSM as rendered (rsm_render_size texels per tile, a tile per distinct cascade view:
+    // lpv::assign_rsm_tiles): flux, normal, depth.
     std::string rsm_flux, rsm_normal, rsm_depth;
     std::string rsm_transmitted;  // what translucent sheets pass (Settings::translucency)
     // The VPLs the injection reads, rsm_size per axis per cascade in rsm_vpl_slots rows of

@@ -17,7 +17,9 @@ struct CascadeUniform {
     glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size
     glm::mat4 rsm_view_proj{1.0f};
     glm::mat4 rsm_inv_view_proj{1.0f};
-    glm::vec4 rsm{0.0f};  // x: rendered RSM texel area (m^2)
+    // x: rendered RSM texel area (m^2); y: the RSM tile this cascade reads; z (element t, for
+    // t < tiles): the cascade whose view tile t renders; w: the tile count (assign_rsm_tiles)
+    glm::vec4 rsm{0.0f};
 };
 
 struct Uniforms {
