@@ -60,7 +60,7 @@ void main() {
     CellFaces k = cell_faces(c, cell, occlusion);
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
-        if (!lpv_inside(dst)) continue;
+        if (!lpv_propagates(c, dst)) continue;
         LpvCell o = scatter_to(k, nb, s);
         if (!cell_is_dark(o)) emit(lpv_texel(c, dst), o);
     }

@@ -25,5 +25,6 @@ void main() {
         for (int k = 0; k < LPV_CELL_FLOATS; ++k) sum[k] += slots[s + k * cells];
     }
     int d = lpv_index(c, cell) * LPV_CELL_FLOATS;
-    for (int k = 0; k < LPV_CELL_FLOATS; ++k) next[d + k] = sum[k];
+    bool kept = lpv_propagates(c, cell);  // nothing outside the propagation box
+    for (int k = 0; k < LPV_CELL_FLOATS; ++k) next[d + k] = kept ? sum[k] : 0.0;
 }

@@ -175,6 +175,39 @@ TEST(CascadePlacement, TheCascadesThatHoldTheWholeSceneShareOneRsmTile) {
     for (int t = 0; t < 3; ++t) EXPECT_EQ(w.cascade[t].rsm.z, float(t)) << t;
 }
 
+TEST(CascadePlacement, LightPropagatesWithinACellOfTheScenesBounds) {
+    // A 32^3 grid of 1 m cells at the origin and a scene from (4.5, 0, 10.2) to (12, 3.99, 40):
+    // the cells it touches, and one more on each side, clamped to the grid.
+    const lpv::CascadeGrid g{glm::vec3(0.0f), 1.0f, 32};
+    const eng::scene::Bounds scene{{4.5f, 0.0f, 10.2f}, {12.0f, 3.99f, 40.0f}};
+    const lpv::PropagationBox box = lpv::propagation_box(g, scene);
+    EXPECT_EQ(box.first, glm::ivec3(3, 0, 9));
+    EXPECT_EQ(box.last, glm::ivec3(13, 4, 31));
+    // A scene wider than the grid: the whole grid.
+    const lpv::PropagationBox all = lpv::propagation_box(g, kScene);
+    EXPECT_EQ(all.first, glm::ivec3(0));
+    EXPECT_EQ(all.last, glm::ivec3(31));
+    // A scene the grid misses: nothing (first beyond last on that axis).
+    const eng::scene::Bounds far{{40.0f, 0.0f, 0.0f}, {50.0f, 1.0f, 1.0f}};
+    const lpv::PropagationBox none = lpv::propagation_box(g, far);
+    EXPECT_GT(none.first.x, none.last.x);
+    // Every point of the scene, moved half a cell along any normal, has its trilinear cells
+    // (those whose centres are within a cell of it) in the box: what the resolve reads.
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner =
+            glm::mix(scene.min, scene.max, glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+        for (const float out : {-0.5f, 0.5f}) {
+            const glm::vec3 q = corner + glm::vec3(out) * g.cell_size;
+            const glm::ivec3 lo(glm::floor((q - g.origin) / g.cell_size - 0.5f));
+            for (int a = 0; a < 3; ++a) {
+                if (lo[a] + 1 < 0 || lo[a] > 31) continue;  // beyond the grid: clamped reads
+                EXPECT_GE(std::max(lo[a], 0), box.first[a]) << i << " " << a;
+                EXPECT_LE(std::min(lo[a] + 1, 31), box.last[a]) << i << " " << a;
+            }
+        }
+    }
+}
+
 TEST(CascadePlacement, TheRsmsVplGridStaysPutInLightSpaceAsTheCascadeMoves) {
     // A cascade that moves by whole cells must see the same VPL grid in light space, or every
     // move changes which VPL texels a sunlit area's edges fall in, and so its flux and where it

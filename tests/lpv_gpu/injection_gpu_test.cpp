@@ -21,7 +21,9 @@
 
 #include "engine/scene/builtin.hpp"
 #include "gpu_fixture.hpp"
+#include "lpv/cascades.hpp"
 #include "lpv/cpu_reference.hpp"
+#include "lpv_gpu_util.hpp"
 #include "samples/renderer.hpp"
 
 namespace eng::test {
@@ -513,6 +515,96 @@ TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
         EXPECT_LT(error, 1e-4) << variant;
     }
 }
+
+// Cascade c of a volume of `count` cascades side by side along X, as one n^3 cascade.
+std::vector<glm::vec4> cascade_of(const std::vector<glm::vec4>& all, int n, int count, int c) {
+    std::vector<glm::vec4> out(size_t(n) * size_t(n) * size_t(n));
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                out[size_t(x + n * (y + n * z))] =
+                    all[size_t(c * n + x) + size_t(n) * size_t(count) * size_t(y + n * z)];
+    return out;
+}
+
+class PropagationBox : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(PropagationBox, LightStaysWithinACellOfTheScenesBoundsAsInTheCpuReference) {
+    // The atrium is smaller than each of its cascades: light propagates only in the cells within
+    // a cell of its bounds (lpv::propagation_box). Each variant's accumulated light must be the
+    // CPU reference's, propagated from the frame's own injected light and GV in that box, and
+    // nothing beyond it, though light reaches the box's edge (so the test is not vacuous).
+    const scene::Scene atrium = scene::atrium();
+    samples::Renderer r(context(), atrium);
+    small_frame(r, lpv::VolumeFormat::Float32);
+    r.settings.lpv.propagations = 4;  // enough to reach past the box's one-cell margin
+    r.settings.lpv.propagator = lpv::parse_propagator(GetParam());
+    std::vector<std::string> capture = kSh;
+    capture.push_back(kGv);
+    capture.insert(capture.end(), kAccum.begin(), kAccum.end());
+    r.render(atrium.cameras[0], atrium.lights[0], capture);
+    Frame f;
+    for (int ch = 0; ch < 4; ++ch) {
+        f.sh[ch] = cells(r.readback(kSh[size_t(ch)]));
+        f.accum[ch] = cells(r.readback(kAccum[size_t(ch)]));
+    }
+    f.gv = cells(r.readback(kGv));
+    const auto& cascades = r.lpv().cascades();
+    const lpv::Uniforms& u = r.lpv().uniforms();
+    const int n = int(r.settings.lpv.grid), count = int(cascades.size());
+    size_t boxed = 0;
+    for (int c = 0; c < count; ++c) {
+        const lpv::PropagationBox box = lpv::propagation_box(cascades[size_t(c)], atrium.bounds());
+        EXPECT_EQ(glm::ivec3(u.cascade[c].box_min), box.first) << c;
+        EXPECT_EQ(glm::ivec3(u.cascade[c].box_max), box.last) << c;
+        boxed += glm::any(glm::greaterThan(box.first, glm::ivec3(0))) ||
+                 glm::any(glm::lessThan(box.last, glm::ivec3(n - 1)));
+        lpv::ShGrid injected(n, cascades[size_t(c)].cell_size, cascades[size_t(c)].origin);
+        lpv::ShGrid gpu = injected;
+        lpv::GvGrid gv(n, injected.cell_size, injected.origin);
+        gv.coverage = cascade_of(f.gv, n, count, c);
+        for (int ch = 0; ch < 4; ++ch) {
+            *injected.channels()[size_t(ch)] = cascade_of(f.sh[ch], n, count, c);
+            *gpu.channels()[size_t(ch)] = cascade_of(f.accum[ch], n, count, c);
+        }
+        injected.box_min = box.first;
+        injected.box_max = box.last;
+        const lpv::ShGrid cpu = lpv::propagate(injected, gv, 4, true);
+        const double error = coefficient_error(gpu, cpu, 1e-6 * largest_coefficient(cpu), 1e-4);
+        std::printf("%s, cascade %d: box (%d %d %d)..(%d %d %d) of %d^3, error %.3g\n",
+                    GetParam().c_str(), c, box.first.x, box.first.y, box.first.z, box.last.x,
+                    box.last.y, box.last.z, n, error);
+        EXPECT_LE(error, 1.0) << GetParam() << " cascade " << c;
+        // Light in the box's outer cells, none beyond them.
+        size_t edge = 0, beyond = 0;
+        for (int z = 0; z < n; ++z)
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const glm::ivec3 cell(x, y, z);
+                    const bool lit = gpu.r[gpu.index(cell)] != glm::vec4(0.0f);
+                    if (!injected.propagates(cell)) {
+                        beyond += lit;
+                    } else if (glm::any(glm::equal(cell, box.first)) ||
+                               glm::any(glm::equal(cell, box.last))) {
+                        edge += lit;
+                    }
+                }
+        EXPECT_EQ(beyond, 0u) << GetParam() << " cascade " << c;
+        EXPECT_GT(edge, 0u) << GetParam() << " cascade " << c
+                            << ": no light reached the box's edge";
+    }
+    EXPECT_EQ(boxed, size_t(count)) << "every cascade holds the atrium with cells to spare";
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, PropagationBox,
+                         ::testing::Values("compute-gather", "compute-scatter",
+                                           "compute-scatter-slots", "graphics-gather",
+                                           "graphics-scatter"),
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                             std::string name = param.param;
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
 
 // How many VPLs land in each cell of the volumes (width n x cascades, the cascades side by
 // side along X), the VPL images decoded as the injection decodes them (lpv/inject_point.glsl:

@@ -124,6 +124,20 @@ RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t
     return v;
 }
 
+PropagationBox propagation_box(const CascadeGrid& cascade, const eng::scene::Bounds& scene) {
+    const int n = int(cascade.n);
+    const auto cell_of = [&](const glm::vec3& p) {
+        // In doubles: a far scene's coordinates over a small cell stay exact enough to floor.
+        const glm::dvec3 q =
+            (glm::dvec3(p) - glm::dvec3(cascade.origin)) / double(cascade.cell_size);
+        return glm::clamp(glm::floor(q), glm::dvec3(-2.0), glm::dvec3(double(n) + 1.0));
+    };
+    PropagationBox box;
+    box.first = glm::max(glm::ivec3(cell_of(scene.min)) - 1, glm::ivec3(0));
+    box.last = glm::min(glm::ivec3(cell_of(scene.max)) + 1, glm::ivec3(n - 1));
+    return box;
+}
+
 uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share) {
     if (cascades > uint32_t(kMaxCascades)) {
         eng::fail("assign_rsm_tiles: {} cascades, at most {}", cascades, kMaxCascades);

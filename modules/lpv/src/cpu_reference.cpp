@@ -37,6 +37,8 @@ void reset_like(const ShGrid& src, ShGrid& dst, const char* what) {
     } else {
         dst.clear();
     }
+    dst.box_min = src.box_min;
+    dst.box_max = src.box_max;
 }
 
 LpvCell cell_at(const ShGrid& grid, std::size_t index) {
@@ -181,10 +183,11 @@ void propagate_step(const ShGrid& src, const GvGrid& gv, ShGrid& dst, Propagatio
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
                 const glm::ivec3 cell(i, j, k);
+                if (!src.propagates(cell)) continue;
                 LpvCell sum{};
                 for (int nb = 0; nb < shared::LPV_NEIGHBOUR_COUNT; ++nb) {
                     const glm::ivec3 source = cell - shared::neighbour_offset(nb);
-                    if (!src.contains(source)) continue;
+                    if (!src.propagates(source)) continue;
                     const LpvCell s = cell_at(src, src.index(source));
                     if (dark(s)) continue;
                     add_scaled(sum,
@@ -211,7 +214,7 @@ void propagate_step_scatter(const ShGrid& src, const GvGrid& gv, ShGrid& dst,
                 if (dark(s)) continue;
                 for (int nb = 0; nb < shared::LPV_NEIGHBOUR_COUNT; ++nb) {
                     const glm::ivec3 cell = source + shared::neighbour_offset(nb);
-                    if (!src.contains(cell)) continue;
+                    if (!src.propagates(cell)) continue;
                     add(dst, dst.index(cell),
                         shared::propagate_neighbour(nb, s, face_visibility(gv, cell, nb),
                                                     int(mode)));

@@ -638,6 +638,12 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
         const CascadeGrid& g = f->cascades[c];
         CascadeUniform& cu = u.cascade[c];
         cu.origin_cell = glm::vec4(g.origin, g.cell_size);
+        // Light propagates within a cell of the scene's bounds (propagation_box). With fog the
+        // whole cascade: the march lights the air beyond the scene with what leaves it.
+        PropagationBox box{glm::ivec3(0), glm::ivec3(int(g.n) - 1)};
+        if (f->geometry && !(settings.fog > 0.0f)) box = propagation_box(g, bounds);
+        cu.box_min = glm::ivec4(box.first, 0);
+        cu.box_max = glm::ivec4(box.last, 0);
         if (f->geometry) {
             const RsmView view =
                 rsm_view(g, travel, settings.rsm_size, rsm_supersample(settings), bounds);

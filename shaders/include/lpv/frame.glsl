@@ -22,6 +22,8 @@ struct LpvCascade {
     vec4 rsm;                // x: rendered RSM texel area (m^2 perpendicular to the light),
                              // y: the RSM tile the cascade reads, z (element t): the cascade
                              // whose view tile t renders, w: the tile count (assign_rsm_tiles)
+    ivec4 box_min;           // xyz: the first and last cells light propagates in, per axis
+    ivec4 box_max;           // (lpv::propagation_box)
 };
 
 layout(std140, binding = 0) uniform LpvFrame {
@@ -56,6 +58,12 @@ int lpv_cascades() { return int(lpv.dims.y); }
 int lpv_rsm_tile(int c) { return int(lpv.cascade[c].rsm.y); }
 int lpv_rsm_tiles() { return int(lpv.cascade[0].rsm.w); }
 bool lpv_inside(ivec3 cell) { return all(greaterThanEqual(cell, ivec3(0))) && all(lessThan(cell, ivec3(lpv_n()))); }
+// Whether light propagates in cell `cell` of cascade c: inside the cascade and within a cell of
+// the scene's bounds (lpv::propagation_box; light that leaves the scene's box never comes back).
+bool lpv_propagates(int c, ivec3 cell) {
+    return all(greaterThanEqual(cell, lpv.cascade[c].box_min.xyz)) &&
+           all(lessThanEqual(cell, lpv.cascade[c].box_max.xyz));
+}
 ivec3 lpv_texel(int c, ivec3 cell) { return ivec3(c * lpv_n() + cell.x, cell.y, cell.z); }
 int lpv_index(int c, ivec3 cell) {
     int n = lpv_n();

@@ -184,7 +184,7 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
     o.m = vec4(0.0);
     for (int i = 0; i < LPV_NEIGHBOUR_COUNT; ++i) {
         ivec3 source = cell - neighbour_offset(i);
-        if (!lpv_inside(source)) continue;
+        if (!lpv_propagates(c, source)) continue;
         LpvCell s = src_load(lpv_texel(c, source));
         if (cell_is_dark(s)) continue;  // early iterations: most of the volume is dark
         vec3 sent =
@@ -192,6 +192,12 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
         o.m += mask_carry(s.m, luminance_of(sent));
     }
     expand(a, mode, o);
+    // Nothing outside the propagation box (a select, not a branch: llvmpipe would run both).
+    bool kept = lpv_propagates(c, cell);
+    o.r = kept ? o.r : vec4(0.0);
+    o.g = kept ? o.g : vec4(0.0);
+    o.b = kept ? o.b : vec4(0.0);
+    o.m = kept ? o.m : vec4(0.0);
     return o;
 }
 #endif

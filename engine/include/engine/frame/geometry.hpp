@@ -73,7 +73,7 @@ public:
 
 // The geometry of a frame: a function that draws all of it into a pass (called once per pass that
 // needs it), and the world-space bounds of what it draws (the GI places its reflective shadow maps
-// and, by default, sizes its cells from them).
+// and propagates its light within them and, by default, sizes its cells from them).
 struct Geometry {
     std::function<void(GeometryPass&)> draw;
     scene::Bounds bounds;

@@ -64,6 +64,18 @@ struct RsmView {
 RsmView rsm_view(const CascadeGrid& cascade, glm::vec3 light_direction, uint32_t rsm_size,
                  uint32_t supersample, const eng::scene::Bounds& scene);
 
+// The cells of `cascade` that light propagates in: those within a cell of the scene's bounds,
+// the first and the last of each axis (empty, first > last, where the cascade misses the
+// scene). Light that leaves the scene's box never lights it again: a ray leaving a convex box
+// never re-enters it. What the 2-band lobes would carry back from beyond it is their spread,
+// not light, and beyond the box there is nothing to resolve: a surface point's trilinear read,
+// half a cell in front of it, reaches the cells within a cell of the bounds and no farther.
+// In a scene smaller than its cascades (a room, a courtyard) most cells lie beyond it.
+struct PropagationBox {
+    glm::ivec3 first{0}, last{-1};
+};
+PropagationBox propagation_box(const CascadeGrid& cascade, const eng::scene::Bounds& scene);
+
 // The RSM's rendered tiles for a frame's first `cascades` cascades, from their views in `u`
 // (rsm_view): a cascade whose view is an earlier one's, as every cascade that holds the whole
 // scene's footprint has, reads that cascade's tile instead of rendering one of its own (the

@@ -59,6 +59,10 @@ struct GridShape {
 
 struct ShGrid : GridShape {
     std::vector<glm::vec4> r, g, b, m;
+    // The cells light propagates in, the first and the last of each axis (lpv::propagation_box:
+    // those within a cell of the scene's bounds); the whole grid unless set. Propagation keeps
+    // nothing outside it.
+    glm::ivec3 box_min{0}, box_max{-1};
 
     ShGrid() = default;
     ShGrid(int size, float cell, glm::vec3 min_corner) {
@@ -66,7 +70,13 @@ struct ShGrid : GridShape {
         n = size;
         cell_size = cell;
         origin = min_corner;
+        box_max = glm::ivec3(n - 1);
         clear();
+    }
+
+    [[nodiscard]] bool propagates(glm::ivec3 c) const {
+        return glm::all(glm::greaterThanEqual(c, box_min)) &&
+               glm::all(glm::lessThanEqual(c, box_max));
     }
 
     [[nodiscard]] glm::vec3 cell_centre(glm::ivec3 c) const {

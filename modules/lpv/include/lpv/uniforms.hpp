@@ -20,6 +20,10 @@ struct CascadeUniform {
     // x: rendered RSM texel area (m^2); y: the RSM tile this cascade reads; z (element t, for
     // t < tiles): the cascade whose view tile t renders; w: the tile count (assign_rsm_tiles)
     glm::vec4 rsm{0.0f};
+    // The cells light propagates in, xyz: the first and the last (inclusive) of each axis
+    // (propagation_box): those within a cell of the scene's bounds.
+    glm::ivec4 box_min{0};
+    glm::ivec4 box_max{0};
 };
 
 struct Uniforms {
@@ -56,8 +60,8 @@ inline void set_emitter_range(Uniforms& u, uint32_t c, glm::uvec2 range) {
         v.w = range.y;
     }
 }
-static_assert(sizeof(CascadeUniform) == 160);
-static_assert(sizeof(Uniforms) == 160 * kMaxCascades + 16 * 4 + 64 + 16 * 5 + 8 * kMaxCascades);
+static_assert(sizeof(CascadeUniform) == 192);
+static_assert(sizeof(Uniforms) == 192 * kMaxCascades + 16 * 4 + 64 + 16 * 5 + 8 * kMaxCascades);
 
 // The sky light's views and constants (shaders/include/lpv/sky.glsl, std140).
 inline constexpr int kSkyDirections = 32;
