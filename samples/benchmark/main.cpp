@@ -161,6 +161,15 @@ struct Bench {
         }
         return out;
     }
+    // The LPV uniforms of one frame rendered with `s` (where its cascades and their
+    // propagation boxes lie).
+    lpv::Uniforms frame_uniforms(const samples::RenderSettings& s) {
+        renderer.settings = s;
+        renderer.render(
+            scene.cameras.empty() ? eng::scene::default_camera(scene.bounds()) : scene.cameras[0],
+            scene.lights.empty() ? eng::scene::DirectionalLight{} : scene.lights[0]);
+        return renderer.lpv().uniforms();
+    }
     std::vector<std::string> unavailable;  // of the last measure()'s configurations
     std::map<std::string, Summary> measure(const samples::RenderSettings& s) {
         return measure(std::vector{s})[0];
@@ -408,6 +417,25 @@ int run(const Options& o) {
     results["derived"] = jd;
 
     // --- Roofline -------------------------------------------------------------------------
+    // The cells a fully lit iteration runs at 32^3: those of the 8 x 8 x 1 tiles (lpv/tiles.glsl)
+    // that hold cells of a cascade's propagation box (lpv::propagation_box: within a cell of the
+    // scene's bounds; the atrium's are 6 % of its cascades' cells, their tiles 13 %), every
+    // lane of a tile counted, as it runs, masked or not. Before the box, every cell of the
+    // cascades (32^3 x 4), which is what an iteration ran once the light had filled them.
+    samples::RenderSettings at32 = bench.base;
+    at32.lpv.grid = 32;
+    const lpv::Uniforms at32_uniforms = bench.frame_uniforms(at32);
+    double cells32 = 0.0, boxed32 = 0.0;
+    for (uint32_t c = 0; c < cascades; ++c) {
+        const glm::ivec3 first(at32_uniforms.cascade[c].box_min),
+            last(at32_uniforms.cascade[c].box_max);
+        if (glm::any(glm::lessThan(last, first))) continue;
+        const glm::ivec3 size = last - first + 1;
+        boxed32 += double(size.x) * size.y * size.z;
+        // Tile columns and rows: cascade c's cells sit at c * 32 + x along X (32 = 4 tiles).
+        const int columns = last.x / 8 - first.x / 8 + 1, rows = last.y / 8 - first.y / 8 + 1;
+        cells32 += 64.0 * columns * rows * size.z;
+    }
     const bench::DeviceLimits second_probe = probe();
     bench::DeviceLimits limits = second_probe;
     limits.compute_copy_gbps = std::max(first_probe.compute_copy_gbps, limits.compute_copy_gbps);
@@ -417,10 +445,13 @@ int run(const Options& o) {
         fmt::format(
             "Roofline: compute copy {:.1f} GB/s, transfer copy {:.1f} GB/s, FMA {:.1f} GFLOP/s",
             limits.compute_copy_gbps, limits.transfer_copy_gbps, limits.alu_gflops),
-        {"variant", "bytes/cell-iter (min)", "flops/cell-iter", "bound", "roofline ms/iter (32³×4)",
+        {"variant", "bytes/cell-iter (min)", "flops/cell-iter", "bound",
+         fmt::format("roofline ms/iter ({:.0f} cells: the box's tiles)", cells32),
          "measured ms/iter", "achieved"},
         {}};
-    json jr{{"compute_copy_gbps", limits.compute_copy_gbps},
+    json jr{{"cells_run_per_iteration", cells32},
+            {"cells_in_the_boxes", boxed32},
+            {"compute_copy_gbps", limits.compute_copy_gbps},
             {"transfer_copy_gbps", limits.transfer_copy_gbps},
             {"alu_gflops", limits.alu_gflops},
             {"probe_bytes", limits.bytes},
@@ -431,7 +462,6 @@ int run(const Options& o) {
               {{"compute_copy_gbps", second_probe.compute_copy_gbps},
                {"transfer_copy_gbps", second_probe.transfer_copy_gbps},
                {"alu_gflops", second_probe.alu_gflops}}}}};
-    const double cells32 = 32.0 * 32 * 32 * cascades;
     for (size_t vi = 0; vi < kColumns.size(); ++vi) {
         const auto model = pass_model(kColumns[vi]);
         // The best bandwidth either copy reached is what the memory system can do.

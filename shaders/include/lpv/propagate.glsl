@@ -182,9 +182,12 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
     Received a = nothing_received();
     LpvCell o;
     o.m = vec4(0.0);
+    // The cascade's propagation box, read once (lpv_propagates per source would gather it
+    // from the uniforms lane by lane on llvmpipe each time: 0.96x of the gather's time).
+    ivec3 box_min = lpv.cascade[c].box_min.xyz, box_max = lpv.cascade[c].box_max.xyz;
     for (int i = 0; i < LPV_NEIGHBOUR_COUNT; ++i) {
         ivec3 source = cell - neighbour_offset(i);
-        if (!lpv_propagates(c, source)) continue;
+        if (any(lessThan(source, box_min)) || any(greaterThan(source, box_max))) continue;
         LpvCell s = src_load(lpv_texel(c, source));
         if (cell_is_dark(s)) continue;  // early iterations: most of the volume is dark
         vec3 sent =
@@ -193,7 +196,7 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
     }
     expand(a, mode, o);
     // Nothing outside the propagation box (a select, not a branch: llvmpipe would run both).
-    bool kept = lpv_propagates(c, cell);
+    bool kept = all(greaterThanEqual(cell, box_min)) && all(lessThanEqual(cell, box_max));
     o.r = kept ? o.r : vec4(0.0);
     o.g = kept ? o.g : vec4(0.0);
     o.b = kept ? o.b : vec4(0.0);
