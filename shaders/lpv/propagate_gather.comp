@@ -61,7 +61,6 @@ void main() {
     uvec3 tile;
     ivec3 t;
     if (!lpv_listed_texel(dispatch[push.iteration].w, tile, t)) return;
-    if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
 #ifdef LPV_FIRST_ITERATION
     const bool first = true;
 #else

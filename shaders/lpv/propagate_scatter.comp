@@ -54,7 +54,6 @@ void main() {
     uvec3 tile;
     ivec3 t;
     if (!lpv_listed_texel(dispatch[push.iteration].w, tile, t)) return;
-    if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
     int c = lpv_cascade_of(t);
     ivec3 cell = lpv_cell_of(t);
     int i = lpv_index(c, cell) * LPV_CELL_FLOATS;

@@ -6,7 +6,7 @@
 // iteration (propagate_tiles.comp's scatter draw build: the tiles whose cells hold light,
 // lpv/tiles.glsl), one point per cell of the tile (vertex i is cell (i mod 8, i / 8) of its 8x8x1
 // tile; no vertex buffer). Fetches the cell's three SH vectors and its mask for
-// propagate_scatter.geom; a cell past the volume's edge (a partial tile) is dark.
+// propagate_scatter.geom; a cell past its cascade's edge (a partial tile) is dark.
 
 layout(binding = 1, LPV_FORMAT) uniform readonly image3D src_r;
 layout(binding = 2, LPV_FORMAT) uniform readonly image3D src_g;
@@ -26,10 +26,9 @@ layout(location = 4) out flat vec4 v_m;
 void main() {
     uvec3 tile = lpv_tile_of_index(tiles[gl_InstanceIndex]);
     int i = gl_VertexIndex;
-    ivec3 t = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1)) +
-              ivec3(i % LPV_TILE_X, i / LPV_TILE_X, 0);
+    ivec3 t = lpv_tile_first_texel(tile) + ivec3(i % LPV_TILE_X, i / LPV_TILE_X, 0);
     int n = lpv_n();
-    bool inside = t.x < n * lpv_cascades() && t.y < n;
+    bool inside = lpv_tile_texel_inside(tile, t);
     ivec3 at = min(t, ivec3(n * lpv_cascades() - 1, n - 1, n - 1));
     v_texel = t;
     v_r = inside ? imageLoad(src_r, at) : vec4(0.0);

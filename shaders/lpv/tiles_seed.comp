@@ -22,9 +22,12 @@ bool is_lit(vec4 c) { return any(notEqual(c, vec4(0.0))); }
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= lpv_tile_count()) return;
-    ivec3 base = ivec3(lpv_tile_of_index(i) * uvec3(LPV_TILE_X, LPV_TILE_Y, 1));
-    // A partial tile at the volume's edge reads its last cells again instead of past the edge.
-    ivec3 last = ivec3(lpv_n() * lpv_cascades(), lpv_n(), lpv_n()) - 1;
+    uvec3 tile = lpv_tile_of_index(i);
+    ivec3 base = lpv_tile_first_texel(tile);
+    // A partial tile at its cascade's edge reads its last cells again instead of past the edge.
+    int c = int(tile.x) / lpv_tiles_per_cascade(), n = lpv_n();
+    ivec3 last = ivec3(min(base.x + LPV_TILE_X - 1, (c + 1) * n - 1),
+                       min(base.y + LPV_TILE_Y - 1, n - 1), base.z);
     bool lit_tile = false;
     for (int y = 0; y < LPV_TILE_Y; ++y) {
         for (int x = 0; x < LPV_TILE_X; ++x) {

@@ -30,7 +30,7 @@ public:
     // `vertices`: what one tile draws (Draw only).
     TileList(uint32_t n, uint32_t cascades, uint32_t k_count, TileRun run = TileRun::Dispatch,
              uint32_t vertices = 0)
-        : tiles_(((n * cascades + 7) / 8) * ((n + 7) / 8) * n)
+        : tiles_(((n + 7) / 8) * cascades * ((n + 7) / 8) * n)  // lpv_tile_grid
         , iterations_(k_count)
         , run_(run)
         , vertices_(vertices) {}

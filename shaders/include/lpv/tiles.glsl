@@ -24,10 +24,20 @@
 // dispatch's x may count (65535), and a row of 8 wastes at most 7 workgroups.
 #define LPV_TILE_ROW 8u
 
+// Each cascade has its own columns of tiles, (N + 7) / 8 of them, and its tiles start at the
+// cell (box_min.x mod 8, box_min.y mod 8) of its propagation box (lpv::propagation_box), so
+// that the box's first cell begins a tile: the atrium's boxes take 12672 lanes' tiles where a
+// grid from cell 0 took 16896 for the same cells. The cells before that corner lie outside the
+// box, where nothing propagates, and no tile covers them; a tile's cells past the cascade's
+// edge are not its (lpv_tile_texel_inside).
+int lpv_tiles_per_cascade() { return (lpv_n() + LPV_TILE_X - 1) / LPV_TILE_X; }
+ivec2 lpv_tile_shift(int c) {
+    return ivec2(lpv.cascade[c].box_min.x % LPV_TILE_X, lpv.cascade[c].box_min.y % LPV_TILE_Y);
+}
 uvec3 lpv_tile_grid() {
     uint n = uint(lpv_n());
-    return uvec3((n * uint(lpv_cascades()) + LPV_TILE_X - 1) / LPV_TILE_X,
-                 (n + LPV_TILE_Y - 1) / LPV_TILE_Y, n);
+    return uvec3(uint(lpv_tiles_per_cascade() * lpv_cascades()), (n + LPV_TILE_Y - 1) / LPV_TILE_Y,
+                 n);
 }
 uint lpv_tile_count() {
     uvec3 g = lpv_tile_grid();
@@ -42,20 +52,39 @@ uvec3 lpv_tile_of_index(uint i) {
     return uvec3(i % g.x, (i / g.x) % g.y, i / (g.x * g.y));
 }
 
-// The tile that holds texel t of the whole volume.
-uvec3 lpv_tile_of_texel(ivec3 t) { return uvec3(t) / uvec3(LPV_TILE_X, LPV_TILE_Y, 1); }
+// The first texel (of the whole volume) of tile `tile`.
+ivec3 lpv_tile_first_texel(uvec3 tile) {
+    int per = lpv_tiles_per_cascade(), c = int(tile.x) / per;
+    ivec2 shift = lpv_tile_shift(c);
+    return ivec3(c * lpv_n() + shift.x + (int(tile.x) - c * per) * LPV_TILE_X,
+                 shift.y + int(tile.y) * LPV_TILE_Y, int(tile.z));
+}
+// Whether texel t, of tile `tile`, is a cell of the tile's cascade (not past its edge).
+bool lpv_tile_texel_inside(uvec3 tile, ivec3 t) {
+    int c = int(tile.x) / lpv_tiles_per_cascade(), n = lpv_n();
+    return t.x < (c + 1) * n && t.y < n && t.z < n;
+}
+// The tile that holds texel t of the whole volume (a cell of its cascade's propagation box).
+uvec3 lpv_tile_of_texel(ivec3 t) {
+    int n = lpv_n(), c = t.x / n;
+    ivec2 shift = lpv_tile_shift(c);
+    ivec2 local = max(ivec2(t.x - c * n, t.y) - shift, ivec2(0));
+    return uvec3(uint(c * lpv_tiles_per_cascade() + local.x / LPV_TILE_X),
+                 uint(local.y / LPV_TILE_Y), uint(t.z));
+}
 
 // Where tile `tile`'s flag of layer `layer` is.
 uint lit_slot(uint layer, uvec3 tile) { return layer * lpv_tile_count() + lpv_tile_index(tile); }
 
 #ifdef LPV_TILE_LIST
 // The tile this workgroup of an iteration's dispatch works on, and the texel of this invocation
-// in it; false for the last row's spare workgroups, past the list's end (`count`, its length).
+// in it; false for the last row's spare workgroups, past the list's end (`count`, its length),
+// and for the invocations past the edge of the tile's cascade.
 bool lpv_listed_texel(uint count, out uvec3 tile, out ivec3 texel) {
     uint slot = gl_WorkGroupID.y * LPV_TILE_ROW + gl_WorkGroupID.x;
     tile = lpv_tile_of_index(slot < count ? tiles[slot] : 0u);
-    texel = ivec3(tile * uvec3(LPV_TILE_X, LPV_TILE_Y, 1) + gl_LocalInvocationID);
-    return slot < count;
+    texel = lpv_tile_first_texel(tile) + ivec3(gl_LocalInvocationID);
+    return slot < count && lpv_tile_texel_inside(tile, texel);
 }
 
 #endif
