@@ -418,10 +418,10 @@ int run(const Options& o) {
 
     // --- Roofline -------------------------------------------------------------------------
     // The cells a fully lit iteration runs at 32^3: those of the 8 x 8 x 1 tiles (lpv/tiles.glsl,
-    // each cascade's starting at its box's first cell mod 8) that hold cells of a cascade's
-    // propagation box (lpv::propagation_box: within a cell of the scene's bounds; the atrium's
-    // are 6 % of its cascades' cells, their tiles 10 %), every lane of a tile counted, as it
-    // runs, masked or not. Before the box, every cell of the cascades (32^3 x 4), which is what
+    // each cascade's starting at its box's first cell mod 8, rounded down to 4) that hold cells of
+    // a cascade's propagation box (lpv::propagation_box: within a cell of the scene's bounds; the
+    // atrium's are 6 % of its cascades' cells, their tiles 10 %), every lane of a tile counted, as
+    // it runs, masked or not. Before the box, every cell of the cascades (32^3 x 4), which is what
     // an iteration ran once the light had filled them.
     samples::RenderSettings at32 = bench.base;
     at32.lpv.grid = 32;
@@ -434,7 +434,7 @@ int run(const Options& o) {
         const glm::ivec3 size = last - first + 1;
         boxed32 += double(size.x) * size.y * size.z;
         // Tile columns and rows, from the cascade's shifted tile grid (lpv_tile_shift).
-        const glm::ivec3 shift = first % 8;
+        const glm::ivec3 shift = first % 8 / 4 * 4;
         const int columns = (last.x - shift.x) / 8 - (first.x - shift.x) / 8 + 1;
         const int rows = (last.y - shift.y) / 8 - (first.y - shift.y) / 8 + 1;
         cells32 += 64.0 * columns * rows * size.z;

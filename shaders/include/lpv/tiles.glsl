@@ -25,15 +25,15 @@
 #define LPV_TILE_ROW 8u
 
 // Each cascade has its own columns of tiles, (N + 7) / 8 of them, and its tiles start at the
-// cell (box_min.x mod 8, box_min.y mod 8) of its propagation box (lpv::propagation_box), so
-// that the box's first cell begins a tile: the atrium's boxes take 12672 lanes' tiles where a
-// grid from cell 0 took 16896 for the same cells. The cells before that corner lie outside the
-// box, where nothing propagates, and no tile covers them; a tile's cells past the cascade's
-// edge are not its (lpv_tile_texel_inside).
+// cell of its propagation box's first one (lpv::propagation_box) mod 8, rounded down to a
+// multiple of 4, so that the box fills its tiles: the atrium's boxes take 12672 lanes' tiles
+// where a grid from cell 0 took 16896 for the same cells. (Rounded to 4: the graphics gather's
+// quads cover a tile's pixels, and llvmpipe shades in blocks of 4 x 4 pixels: quads at any
+// cell took 1.1x the graphics gather's time.) The cells before that corner lie outside the box,
+// where nothing propagates, and no tile covers them; a tile's cells past the cascade's edge are
+// not its (lpv_tile_texel_inside).
 int lpv_tiles_per_cascade() { return (lpv_n() + LPV_TILE_X - 1) / LPV_TILE_X; }
-ivec2 lpv_tile_shift(int c) {
-    return ivec2(lpv.cascade[c].box_min.x % LPV_TILE_X, lpv.cascade[c].box_min.y % LPV_TILE_Y);
-}
+ivec2 lpv_tile_shift(int c) { return (lpv.cascade[c].box_min.xy % ivec2(LPV_TILE_X, LPV_TILE_Y)) / 4 * 4; }
 uvec3 lpv_tile_grid() {
     uint n = uint(lpv_n());
     return uvec3(uint(lpv_tiles_per_cascade() * lpv_cascades()), (n + LPV_TILE_Y - 1) / LPV_TILE_Y,
