@@ -46,10 +46,8 @@ std::vector<glm::vec4> cells(const rg::ImageReadback& rb) {
     return out;
 }
 
-// The frame's volumes with GI variant `variant` (graphics-* inject with lpv.inject.graphics,
-// compute-* with lpv.inject.compute).
-Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& variant) {
-    lpv::apply_variant(r.settings.lpv, variant);
+// The frame's volumes with the renderer's settings.
+Frame render(samples::Renderer& r, const scene::Scene& s) {
     std::vector<std::string> capture = kSh;
     capture.push_back(kGv);
     capture.insert(capture.end(), kAccum.begin(), kAccum.end());
@@ -61,6 +59,13 @@ Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& var
     }
     f.gv = cells(r.readback(kGv));
     return f;
+}
+
+// The frame's volumes with GI variant `variant` (graphics-* inject with lpv.inject.graphics,
+// compute-* with lpv.inject.compute).
+Frame render(samples::Renderer& r, const scene::Scene& s, const std::string& variant) {
+    lpv::apply_variant(r.settings.lpv, variant);
+    return render(r, s);
 }
 
 // max |a - b| over every coefficient, divided by max |b|; infinite on a NaN or an infinity (which
@@ -539,16 +544,7 @@ TEST_P(PropagationBox, LightStaysWithinACellOfTheScenesBoundsAsInTheCpuReference
     small_frame(r, lpv::VolumeFormat::Float32);
     r.settings.lpv.propagations = 4;  // enough to reach past the box's one-cell margin
     r.settings.lpv.propagator = lpv::parse_propagator(GetParam());
-    std::vector<std::string> capture = kSh;
-    capture.push_back(kGv);
-    capture.insert(capture.end(), kAccum.begin(), kAccum.end());
-    r.render(atrium.cameras[0], atrium.lights[0], capture);
-    Frame f;
-    for (int ch = 0; ch < 4; ++ch) {
-        f.sh[ch] = cells(r.readback(kSh[size_t(ch)]));
-        f.accum[ch] = cells(r.readback(kAccum[size_t(ch)]));
-    }
-    f.gv = cells(r.readback(kGv));
+    const Frame f = render(r, atrium);
     const auto& cascades = r.lpv().cascades();
     const lpv::Uniforms& u = r.lpv().uniforms();
     const int n = int(r.settings.lpv.grid), count = int(cascades.size());
