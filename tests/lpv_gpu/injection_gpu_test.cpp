@@ -532,18 +532,24 @@ std::vector<glm::vec4> cascade_of(const std::vector<glm::vec4>& all, int n, int 
     return out;
 }
 
-class PropagationBox : public GpuTest, public ::testing::WithParamInterface<std::string> {};
+// A propagator and a grid size.
+class PropagationBox : public GpuTest,
+                       public ::testing::WithParamInterface<std::tuple<std::string, uint32_t>> {};
 
 TEST_P(PropagationBox, LightStaysWithinACellOfTheScenesBoundsAsInTheCpuReference) {
     // The atrium is smaller than each of its cascades: light propagates only in the cells within
     // a cell of its bounds (lpv::propagation_box). Each variant's accumulated light must be the
     // CPU reference's, propagated from the frame's own injected light and GV in that box, and
-    // nothing beyond it, though light reaches the box's edge (so the test is not vacuous).
+    // nothing beyond it, though light reaches the box's edge (so the test is not vacuous). At
+    // 20^3 the cascades' tiles start at the boxes' corners (lpv/tiles.glsl) and their last ones
+    // reach past the cascades' edges.
+    const auto [propagator, grid] = GetParam();
     const scene::Scene atrium = scene::atrium();
     samples::Renderer r(context(), atrium);
     small_frame(r, lpv::VolumeFormat::Float32);
+    r.settings.lpv.grid = grid;
     r.settings.lpv.propagations = 4;  // enough to reach past the box's one-cell margin
-    r.settings.lpv.propagator = lpv::parse_propagator(GetParam());
+    r.settings.lpv.propagator = lpv::parse_propagator(propagator);
     const Frame f = render(r, atrium);
     const auto& cascades = r.lpv().cascades();
     const lpv::Uniforms& u = r.lpv().uniforms();
@@ -568,9 +574,9 @@ TEST_P(PropagationBox, LightStaysWithinACellOfTheScenesBoundsAsInTheCpuReference
         const lpv::ShGrid cpu = lpv::propagate(injected, gv, 4, true);
         const double error = coefficient_error(gpu, cpu, 1e-6 * largest_coefficient(cpu), 1e-4);
         std::printf("%s, cascade %d: box (%d %d %d)..(%d %d %d) of %d^3, error %.3g\n",
-                    GetParam().c_str(), c, box.first.x, box.first.y, box.first.z, box.last.x,
+                    propagator.c_str(), c, box.first.x, box.first.y, box.first.z, box.last.x,
                     box.last.y, box.last.z, n, error);
-        EXPECT_LE(error, 1.0) << GetParam() << " cascade " << c;
+        EXPECT_LE(error, 1.0) << propagator << " cascade " << c;
         // Light in the box's outer cells, none beyond them.
         size_t edge = 0, beyond = 0;
         for (int z = 0; z < n; ++z)
@@ -585,22 +591,25 @@ TEST_P(PropagationBox, LightStaysWithinACellOfTheScenesBoundsAsInTheCpuReference
                         edge += lit;
                     }
                 }
-        EXPECT_EQ(beyond, 0u) << GetParam() << " cascade " << c;
-        EXPECT_GT(edge, 0u) << GetParam() << " cascade " << c
+        EXPECT_EQ(beyond, 0u) << propagator << " cascade " << c;
+        EXPECT_GT(edge, 0u) << propagator << " cascade " << c
                             << ": no light reached the box's edge";
     }
     EXPECT_EQ(boxed, size_t(count)) << "every cascade holds the atrium with cells to spare";
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, PropagationBox,
-                         ::testing::Values("compute-gather", "compute-scatter",
-                                           "compute-scatter-slots", "graphics-gather",
-                                           "graphics-scatter"),
-                         [](const ::testing::TestParamInfo<std::string>& param) {
-                             std::string name = param.param;
-                             std::replace(name.begin(), name.end(), '-', '_');
-                             return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Variants, PropagationBox,
+    ::testing::Combine(::testing::Values("compute-gather", "compute-scatter",
+                                         "compute-scatter-slots", "graphics-gather",
+                                         "graphics-scatter"),
+                       ::testing::Values(32u, 20u)),
+    [](const ::testing::TestParamInfo<std::tuple<std::string, uint32_t>>& param) {
+        std::string name =
+            std::get<0>(param.param) + "_" + std::to_string(std::get<1>(param.param));
+        std::replace(name.begin(), name.end(), '-', '_');
+        return name;
+    });
 
 // How many VPLs land in each cell of the volumes (width n x cascades, the cascades side by
 // side along X), the VPL images decoded as the injection decodes them (lpv/inject_point.glsl:
