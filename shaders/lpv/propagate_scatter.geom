@@ -58,9 +58,11 @@ void main() {
     ivec3 cell = lpv_cell_of(t);
     bool occlusion = (lpv.dims.w & LPV_FLAG_OCCLUSION) != 0u;
     CellFaces k = cell_faces(c, cell, occlusion);
+    // The cascade's propagation box, read once (lpv_propagates).
+    ivec3 box_min = lpv.cascade[c].box_min.xyz, box_max = lpv.cascade[c].box_max.xyz;
     for (int nb = 0; nb < LPV_NEIGHBOUR_COUNT; ++nb) {
         ivec3 dst = cell + neighbour_offset(nb);
-        if (!lpv_propagates(c, dst)) continue;
+        if (!lpv_box_holds(box_min, box_max, dst)) continue;
         LpvCell o = scatter_to(k, nb, s);
         if (!cell_is_dark(o)) emit(lpv_texel(c, dst), o);
     }

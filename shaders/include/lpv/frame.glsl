@@ -58,11 +58,16 @@ int lpv_cascades() { return int(lpv.dims.y); }
 int lpv_rsm_tile(int c) { return int(lpv.cascade[c].rsm.y); }
 int lpv_rsm_tiles() { return int(lpv.cascade[0].rsm.w); }
 bool lpv_inside(ivec3 cell) { return all(greaterThanEqual(cell, ivec3(0))) && all(lessThan(cell, ivec3(lpv_n()))); }
+// Whether cell `cell` lies in the box of cells first..last (inclusive).
+bool lpv_box_holds(ivec3 first, ivec3 last, ivec3 cell) {
+    return all(greaterThanEqual(cell, first)) && all(lessThanEqual(cell, last));
+}
 // Whether light propagates in cell `cell` of cascade c: inside the cascade and within a cell of
 // the scene's bounds (lpv::propagation_box; light that leaves the scene's box never comes back).
+// A loop over a cell's neighbours reads the box once instead (llvmpipe gathers a uniform indexed
+// by c lane by lane, each time: 0.96x of the gather's time read once).
 bool lpv_propagates(int c, ivec3 cell) {
-    return all(greaterThanEqual(cell, lpv.cascade[c].box_min.xyz)) &&
-           all(lessThanEqual(cell, lpv.cascade[c].box_max.xyz));
+    return lpv_box_holds(lpv.cascade[c].box_min.xyz, lpv.cascade[c].box_max.xyz, cell);
 }
 ivec3 lpv_texel(int c, ivec3 cell) { return ivec3(c * lpv_n() + cell.x, cell.y, cell.z); }
 int lpv_index(int c, ivec3 cell) {

@@ -182,12 +182,11 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
     Received a = nothing_received();
     LpvCell o;
     o.m = vec4(0.0);
-    // The cascade's propagation box, read once (lpv_propagates per source would gather it
-    // from the uniforms lane by lane on llvmpipe each time: 0.96x of the gather's time).
+    // The cascade's propagation box, read once (lpv_propagates).
     ivec3 box_min = lpv.cascade[c].box_min.xyz, box_max = lpv.cascade[c].box_max.xyz;
     for (int i = 0; i < LPV_NEIGHBOUR_COUNT; ++i) {
         ivec3 source = cell - neighbour_offset(i);
-        if (any(lessThan(source, box_min)) || any(greaterThan(source, box_max))) continue;
+        if (!lpv_box_holds(box_min, box_max, source)) continue;
         LpvCell s = src_load(lpv_texel(c, source));
         if (cell_is_dark(s)) continue;  // early iterations: most of the volume is dark
         vec3 sent =
@@ -196,7 +195,7 @@ LpvCell gather_cell(int c, ivec3 cell, bool compensated) {
     }
     expand(a, mode, o);
     // Nothing outside the propagation box (a select, not a branch: llvmpipe would run both).
-    bool kept = all(greaterThanEqual(cell, box_min)) && all(lessThanEqual(cell, box_max));
+    bool kept = lpv_box_holds(box_min, box_max, cell);
     o.r = kept ? o.r : vec4(0.0);
     o.g = kept ? o.g : vec4(0.0);
     o.b = kept ? o.b : vec4(0.0);
