@@ -3,12 +3,15 @@
 #extension GL_EXT_shader_atomic_float : enable
 #include "lpv/frame.glsl"
 #include "lpv/lpv_math.h"
-// Voxelization: a fragment of the scene projected along axis a covers one pixel of its cascade's
-// tile, (N / R)^2 of a cell's face (R pixels per N cells), on the face of axis a between the cell
-// centres around its position (lpv_math.h, face_texel). Whatever the surface's orientation, that
-// is its area projected onto the face: summed over fragments, the face's coverage. Atomic adds
-// into LPV_GV_FLOATS floats per cell (float atomics, or fixed point with INTEGER_ATOMICS);
-// voxelize_pack.comp turns the sums into the geometry volume.
+// Voxelization: a fragment of the scene projected along axis a covers one pixel of its tile's
+// grid (lpv_voxel_grid), (pixel / s)^2 of the face of a cell of size s, on the face of axis a
+// between the cell centres around its position (lpv_math.h, face_texel). Whatever the surface's
+// orientation, that is its area projected onto the face: summed over fragments, the face's
+// coverage. It adds to every cascade that reads the tile (the cascades holding the whole scene
+// share one, at the finest of their cells: the coarser ones get 4, 16, 64 samples per face
+// where their own grid gives 4). Atomic adds into LPV_GV_FLOATS floats per cell (float atomics,
+// or fixed point with INTEGER_ATOMICS); voxelize_pack.comp turns the sums into the geometry
+// volume.
 
 layout(location = 0) in vec3 v_position;
 layout(location = 1) in flat int v_instance;
@@ -21,7 +24,7 @@ layout(binding = 1, std430) buffer Coverage { float coverage[]; };
 #endif
 layout(push_constant) uniform Push {
     mat4 model;               // voxelize.vert
-    vec4 fragment_coverage;  // x: (N / R)^2, yzw: the draw's diffuse albedo
+    vec4 fragment_coverage;  // x: unused, yzw: the draw's diffuse albedo
     vec4 unused;             // the diffuse transmittance (ModuleGeometryPass)
 } push;
 
@@ -35,16 +38,22 @@ void add(int at, float value) {
 
 void main() {
     unused = vec4(0.0);
-    int c = v_instance / 3, a = v_instance % 3;
-    vec3 u = (v_position - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;
-    ivec3 t = face_texel(u, a);
-    if (!lpv_inside(t)) return;
-    int at = lpv_index(c, t) * LPV_GV_FLOATS;
-    add(at + a, push.fragment_coverage.x);
-    add(at + 4 + a, push.fragment_coverage.x * face_offset(u, a));
+    int tile = v_instance / 3, a = v_instance % 3;
+    float pixel = lpv_voxel_grid(tile).w;
+    for (int c = 0; c < lpv_cascades(); ++c) {
+        if (lpv.cascade[c].voxel.x != tile) continue;
+        float cell = lpv.cascade[c].origin_cell.w;
+        vec3 u = (v_position - lpv.cascade[c].origin_cell.xyz) / cell;
+        ivec3 t = face_texel(u, a);
+        if (!lpv_inside(t)) continue;
+        float coverage = (pixel / cell) * (pixel / cell);
+        int at = lpv_index(c, t) * LPV_GV_FLOATS;
+        add(at + a, coverage);
+        add(at + 4 + a, coverage * face_offset(u, a));
 #ifdef LPV_ALBEDO
-    // Settings::bounces: the albedo of what covers the cell's faces, weighted by coverage.
-    for (int k = 0; k < 3; ++k) add(at + 8 + k, push.fragment_coverage.x * push.fragment_coverage[k + 1]);
-    add(at + 11, push.fragment_coverage.x);
+        // Settings::bounces: the albedo of what covers the cell's faces, weighted by coverage.
+        for (int k = 0; k < 3; ++k) add(at + 8 + k, coverage * push.fragment_coverage[k + 1]);
+        add(at + 11, coverage);
 #endif
+    }
 }

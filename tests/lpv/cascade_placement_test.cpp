@@ -175,6 +175,71 @@ TEST(CascadePlacement, TheCascadesThatHoldTheWholeSceneShareOneRsmTile) {
     for (int t = 0; t < 3; ++t) EXPECT_EQ(w.cascade[t].rsm.z, float(t)) << t;
 }
 
+TEST(CascadePlacement, TheCascadesThatHoldTheWholeSceneAreVoxelizedOnOneGridFixedInTheWorld) {
+    // The voxelization draws the scene once per grid (voxel_grids): the cascades that hold the
+    // whole scene share one at the finest of their cells, its corner on whole pixels in world
+    // space, holding the scene; the others keep their cube at kVoxelSamples pixels per cell.
+    const auto grids_of = [](const eng::scene::Bounds& scene, const glm::vec3& camera, float cell,
+                             lpv::Uniforms& u) {
+        const auto cascades = lpv::place_cascades(camera, cell, 4, 32, scene);
+        const std::vector<glm::vec4> grids = lpv::voxel_grids(cascades, scene);
+        EXPECT_EQ(grids.size(), cascades.size());
+        for (size_t c = 0; c < grids.size(); ++c) u.cascade[c].voxel_grid = grids[c];
+        return std::make_pair(cascades, lpv::assign_voxel_tiles(u, uint32_t(cascades.size())));
+    };
+    const auto holds = [](const glm::vec4& grid, const eng::scene::Bounds& scene) {
+        const glm::vec3 corner(grid),
+            far = corner + glm::vec3(grid.w * float(lpv::kVoxelSamples * 32));
+        return glm::all(glm::greaterThanEqual(scene.min, corner)) &&
+               glm::all(glm::lessThanEqual(scene.max, far));
+    };
+    // A 1 m box: every cascade holds it and reads one tile, on 1/16 m pixels.
+    const eng::scene::Bounds box{{-0.53f, 0.01f, -1.02f}, {0.47f, 1.01f, -0.02f}};
+    lpv::Uniforms u;
+    const auto [cascades, tiles] = grids_of(box, box.center(), 0.125f, u);
+    ASSERT_EQ(tiles, 1u);
+    const glm::vec4 shared = u.cascade[0].voxel_grid;
+    EXPECT_EQ(shared.w, 0.0625f);
+    EXPECT_TRUE(holds(shared, box));
+    EXPECT_EQ(glm::vec3(shared) / shared.w, glm::round(glm::vec3(shared) / shared.w));
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(u.cascade[c].voxel_grid, shared) << c;
+        EXPECT_EQ(u.cascade[c].voxel.x, 0) << c;
+        EXPECT_EQ(u.cascade[c].voxel.z, 1) << c;
+    }
+    EXPECT_EQ(u.cascade[0].voxel.y, 0);
+    // It does not move with the cascades: the same cascades moved by whole cells, still holding
+    // the box, the same grid.
+    std::vector<lpv::CascadeGrid> moved = cascades;
+    for (size_t c = 0; c < moved.size(); ++c) {
+        moved[c].origin += glm::vec3(1.0f, -1.0f, 0.0f) * moved[c].cell_size;
+        ASSERT_TRUE(glm::all(glm::greaterThanEqual(box.min, moved[c].origin))) << c;
+    }
+    for (const glm::vec4& g : lpv::voxel_grids(moved, box)) EXPECT_EQ(g, shared);
+    // A 40 m yard at 0.5 m cells: the 16 and 32 m cascades see parts of it and keep their own
+    // cubes; the 64 and 128 m ones share a grid at the 64 m one's 2 m cells (1 m pixels).
+    const eng::scene::Bounds yard{{-20.2f, 0.0f, -19.9f}, {20.1f, 10.0f, 20.3f}};
+    lpv::Uniforms w;
+    const auto [yard_cascades, yard_tiles] = grids_of(yard, yard.center(), 0.5f, w);
+    ASSERT_EQ(yard_tiles, 3u);
+    for (int c = 0; c < 2; ++c) {
+        EXPECT_EQ(w.cascade[c].voxel_grid, glm::vec4(yard_cascades[size_t(c)].origin,
+                                                     0.5f * yard_cascades[size_t(c)].cell_size))
+            << c;
+        EXPECT_EQ(w.cascade[c].voxel.x, c);
+        EXPECT_EQ(w.cascade[c].voxel.y, c);
+    }
+    EXPECT_EQ(w.cascade[2].voxel_grid, w.cascade[3].voxel_grid);
+    EXPECT_EQ(w.cascade[2].voxel_grid.w, 1.0f);
+    EXPECT_TRUE(holds(w.cascade[2].voxel_grid, yard));
+    EXPECT_EQ(w.cascade[3].voxel.x, 2);
+    EXPECT_EQ(w.cascade[2].voxel.y, 2);
+    // A scene as wide as its cube, whose snapped grid would lose its far edge: the cube's own.
+    const lpv::CascadeGrid exact{glm::vec3(0.25f, 0.0f, 0.0f), 1.0f, 32};
+    const eng::scene::Bounds wide{{0.25f, 0.0f, 0.0f}, {32.25f, 1.0f, 1.0f}};
+    EXPECT_EQ(lpv::voxel_grids({exact}, wide)[0], glm::vec4(exact.origin, 0.5f));
+}
+
 TEST(CascadePlacement, LightPropagatesWithinACellOfTheScenesBounds) {
     // A 32^3 grid of 1 m cells at the origin and a scene from (4.5, 0, 10.2) to (12, 3.99, 40):
     // the cells it touches, and one more on each side, clamped to the grid.

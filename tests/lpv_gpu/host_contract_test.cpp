@@ -440,6 +440,29 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         EXPECT_TRUE(bit_identical(partial.indirect, rebuilt.indirect));
         EXPECT_FALSE(partial.volumes == first.volumes) << "the moved cascades must change";
     }
+    // The cascades that hold the whole box share one voxelization grid at the finest of their
+    // cells (lpv::voxel_grids). Cascade 0 moved off the box leaves that grid to cascade 1's
+    // cells: the three that did not move are rebuilt on it too, as a rebuild would.
+    gi_->settings.injection = lpv::Injection::Compute;
+    lpv::FrameInputs in = inputs(camera);
+    frame(in);
+    ASSERT_EQ(lpv::voxel_grids(gi_->cascades(), b)[0], lpv::voxel_grids(gi_->cascades(), b)[3])
+        << "every cascade should hold the Cornell box";
+    in.cascades = gi_->cascades();
+    in.cascades[0].origin.x += 0.75f * in.cascades[0].extent().x;
+    const Result partial = frame(in);
+    EXPECT_EQ(gi_->last_frame_built(), (std::vector<uint32_t>{0, 1, 2, 3}));
+    in.rebuild = true;
+    const Result rebuilt = frame(in);
+    EXPECT_TRUE(partial.volumes == rebuilt.volumes);
+    EXPECT_TRUE(bit_identical(partial.indirect, rebuilt.indirect));
+    // Moved back by a cell short of where it was, it holds the box again: all four share again.
+    in.rebuild = false;
+    in.cascades[0].origin.x -= 0.75f * in.cascades[0].extent().x - in.cascades[0].cell_size;
+    frame(in);
+    const std::vector<glm::vec4> grids = lpv::voxel_grids(gi_->cascades(), b);
+    EXPECT_EQ(grids[0], grids[3]) << "cascade 0 should hold the box again";
+    EXPECT_EQ(gi_->last_frame_built(), (std::vector<uint32_t>{0, 1, 2, 3}));
 }
 
 TEST_F(HostContract, AFrameThatChangesOnlyResolveSettingsReusesTheVolumesAndMatchesARebuild) {

@@ -411,7 +411,9 @@ scene::Scene quad_scene(glm::vec3 centre, glm::vec3 n, float size) {
 }
 
 TEST_F(Injection, VoxelizationCoversTheFacesAQuadCrossesAndNoOthers) {
-    // One cascade of 16^3 cells of 0.25 m over a 2 m quad: the GV's coverage of the faces of each
+    // Two cascades of 32^3 cells of 0.125 and 0.25 m over a 2 m quad, both holding it, so that
+    // they share one voxelization grid of 1/16 m pixels (lpv::voxel_grids): 2 x 2 samples per
+    // face of the first, 4 x 4 of the second. In each, the GV's coverage of the faces of each
     // axis must add up to the quad's area projected onto that axis (each face a cell's area), a
     // face well inside the quad's shadow along its axis be covered fully and no face of an axis
     // the quad is parallel to be covered at all. Where a face is covered, lpv.gv.offset holds
@@ -424,63 +426,69 @@ TEST_F(Injection, VoxelizationCoversTheFacesAQuadCrossesAndNoOthers) {
     for (const Case& c : {Case{{1, 0, 0}, "a wall facing +X"},
                           Case{glm::normalize(glm::vec3(1, 0, 1)), "a wall at 45 degrees"}}) {
         const glm::vec3 centre(1.07f, 0.93f, 1.11f);
-        const float size = 2.0f, cell = 0.25f;
+        const float size = 2.0f;
+        const uint32_t n = 32, count = 2;
         const scene::Scene quad = quad_scene(centre, c.n, size);
         samples::Renderer r(context(), quad);
         small_frame(r, lpv::VolumeFormat::Float32);
-        r.settings.lpv.cascades = 1;
-        r.settings.lpv.grid = 16;
-        r.settings.lpv.cell_size = cell;
+        r.settings.lpv.cascades = count;
+        r.settings.lpv.grid = n;
+        r.settings.lpv.cell_size = 0.125f;
         r.render(quad.cameras[0], quad.lights[0], {kGv, "lpv.gv.offset"});
         const std::vector<glm::vec4> gv = cells(r.readback(kGv));
         const std::vector<glm::vec4> offset = cells(r.readback("lpv.gv.offset"));
+        ASSERT_EQ(gv.size(), size_t(n) * n * n * count);
         ASSERT_EQ(offset.size(), gv.size());
-        const lpv::CascadeGrid& grid = r.lpv().cascades()[0];
-        const glm::vec3 u = (centre - grid.origin) / grid.cell_size;
-        const float expected_offset = lpv::shared::face_offset(u, 0);
-        int offsets_checked = 0;
-        for (size_t i = 0; i < gv.size(); ++i) {
-            for (int a = 0; a < 3; ++a) {
-                if (gv[i][a] == 0.0f) {
-                    EXPECT_EQ(offset[i][a], 0.0f) << c.name << " axis " << a;
+        const std::vector<lpv::CascadeGrid>& grids = r.lpv().cascades();
+        const std::vector<glm::vec4> voxel = lpv::voxel_grids(grids, quad.bounds());
+        ASSERT_EQ(voxel[0], voxel[1]) << c.name << ": the cascades should share a grid";
+        for (uint32_t k = 0; k < count; ++k) {
+            const lpv::CascadeGrid& grid = grids[k];
+            const float cell = grid.cell_size;
+            const glm::vec3 u = (centre - grid.origin) / cell;
+            const float expected_offset = lpv::shared::face_offset(u, 0);
+            int offsets_checked = 0, full = 0;
+            glm::dvec3 total(0.0);
+            for (size_t i = 0; i < gv.size(); ++i) {
+                if ((i % (n * count)) / n != k) continue;  // another cascade's texel
+                for (int a = 0; a < 3; ++a) {
+                    if (gv[i][a] == 0.0f) {
+                        EXPECT_EQ(offset[i][a], 0.0f) << c.name << " axis " << a;
+                    }
+                    EXPECT_GE(offset[i][a], -0.5f);
+                    EXPECT_LE(offset[i][a], 0.5f);
+                    EXPECT_GE(gv[i][a], 0.0f);
+                    EXPECT_LE(gv[i][a], 1.0f);
+                    total[a] += gv[i][a];
                 }
-                EXPECT_GE(offset[i][a], -0.5f);
-                EXPECT_LE(offset[i][a], 0.5f);
+                full += gv[i].x >= 0.999f;
+                if (c.n.z == 0.0f && gv[i].x > 0.0f) {
+                    EXPECT_NEAR(offset[i].x, expected_offset, 1e-4f) << c.name << " texel " << i;
+                    ++offsets_checked;
+                }
             }
-            if (c.n.z == 0.0f && gv[i].x > 0.0f) {
-                EXPECT_NEAR(offset[i].x, expected_offset, 1e-4f) << c.name << " texel " << i;
-                ++offsets_checked;
-            }
-        }
-        if (c.n.z == 0.0f) {
-            std::printf("%s: %d covered faces at %.3f cells from the face\n", c.name,
-                        offsets_checked, expected_offset);
-            EXPECT_GT(offsets_checked, 36);
-        }
-        glm::dvec3 total(0.0);
-        int full = 0;
-        for (const glm::vec4& v : gv) {
+            const double faces = double(size / cell);  // along each side of the quad
+            const glm::dvec3 expected = glm::dvec3(glm::abs(c.n)) * faces * faces;
+            std::printf(
+                "%s, cascade %u: coverage per axis %.2f %.2f %.2f (area / s^2 projected: %.2f "
+                "%.2f %.2f), %d fully covered X faces, %d offsets at %.3f cells from the face\n",
+                c.name, k, total.x, total.y, total.z, expected.x, expected.y, expected.z, full,
+                offsets_checked, expected_offset);
             for (int a = 0; a < 3; ++a) {
-                total[a] += v[a];
-                EXPECT_GE(v[a], 0.0f);
-                EXPECT_LE(v[a], 1.0f);
+                // Samples at pixel centres: the pixels along the quad's edges are in or out, up
+                // to half its perimeter in pixels (a 45-degree quad: ~4 % of its area, measured
+                // 6 % on one axis).
+                EXPECT_NEAR(total[a], expected[a], 0.08 * expected[a] + 1.0)
+                    << c.name << " cascade " << k << " axis " << a;
             }
-            full += v.x >= 0.999f;
-        }
-        const glm::dvec3 expected = glm::dvec3(glm::abs(c.n)) * double(size * size / (cell * cell));
-        std::printf(
-            "%s: coverage per axis %.2f %.2f %.2f (area / s^2 projected: %.2f %.2f %.2f), "
-            "%d fully covered X faces\n",
-            c.name, total.x, total.y, total.z, expected.x, expected.y, expected.z, full);
-        for (int a = 0; a < 3; ++a) {
-            // 2 x 2 samples per face, at pixel centres: the pixels along the quad's edges are in or
-            // out, up to half its perimeter in pixels (a 45-degree quad: ~4 % of its area,
-            // measured 6 % on one axis).
-            EXPECT_NEAR(total[a], expected[a], 0.08 * expected[a] + 1.0) << c.name << " axis " << a;
-        }
-        EXPECT_EQ(total.y, 0.0) << c.name;
-        if (c.n.z == 0.0f) {
-            EXPECT_GE(full, 36) << c.name;  // 8 x 8 faces, less the edges
+            EXPECT_EQ(total.y, 0.0) << c.name;
+            if (c.n.z == 0.0f) {
+                // The faces the quad covers, less its edges: 14 x 14 of cascade 0's 16 x 16,
+                // 6 x 6 of cascade 1's 8 x 8.
+                const int inner = int(faces) - 2;
+                EXPECT_GE(full, inner * inner) << c.name << " cascade " << k;
+                EXPECT_GT(offsets_checked, inner * inner) << c.name << " cascade " << k;
+            }
         }
     }
 }

@@ -159,6 +159,57 @@ uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share) {
     return tiles;
 }
 
+std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
+                                   const eng::scene::Bounds& scene) {
+    std::vector<glm::vec4> grids;
+    for (const CascadeGrid& g : cascades) {
+        grids.push_back(glm::vec4(g.origin, g.cell_size / float(kVoxelSamples)));
+    }
+    const auto holds_scene = [&](const CascadeGrid& g) {
+        return glm::all(glm::greaterThanEqual(scene.min, g.origin)) &&
+               glm::all(glm::lessThanEqual(scene.max, g.origin + g.extent()));
+    };
+    int finest = -1;
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        if (holds_scene(cascades[c]) &&
+            (finest < 0 || cascades[c].cell_size < cascades[size_t(finest)].cell_size)) {
+            finest = int(c);
+        }
+    }
+    if (finest < 0) return grids;
+    const CascadeGrid& g = cascades[size_t(finest)];
+    const float pixel = g.cell_size / float(kVoxelSamples);
+    // In doubles: a far scene's coordinates over a small pixel stay exact enough to floor.
+    const glm::vec3 corner(glm::floor(glm::dvec3(scene.min) / double(pixel)) * double(pixel));
+    glm::vec4 shared(corner, pixel);
+    if (!glm::all(glm::lessThanEqual(scene.max, corner + g.extent())))
+        shared = grids[size_t(finest)];
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        if (holds_scene(cascades[c])) grids[c] = shared;
+    }
+    return grids;
+}
+
+uint32_t assign_voxel_tiles(Uniforms& u, uint32_t cascades) {
+    if (cascades > uint32_t(kMaxCascades)) {
+        eng::fail("assign_voxel_tiles: {} cascades, at most {}", cascades, kMaxCascades);
+    }
+    int tiles = 0;
+    for (uint32_t c = 0; c < cascades; ++c) {
+        int tile = tiles;
+        for (uint32_t e = 0; e < c; ++e) {
+            if (u.cascade[e].voxel_grid == u.cascade[c].voxel_grid) {
+                tile = u.cascade[e].voxel.x;
+                break;
+            }
+        }
+        if (tile == tiles) u.cascade[tiles++].voxel.y = int(c);
+        u.cascade[c].voxel.x = tile;
+    }
+    for (uint32_t c = 0; c < cascades; ++c) u.cascade[c].voxel.z = tiles;
+    return uint32_t(tiles);
+}
+
 std::vector<glm::vec3> sky_directions() {
     std::vector<glm::vec3> d;
     const float golden = 3.14159265f * (3.0f - std::sqrt(5.0f));

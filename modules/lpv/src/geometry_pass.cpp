@@ -67,14 +67,14 @@ void ModuleGeometryPass::draw(const eng::frame::MeshDraw& d) {
     // sky_depth.vert).
     struct Push {
         glm::mat4 model;
-        // The base colour, or in the position-only pass x: its constant, yzw: the draw's
-        // diffuse albedo without its texture (the voxelization's albedo for Settings::bounces).
+        // The base colour, or in the position-only pass x: 0, yzw: the draw's diffuse albedo
+        // without its texture (the voxelization's albedo for Settings::bounces).
         glm::vec4 value;
         glm::vec4 transmitted;  // rgb: the diffuse transmittance (the RSM's translucency build)
-    } push{d.model,
-           surface_ ? d.base_color
-                    : glm::vec4(position_constant_, d.base_color.r, d.base_color.g, d.base_color.b),
-           glm::vec4(d.transmitted, 0.0f)};
+    } push{
+        d.model,
+        surface_ ? d.base_color : glm::vec4(0.0f, d.base_color.r, d.base_color.g, d.base_color.b),
+        glm::vec4(d.transmitted, 0.0f)};
     ctx_.push(push);
     ctx_.draw_indexed(m.index_count, instances_, m.first_index, m.vertex_base);
     ++draws_;

@@ -15,12 +15,11 @@ public:
     // `desc`: the pass's pipeline without its vertex input. `uniforms`: binding 0 of every
     // pipeline. Surface passes (the RSM) bind the draw's texture at binding 1, `white` (a graph
     // image) where it has none, and push {model, base colour}; position-only passes push
-    // {model, position_constant}.
+    // {model, (0, the diffuse albedo)}.
     ModuleGeometryPass(eng::rg::NodeContext& ctx, std::string name,
                        eng::vk::GraphicsPipelineDesc desc, eng::rg::Binding uniforms,
                        uint32_t instances, bool surface);
     void set_white(eng::rg::ImageHandle white, VkSampler sampler);
-    void set_position_constant(float value) { position_constant_ = value; }
     // Position-only passes: a storage buffer at binding 1 (none: the uniforms alone).
     void set_storage(eng::rg::BufferHandle buffer) { storage_ = buffer; }
 
@@ -38,7 +37,6 @@ private:
     bool surface_;
     eng::rg::ImageHandle white_;
     VkSampler white_sampler_ = VK_NULL_HANDLE;
-    float position_constant_ = 0.0f;
     eng::rg::BufferHandle storage_;
     // The vertex layout of the last draw and its pipeline; the pipeline bound last.
     struct Layout {

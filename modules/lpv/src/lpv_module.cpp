@@ -372,6 +372,7 @@ std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<ui
     // The subset's own tiles: the shared ones may have been another cascade's.
     if (f.geometry) {
         assign_rsm_tiles(s->uniforms, uint32_t(which.size()), rsm_supersample(f.settings) > 1);
+        assign_voxel_tiles(s->uniforms, uint32_t(which.size()));
     }
     s->uniforms.dims.y = s->sky.dims.y = uint32_t(which.size());
     return s;
@@ -444,9 +445,14 @@ std::vector<uint32_t> LpvModule::cascades_to_build(const Frame& f,
         f.cascades.size() != kept_.cascades.size()) {
         return all;
     }
+    // A cascade's GV also depends on the grid it is voxelized on, which the cascades holding the
+    // whole scene share (voxel_grids): one that stops holding it changes theirs.
     std::vector<uint32_t> moved;
     for (uint32_t c : all) {
-        if (!same_cascade(f.cascades[c], kept_.cascades[c])) moved.push_back(c);
+        if (!same_cascade(f.cascades[c], kept_.cascades[c]) ||
+            f.uniforms.cascade[c].voxel_grid != kept_.voxel_grids[c]) {
+            moved.push_back(c);
+        }
     }
     return moved;
 }
@@ -502,7 +508,11 @@ void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame&
         });
     for (size_t i = 0; i < volumes.size(); ++i) bb.put(kept_name(full, i), data.to[i]);
     kept_.cascades.resize(full.cascades.size());
-    for (size_t j = 0; j < cascades.size(); ++j) kept_.cascades[cascades[j]] = built.cascades[j];
+    kept_.voxel_grids.resize(full.cascades.size());
+    for (size_t j = 0; j < cascades.size(); ++j) {
+        kept_.cascades[cascades[j]] = built.cascades[j];
+        kept_.voxel_grids[cascades[j]] = built.uniforms.cascade[j].voxel_grid;
+    }
     kept_.valid = true;
     kept_.fresh = false;
     kept_.settings = full.settings;
@@ -658,6 +668,9 @@ void LpvModule::set_frame(const FrameInputs& inputs) {
     }
     if (f->geometry) {
         assign_rsm_tiles(u, uint32_t(f->cascades.size()), rsm_supersample(settings) > 1);
+        const std::vector<glm::vec4> grids = voxel_grids(f->cascades, bounds);
+        for (size_t c = 0; c < grids.size(); ++c) u.cascade[c].voxel_grid = grids[c];
+        assign_voxel_tiles(u, uint32_t(f->cascades.size()));
     }
     uint32_t flags = 0;
     if (settings.occlusion) flags |= kFlagOcclusion;

@@ -1,10 +1,13 @@
 // lpv.voxelize: the geometry volume from the scene's geometry, whatever the sun and the camera
 // see (lpv_math.h, face coverage). Three graph nodes:
 //   lpv.voxelize.clear  (transfer) zeroes the coverage buffer;
-//   lpv.voxelize        (graphics) draws the scene once per cascade and axis, instanced, each
-//                       instance orthographically onto an R x R tile of a wide target (R = 2N:
-//                       a face is 4 pixels); every fragment adds its pixel's share of a face to
-//                       the face between the cell centres around it (voxelize.vert/.frag);
+//   lpv.voxelize        (graphics) draws the scene once per voxelization tile and axis,
+//                       instanced, each instance orthographically onto an R x R tile of a wide
+//                       target (R = 2N pixels on its grid, voxel_grids: a cascade's own puts 4
+//                       on a face, and the cascades holding the whole scene share one tile);
+//                       every fragment adds its pixel's share of a face to the face between the
+//                       cell centres around it, in every cascade that reads its tile
+//                       (voxelize.vert/.frag);
 //   lpv.voxelize.pack   (compute) writes the sums, at most 1, into lpv.gv, and where on each
 //                       face its blockers lie into lpv.gv.offset.
 // The paper fills the GV from the RSM's and the G-buffer's texels instead: then a wall that
@@ -14,6 +17,7 @@
 #include "engine/util/error.hpp"
 #include "frame.hpp"
 #include "geometry_pass.hpp"
+#include "lpv/cascades.hpp"
 #include "volumes.hpp"
 
 namespace lpv {
@@ -23,17 +27,12 @@ using eng::rg::BufferHandle;
 using eng::rg::ImageHandle;
 using eng::rg::Usage;
 
-namespace {
-
-// Pixels per cell of a voxelization tile.
-constexpr uint32_t kVoxelSamples = 2;
-
-}  // namespace
-
 void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
     const std::string node = f->names("voxelize");
     if (!f->geometry) eng::fail("{} needs geometry (FrameInputs::scene or ::geometry)", node);
     const uint32_t n = f->settings.grid, count = f->settings.cascades, tile = n * kVoxelSamples;
+    const uint32_t tiles = uint32_t(f->uniforms.cascade[0].voxel.z);
+    if (tiles == 0 || tiles > count) eng::fail("{}: {} voxelization tiles", node, tiles);
     const VkDeviceSize cells = VkDeviceSize(n) * n * n * count;
     const std::string kind = f->float_atomics ? "float" : "int";
     // Settings::bounces: the covering surfaces' albedo too, 4 more floats per cell, and
@@ -67,20 +66,18 @@ void LpvModule::add_voxelize(eng::rg::RenderGraph& graph, const FramePtr& f) {
             // Nothing is drawn into it; it gives the pass its render area.
             d.target = b.color(
                 b.create_image(node + ".target", eng::rg::ImageInfo::image_2d(
-                                                     VK_FORMAT_R8_UNORM, 3 * count * tile, tile)),
+                                                     VK_FORMAT_R8_UNORM, 3 * tiles * tile, tile)),
                 Attachment::cleared());
         },
-        [f, n, tile, kind, count, node, variant](const Raster& d, eng::rg::NodeContext& ctx) {
+        [f, tiles, kind, node, variant](const Raster& d, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/voxelize.vert";
             desc.fragment = "lpv/voxelize." + kind + variant + ".frag";
             // The coverage buffer is binding 1 of every pipeline the pass binds: give it with
             // the uniforms (ModuleGeometryPass binds both when the layout changes).
-            ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, 3 * count,
+            ModuleGeometryPass pass(ctx, node, desc, {0, ctx.uniform(f->uniforms)}, 3 * tiles,
                                     false);
             pass.set_storage(d.coverage);
-            const float cells_per_pixel = float(n) / float(tile);
-            pass.set_position_constant(cells_per_pixel * cells_per_pixel);
             f->geometry->draw(pass);
         });
 

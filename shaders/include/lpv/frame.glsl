@@ -24,6 +24,10 @@ struct LpvCascade {
                              // whose view tile t renders, w: the tile count (assign_rsm_tiles)
     ivec4 box_min;           // xyz: the first and last cells light propagates in, per axis
     ivec4 box_max;           // (lpv::propagation_box)
+    vec4 voxel_grid;         // the pixel grid its GV is voxelized on: xyz min corner, w pixel
+                             // (lpv::voxel_grids; LPV_VOXEL_SAMPLES * N pixels a side)
+    ivec4 voxel;             // x: the voxelization tile it reads, y (element t): the cascade
+                             // whose grid tile t renders, z: the tile count (assign_voxel_tiles)
 };
 
 layout(std140, binding = 0) uniform LpvFrame {
@@ -88,6 +92,12 @@ int lpv_index(int c, ivec3 cell) {
 #define LPV_GV_FLOATS 8
 #endif
 #define LPV_COVERAGE_SCALE 65536.0
+// Voxelization pixels per cell along each axis, at the finest cascade of a shared grid
+// (lpv::kVoxelSamples).
+#define LPV_VOXEL_SAMPLES 2
+int lpv_voxel_tiles() { return lpv.cascade[0].voxel.z; }
+// The grid voxelization tile t renders (lpv::assign_voxel_tiles).
+vec4 lpv_voxel_grid(int t) { return lpv.cascade[lpv.cascade[t].voxel.y].voxel_grid; }
 // How far world point p is inside cascade c, in cells from its nearest face (negative: outside).
 float lpv_inside_cells(int c, vec3 p) {
     vec3 q = (p - lpv.cascade[c].origin_cell.xyz) / lpv.cascade[c].origin_cell.w;

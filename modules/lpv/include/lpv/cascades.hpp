@@ -86,6 +86,26 @@ PropagationBox propagation_box(const CascadeGrid& cascade, const eng::scene::Bou
 // rendered tiles are the injection's VPL images, one per cascade: a tile per cascade.
 uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share);
 
+// Voxelization pixels per cell along each axis (lpv.voxelize: a face is sampled at 2 x 2 points).
+inline constexpr uint32_t kVoxelSamples = 2;
+
+// The pixel grids the cascades' geometry volumes are voxelized on (CascadeUniform::voxel_grid):
+// xyz the min corner, w the pixel, kVoxelSamples * N pixels along each axis. A cascade's own is
+// its cube at kVoxelSamples pixels per cell. The cascades that hold the whole scene share one at
+// the finest of their cells instead, its corner snapped to whole pixels in world space (so that
+// it stays where it is while they move): the scene is drawn once for all of them, and the
+// coarser ones get more samples per face (the atrium's four cascades: one draw of the scene per
+// axis instead of four). Where the snapped grid would not hold the scene, the finest such
+// cascade's own.
+std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
+                                   const eng::scene::Bounds& scene);
+
+// The voxelization's tiles for a frame's first `cascades` cascades, from their voxel_grid in
+// `u`, as assign_rsm_tiles does for the RSM: cascades with the same grid read one tile. Sets
+// every cascade's voxel.x (its tile) and voxel.z (the tile count), and for each tile t,
+// cascade[t].voxel.y (the cascade whose grid tile t renders); returns the tile count.
+uint32_t assign_voxel_tiles(Uniforms& u, uint32_t cascades);
+
 // The directions towards the sky that the sky light looks along: kSkyDirections of equal solid
 // angle (2 pi / kSkyDirections) over the upper hemisphere (+Y), spread by the golden angle in
 // azimuth over equal steps of cos(zenith).

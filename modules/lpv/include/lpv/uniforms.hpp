@@ -24,6 +24,13 @@ struct CascadeUniform {
     // (propagation_box): those within a cell of the scene's bounds.
     glm::ivec4 box_min{0};
     glm::ivec4 box_max{0};
+    // The pixel grid its geometry volume is voxelized on (voxel_grids): xyz its min corner, w
+    // its pixel, kVoxelSamples * N pixels a side. The cascades that hold the whole scene share
+    // one, at the finest of their cells.
+    glm::vec4 voxel_grid{0.0f};
+    // x: the voxelization tile this cascade reads; y (element t, for t < tiles): the cascade
+    // whose voxel_grid tile t renders; z: the tile count (assign_voxel_tiles)
+    glm::ivec4 voxel{0};
 };
 
 struct Uniforms {
@@ -60,8 +67,8 @@ inline void set_emitter_range(Uniforms& u, uint32_t c, glm::uvec2 range) {
         v.w = range.y;
     }
 }
-static_assert(sizeof(CascadeUniform) == 192);
-static_assert(sizeof(Uniforms) == 192 * kMaxCascades + 16 * 4 + 64 + 16 * 5 + 8 * kMaxCascades);
+static_assert(sizeof(CascadeUniform) == 224);
+static_assert(sizeof(Uniforms) == 224 * kMaxCascades + 16 * 4 + 64 + 16 * 5 + 8 * kMaxCascades);
 
 // The sky light's views and constants (shaders/include/lpv/sky.glsl, std140).
 inline constexpr int kSkyDirections = 32;
