@@ -176,6 +176,29 @@ struct Bench {
     }
 };
 
+// What a fully lit iteration runs: the lanes of the 8 x 8 x 1 tiles (lpv/tiles.glsl, each
+// cascade's starting at its box's first cell mod 8, rounded down to 4) that hold cells of a
+// cascade's propagation box (lpv::propagation_box: within a cell of the scene's bounds), every
+// lane of a tile counted, as it runs, masked or not; and the boxes' cells.
+struct IterationCells {
+    double lanes = 0.0, boxed = 0.0;
+};
+IterationCells iteration_cells(const lpv::Uniforms& u, uint32_t cascades) {
+    IterationCells cells;
+    for (uint32_t c = 0; c < cascades; ++c) {
+        const glm::ivec3 first(u.cascade[c].box_min), last(u.cascade[c].box_max);
+        if (glm::any(glm::lessThan(last, first))) continue;
+        const glm::ivec3 size = last - first + 1;
+        cells.boxed += double(size.x) * size.y * size.z;
+        // Tile columns and rows, from the cascade's shifted tile grid (lpv_tile_shift).
+        const glm::ivec3 shift = first % 8 / 4 * 4;
+        const int columns = (last.x - shift.x) / 8 - (first.x - shift.x) / 8 + 1;
+        const int rows = (last.y - shift.y) / 8 - (first.y - shift.y) / 8 + 1;
+        cells.lanes += 64.0 * columns * rows * size.z;
+    }
+    return cells;
+}
+
 // A table's rows, each within what the engine accepts for it (lpv::validate, the GI options).
 std::vector<int> parse_ints(const std::string& option, const std::string& value, uint32_t min,
                             uint32_t max) {
@@ -374,26 +397,44 @@ int run(const Options& o) {
                    m3};
 
     // --- Derived figures ---------------------------------------------------------------
+    // Per lane an iteration runs (iteration_cells: the atrium's boxes hold 6 % of its cascades'
+    // cells, so dividing by all of them, as this table did before the propagation box, told the
+    // cost of cells that never run).
     const uint32_t cascades = bench.base.lpv.cascades;
+    std::map<int, IterationCells> run_cells;  // table 3's sizes, and the roofline's 32^3
+    std::vector<int> sizes = o.lpv_sizes;
+    sizes.push_back(32);
+    for (int n : sizes) {
+        samples::RenderSettings s = bench.base;
+        s.lpv.grid = uint32_t(n);
+        run_cells[n] = iteration_cells(bench.frame_uniforms(s), cascades);
+    }
     bench::Table derived{
-        "Derived: time per cell per iteration (ns) and its growth; fit of time vs iterations",
+        "Derived: time per lane per iteration (ns; the lanes of the tiles that hold the "
+        "propagation boxes' cells) and its growth; fit of time vs iterations",
         {"variant"},
         {}};
-    for (int n : o.lpv_sizes) derived.header.push_back(fmt::format("ns/cell-iter {}³", n));
+    for (int n : o.lpv_sizes) {
+        derived.header.push_back(
+            fmt::format("ns/lane-iter {}³ ({:.0f} lanes)", n, run_cells[n].lanes));
+    }
     derived.header.insert(derived.header.end(),
                           {"growth 16³→64³", "fit: ms fixed", "fit: ms per iteration", "fit R²"});
     json jd = json::object();
+    for (int n : o.lpv_sizes) {
+        jd["lanes_per_iteration"][std::to_string(n)] = run_cells[n].lanes;
+        jd["cells_in_the_boxes"][std::to_string(n)] = run_cells[n].boxed;
+    }
     for (size_t vi = 0; vi < kColumns.size(); ++vi) {
         const std::string& v = kColumns[vi];
         std::vector<std::string> row{v};
         std::map<int, double> per_cell;
         for (size_t k = 0; k < o.lpv_sizes.size(); ++k) {
-            const double cells =
-                double(o.lpv_sizes[k]) * o.lpv_sizes[k] * o.lpv_sizes[k] * cascades;
-            const double ns = m3[k][vi + 1] * 1e6 / (cells * kPaperPropagations);
+            const double lanes = run_cells[o.lpv_sizes[k]].lanes;
+            const double ns = m3[k][vi + 1] * 1e6 / (lanes * kPaperPropagations);
             per_cell[o.lpv_sizes[k]] = ns;
             row.push_back(std::isnan(ns) ? "n/a" : fmt::format("{:.1f}", ns));
-            jd[v]["ns_per_cell_iteration"][std::to_string(o.lpv_sizes[k])] = ns;
+            jd[v]["ns_per_lane_iteration"][std::to_string(o.lpv_sizes[k])] = ns;
         }
         const bool growth_known = per_cell.count(16) && per_cell.count(64);
         const double growth = growth_known ? per_cell[64] / per_cell[16] : NAN;
@@ -417,28 +458,11 @@ int run(const Options& o) {
     results["derived"] = jd;
 
     // --- Roofline -------------------------------------------------------------------------
-    // The cells a fully lit iteration runs at 32^3: those of the 8 x 8 x 1 tiles (lpv/tiles.glsl,
-    // each cascade's starting at its box's first cell mod 8, rounded down to 4) that hold cells of
-    // a cascade's propagation box (lpv::propagation_box: within a cell of the scene's bounds; the
-    // atrium's are 6 % of its cascades' cells, their tiles 10 %), every lane of a tile counted, as
-    // it runs, masked or not. Before the box, every cell of the cascades (32^3 x 4), which is what
-    // an iteration ran once the light had filled them.
-    samples::RenderSettings at32 = bench.base;
-    at32.lpv.grid = 32;
-    const lpv::Uniforms at32_uniforms = bench.frame_uniforms(at32);
-    double cells32 = 0.0, boxed32 = 0.0;
-    for (uint32_t c = 0; c < cascades; ++c) {
-        const glm::ivec3 first(at32_uniforms.cascade[c].box_min),
-            last(at32_uniforms.cascade[c].box_max);
-        if (glm::any(glm::lessThan(last, first))) continue;
-        const glm::ivec3 size = last - first + 1;
-        boxed32 += double(size.x) * size.y * size.z;
-        // Tile columns and rows, from the cascade's shifted tile grid (lpv_tile_shift).
-        const glm::ivec3 shift = first % 8 / 4 * 4;
-        const int columns = (last.x - shift.x) / 8 - (first.x - shift.x) / 8 + 1;
-        const int rows = (last.y - shift.y) / 8 - (first.y - shift.y) / 8 + 1;
-        cells32 += 64.0 * columns * rows * size.z;
-    }
+    // The lanes a fully lit iteration runs at 32^3 (iteration_cells; the atrium's boxes hold 6 %
+    // of its cascades' cells, their tiles 10 %). Before the box, every cell of the cascades
+    // (32^3 x 4), which is what an iteration ran once the light had filled them.
+    const IterationCells at32 = run_cells.at(32);
+    const double cells32 = at32.lanes, boxed32 = at32.boxed;
     const bench::DeviceLimits second_probe = probe();
     bench::DeviceLimits limits = second_probe;
     limits.compute_copy_gbps = std::max(first_probe.compute_copy_gbps, limits.compute_copy_gbps);
@@ -449,7 +473,7 @@ int run(const Options& o) {
             "Roofline: compute copy {:.1f} GB/s, transfer copy {:.1f} GB/s, FMA {:.1f} GFLOP/s",
             limits.compute_copy_gbps, limits.transfer_copy_gbps, limits.alu_gflops),
         {"variant", "bytes/cell-iter (min)", "flops/cell-iter", "bound",
-         fmt::format("roofline ms/iter ({:.0f} cells: the box's tiles)", cells32),
+         fmt::format("roofline ms/iter ({:.0f} lanes: the boxes' tiles)", cells32),
          "measured ms/iter", "achieved"},
         {}};
     json jr{{"cells_run_per_iteration", cells32},
