@@ -80,6 +80,9 @@ struct PassModel {
     double bytes;
     double flops;
     std::string note;
+    // The slot scatter has neither active tiles nor the propagation box: an iteration runs
+    // every cell of the cascades (the others, iteration_cells).
+    bool every_cell = false;
 };
 
 PassModel pass_model(const std::string& variant) {
@@ -91,7 +94,7 @@ PassModel pass_model(const std::string& variant) {
     if (variant == "compute-scatter-slots") {
         // current cell read, 6 slots of a cell written and read back, next written, accum RMW, GV
         return {cell + 2 * 6 * cell + cell + 2 * cell + texel, flops,
-                "cur 64 B + slots 384 W + 384 R + next 64 + accum RMW 128 + GV 8"};
+                "cur 64 B + slots 384 W + 384 R + next 64 + accum RMW 128 + GV 8", true};
     }
     if (variant == "compute-scatter") {
         // float buffers: current cell read, next cleared + written, accumulation RMW, GV 1
@@ -411,7 +414,8 @@ int run(const Options& o) {
     }
     bench::Table derived{
         "Derived: time per lane per iteration (ns; the lanes of the tiles that hold the "
-        "propagation boxes' cells) and its growth; fit of time vs iterations",
+        "propagation boxes' cells, for the slot scatter every cell) and its growth; fit of time "
+        "vs iterations",
         {"variant"},
         {}};
     for (int n : o.lpv_sizes) {
@@ -430,7 +434,9 @@ int run(const Options& o) {
         std::vector<std::string> row{v};
         std::map<int, double> per_cell;
         for (size_t k = 0; k < o.lpv_sizes.size(); ++k) {
-            const double lanes = run_cells[o.lpv_sizes[k]].lanes;
+            const double n = o.lpv_sizes[k];
+            const double lanes =
+                pass_model(v).every_cell ? n * n * n * cascades : run_cells[o.lpv_sizes[k]].lanes;
             const double ns = m3[k][vi + 1] * 1e6 / (lanes * kPaperPropagations);
             per_cell[o.lpv_sizes[k]] = ns;
             row.push_back(std::isnan(ns) ? "n/a" : fmt::format("{:.1f}", ns));
@@ -473,7 +479,8 @@ int run(const Options& o) {
             "Roofline: compute copy {:.1f} GB/s, transfer copy {:.1f} GB/s, FMA {:.1f} GFLOP/s",
             limits.compute_copy_gbps, limits.transfer_copy_gbps, limits.alu_gflops),
         {"variant", "bytes/cell-iter (min)", "flops/cell-iter", "bound",
-         fmt::format("roofline ms/iter ({:.0f} lanes: the boxes' tiles)", cells32),
+         fmt::format("roofline ms/iter ({:.0f} lanes: the boxes' tiles; the slots every cell)",
+                     cells32),
          "measured ms/iter", "achieved"},
         {}};
     json jr{{"cells_run_per_iteration", cells32},
@@ -493,8 +500,9 @@ int run(const Options& o) {
         const auto model = pass_model(kColumns[vi]);
         // The best bandwidth either copy reached is what the memory system can do.
         const double bandwidth = std::max(limits.compute_copy_gbps, limits.transfer_copy_gbps);
-        const double t_mem = model.bytes * cells32 / (bandwidth * 1e9) * 1e3;
-        const double t_alu = model.flops * cells32 / (limits.alu_gflops * 1e9) * 1e3;
+        const double lanes = model.every_cell ? 32.0 * 32.0 * 32.0 * cascades : cells32;
+        const double t_mem = model.bytes * lanes / (bandwidth * 1e9) * 1e3;
+        const double t_alu = model.flops * lanes / (limits.alu_gflops * 1e9) * 1e3;
         const double roofline = std::max(t_mem, t_alu);
         // Measured per iteration: the slope of the fit over table 2 (fixed costs excluded).
         const double measured = jd[kColumns[vi]]["fit"]["ms_per_iteration"].get<double>();
