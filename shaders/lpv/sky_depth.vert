@@ -2,8 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 #include "lpv/sky.glsl"
 // The sky light's depth views (lpv/sky.glsl) in one instanced draw per mesh: instance
-// c * directions + k renders cascade c's view along direction k into tile (k, c) of the atlas,
-// clipped to its tile. Depth only.
+// t * directions + k renders row t's view (that of cascade sky_row_cascade(t)) along direction k
+// into tile (k, t) of the atlas, clipped to its tile. Depth only.
 
 layout(location = 0) in vec3 in_position;
 
@@ -19,13 +19,13 @@ out gl_PerVertex {
 };
 
 void main() {
-    int directions = int(sky.dims.x), cascades = int(sky.dims.y);
-    int c = gl_InstanceIndex / directions, k = gl_InstanceIndex % directions;
-    vec3 p = sky_project(c, k, (push.model * vec4(in_position, 1.0)).xyz);
+    int directions = int(sky.dims.x), rows = sky_rows();
+    int t = gl_InstanceIndex / directions, k = gl_InstanceIndex % directions;
+    vec3 p = sky_project(sky_row_cascade(t), k, (push.model * vec4(in_position, 1.0)).xyz);
     gl_ClipDistance[0] = p.x + 1.0;
     gl_ClipDistance[1] = 1.0 - p.x;
     gl_ClipDistance[2] = p.y + 1.0;
     gl_ClipDistance[3] = 1.0 - p.y;
     gl_Position = vec4((p.x + 1.0 + 2.0 * float(k)) / float(directions) - 1.0,
-                       (p.y + 1.0 + 2.0 * float(c)) / float(cascades) - 1.0, p.z, 1.0);
+                       (p.y + 1.0 + 2.0 * float(t)) / float(rows) - 1.0, p.z, 1.0);
 }

@@ -240,6 +240,45 @@ TEST(CascadePlacement, TheCascadesThatHoldTheWholeSceneAreVoxelizedOnOneGridFixe
     EXPECT_EQ(lpv::voxel_grids({exact}, wide)[0], glm::vec4(exact.origin, 0.5f));
 }
 
+TEST(SkyLight, TheCascadesThatHoldTheWholeSceneShareOneViewOfItsSphere) {
+    // The sky's depth views (lpv::sky_uniforms): the cascades that hold the whole scene share
+    // one row of the atlas, the view of the scene's sphere and a margin of two finest cells'
+    // diagonals (the propagation box's cells reach one beyond the scene); the others keep their
+    // cube's sphere.
+    const eng::scene::Bounds box{{-0.53f, 0.01f, -1.02f}, {0.47f, 1.01f, -0.02f}};
+    const auto cascades = lpv::place_cascades(box.center(), 0.125f, 4, 32, box);
+    const lpv::SkyUniforms u = lpv::sky_uniforms(cascades, box, 32);
+    const glm::vec3 centre = box.center();
+    const float radius = 0.5f * glm::length(box.max - box.min) + 2.0f * std::sqrt(3.0f) * 0.125f;
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(u.reach[c].y, 0.0f) << c;
+        EXPECT_EQ(u.reach[c].w, 1.0f) << c;
+        EXPECT_NEAR(glm::distance(glm::vec3(u.cascade[c]), centre), 0.0f, 1e-6f) << c;
+        EXPECT_NEAR(u.cascade[c].w, radius, 1e-5f) << c;
+    }
+    EXPECT_EQ(u.reach[0].z, 0.0f);
+    // Every cell of the box's cascades within a finest cell of the scene lies inside the view.
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner = glm::mix(box.min - 1.5f * 0.125f, box.max + 1.5f * 0.125f,
+                                          glm::vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+        EXPECT_LE(glm::distance(corner, glm::vec3(u.cascade[0])), u.cascade[0].w) << i;
+    }
+    // A 40 m yard at 0.5 m cells: the 16 and 32 m cascades keep their cubes' spheres, the 64 and
+    // 128 m ones share the yard's.
+    const eng::scene::Bounds yard{{-20.2f, 0.0f, -19.9f}, {20.1f, 10.0f, 20.3f}};
+    const auto wide = lpv::place_cascades(yard.center(), 0.5f, 4, 32, yard);
+    const lpv::SkyUniforms w = lpv::sky_uniforms(wide, yard, 32);
+    EXPECT_EQ(w.reach[0].w, 3.0f);
+    for (int c = 0; c < 2; ++c) {
+        EXPECT_EQ(glm::vec3(w.cascade[c]), wide[size_t(c)].centre()) << c;
+        EXPECT_EQ(w.reach[c].y, float(c)) << c;
+    }
+    EXPECT_EQ(w.cascade[2], w.cascade[3]);
+    EXPECT_EQ(w.reach[2].y, 2.0f);
+    EXPECT_EQ(w.reach[3].y, 2.0f);
+    EXPECT_EQ(w.reach[2].z, 2.0f);
+}
+
 TEST(CascadePlacement, LightPropagatesWithinACellOfTheScenesBounds) {
     // A 32^3 grid of 1 m cells at the origin and a scene from (4.5, 0, 10.2) to (12, 3.99, 40):
     // the cells it touches, and one more on each side, clamped to the grid.

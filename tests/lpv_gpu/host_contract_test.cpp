@@ -441,10 +441,13 @@ TEST_F(HostContract, CascadesThatDidNotMoveKeepTheirVolumesInEveryPropagatorWith
         EXPECT_FALSE(partial.volumes == first.volumes) << "the moved cascades must change";
     }
     // The cascades that hold the whole box share one voxelization grid at the finest of their
-    // cells (lpv::voxel_grids). Cascade 0 moved off the box leaves that grid to cascade 1's
-    // cells: the three that did not move are rebuilt on it too, as a rebuild would.
+    // cells (lpv::voxel_grids) and one sky view (lpv::sky_uniforms). Cascade 0 moved off the
+    // box leaves that grid to cascade 1's cells: the three that did not move are rebuilt on it
+    // too, as a rebuild would, their sky light with them.
     gi_->settings.injection = lpv::Injection::Compute;
+    gi_->settings.sky_light = true;
     lpv::FrameInputs in = inputs(camera);
+    in.sky_radiance = glm::vec3(0.5f);
     frame(in);
     ASSERT_EQ(lpv::voxel_grids(gi_->cascades(), b)[0], lpv::voxel_grids(gi_->cascades(), b)[3])
         << "every cascade should hold the Cornell box";

@@ -159,23 +159,35 @@ uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share) {
     return tiles;
 }
 
+namespace {
+
+bool holds_scene(const CascadeGrid& g, const eng::scene::Bounds& scene) {
+    return glm::all(glm::greaterThanEqual(scene.min, g.origin)) &&
+           glm::all(glm::lessThanEqual(scene.max, g.origin + g.extent()));
+}
+
+// The cascade of the finest cells among those that hold the whole scene; -1 if none does.
+int finest_holding_scene(const std::vector<CascadeGrid>& cascades,
+                         const eng::scene::Bounds& scene) {
+    int finest = -1;
+    for (size_t c = 0; c < cascades.size(); ++c) {
+        if (holds_scene(cascades[c], scene) &&
+            (finest < 0 || cascades[c].cell_size < cascades[size_t(finest)].cell_size)) {
+            finest = int(c);
+        }
+    }
+    return finest;
+}
+
+}  // namespace
+
 std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
                                    const eng::scene::Bounds& scene) {
     std::vector<glm::vec4> grids;
     for (const CascadeGrid& g : cascades) {
         grids.push_back(glm::vec4(g.origin, g.cell_size / float(kVoxelSamples)));
     }
-    const auto holds_scene = [&](const CascadeGrid& g) {
-        return glm::all(glm::greaterThanEqual(scene.min, g.origin)) &&
-               glm::all(glm::lessThanEqual(scene.max, g.origin + g.extent()));
-    };
-    int finest = -1;
-    for (size_t c = 0; c < cascades.size(); ++c) {
-        if (holds_scene(cascades[c]) &&
-            (finest < 0 || cascades[c].cell_size < cascades[size_t(finest)].cell_size)) {
-            finest = int(c);
-        }
-    }
+    const int finest = finest_holding_scene(cascades, scene);
     if (finest < 0) return grids;
     const CascadeGrid& g = cascades[size_t(finest)];
     const float pixel = g.cell_size / float(kVoxelSamples);
@@ -185,7 +197,7 @@ std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
     if (!glm::all(glm::lessThanEqual(scene.max, corner + g.extent())))
         shared = grids[size_t(finest)];
     for (size_t c = 0; c < cascades.size(); ++c) {
-        if (holds_scene(cascades[c])) grids[c] = shared;
+        if (holds_scene(cascades[c], scene)) grids[c] = shared;
     }
     return grids;
 }
@@ -229,12 +241,23 @@ SkyUniforms sky_uniforms(const std::vector<CascadeGrid>& cascades, const eng::sc
     SkyUniforms u;
     const glm::vec3 scene_centre = 0.5f * (scene.min + scene.max);
     const float scene_radius = 0.5f * glm::length(scene.max - scene.min);
+    // The view of the cascades that hold the whole scene: the scene's sphere, wide enough for
+    // the cells within one of the finest of their cells beyond it (the propagation box, what the
+    // resolve reads; lpv.sky fills no others), whose centres the view must see.
+    const int finest = finest_holding_scene(cascades, scene);
+    const float margin =
+        finest < 0 ? 0.0f : 2.0f * std::sqrt(3.0f) * cascades[size_t(finest)].cell_size;
     for (size_t c = 0; c < cascades.size(); ++c) {
-        const glm::vec3 centre = cascades[c].origin + 0.5f * cascades[c].extent();
-        const float radius = 0.5f * glm::length(cascades[c].extent());
+        glm::vec3 centre = cascades[c].centre();
+        float radius = 0.5f * glm::length(cascades[c].extent());
+        if (holds_scene(cascades[c], scene)) {
+            centre = scene_centre;
+            radius = scene_radius + margin;
+        }
         u.cascade[c] = glm::vec4(centre, radius);
         // Every occluder between a cell and the sky lies within this distance towards the sky.
-        u.reach[c] = glm::vec4(radius + glm::distance(centre, scene_centre) + scene_radius);
+        u.reach[c] = glm::vec4(radius + glm::distance(centre, scene_centre) + scene_radius, 0.0f,
+                               0.0f, 0.0f);
     }
     const std::vector<glm::vec3> d = sky_directions();
     for (int k = 0; k < kSkyDirections; ++k) {
@@ -242,7 +265,28 @@ SkyUniforms sky_uniforms(const std::vector<CascadeGrid>& cascades, const eng::sc
     }
     // About two texels per cell across a view (its width is the cube's diagonal).
     u.dims = glm::uvec4(kSkyDirections, uint32_t(cascades.size()), 2 * grid, grid);
+    assign_sky_tiles(u, uint32_t(cascades.size()));
     return u;
+}
+
+uint32_t assign_sky_tiles(SkyUniforms& u, uint32_t cascades) {
+    if (cascades > uint32_t(kMaxCascades)) {
+        eng::fail("assign_sky_tiles: {} cascades, at most {}", cascades, kMaxCascades);
+    }
+    uint32_t tiles = 0;
+    for (uint32_t c = 0; c < cascades; ++c) {
+        uint32_t tile = tiles;
+        for (uint32_t e = 0; e < c; ++e) {
+            if (u.cascade[e] == u.cascade[c] && u.reach[e].x == u.reach[c].x) {
+                tile = uint32_t(u.reach[e].y);
+                break;
+            }
+        }
+        if (tile == tiles) u.reach[tiles++].z = float(c);
+        u.reach[c].y = float(tile);
+    }
+    for (uint32_t c = 0; c < cascades; ++c) u.reach[c].w = float(tiles);
+    return tiles;
 }
 
 }  // namespace lpv

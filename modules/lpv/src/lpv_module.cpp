@@ -375,6 +375,7 @@ std::shared_ptr<const Frame> cascade_subset(const Frame& f, const std::vector<ui
         assign_voxel_tiles(s->uniforms, uint32_t(which.size()));
     }
     s->uniforms.dims.y = s->sky.dims.y = uint32_t(which.size());
+    assign_sky_tiles(s->sky, uint32_t(which.size()));
     return s;
 }
 
@@ -445,12 +446,14 @@ std::vector<uint32_t> LpvModule::cascades_to_build(const Frame& f,
         f.cascades.size() != kept_.cascades.size()) {
         return all;
     }
-    // A cascade's GV also depends on the grid it is voxelized on, which the cascades holding the
-    // whole scene share (voxel_grids): one that stops holding it changes theirs.
+    // A cascade's GV also depends on the grid it is voxelized on, and its sky light on the view
+    // it reads, which the cascades holding the whole scene share (voxel_grids, sky_uniforms):
+    // one that stops holding it changes theirs.
     std::vector<uint32_t> moved;
     for (uint32_t c : all) {
         if (!same_cascade(f.cascades[c], kept_.cascades[c]) ||
-            f.uniforms.cascade[c].voxel_grid != kept_.voxel_grids[c]) {
+            f.uniforms.cascade[c].voxel_grid != kept_.voxel_grids[c] ||
+            (f.settings.sky_light && f.sky.cascade[c] != kept_.sky_views[c])) {
             moved.push_back(c);
         }
     }
@@ -509,9 +512,11 @@ void LpvModule::keep_volumes(RenderGraph& graph, const Frame& full, const Frame&
     for (size_t i = 0; i < volumes.size(); ++i) bb.put(kept_name(full, i), data.to[i]);
     kept_.cascades.resize(full.cascades.size());
     kept_.voxel_grids.resize(full.cascades.size());
+    kept_.sky_views.resize(full.cascades.size());
     for (size_t j = 0; j < cascades.size(); ++j) {
         kept_.cascades[cascades[j]] = built.cascades[j];
         kept_.voxel_grids[cascades[j]] = built.uniforms.cascade[j].voxel_grid;
+        kept_.sky_views[cascades[j]] = built.sky.cascade[j];
     }
     kept_.valid = true;
     kept_.fresh = false;

@@ -1,8 +1,10 @@
 // lpv.sky.depth and lpv.sky (Settings::sky_light): the sky light's volume. The depth views first,
-// the scene drawn once per cascade and direction towards the sky, instanced into the tiles of one
-// atlas (shaders/lpv/sky_depth.vert); then, per cell, the SH of the sky its centre sees along
-// those directions (shaders/lpv/sky_visibility.comp), per unit of the sky's radiance. Writes
-// lpv.sky in the volumes' layout; the resolve adds its light (resolve.comp, LPV_SKY).
+// the scene drawn once per view and direction towards the sky, instanced into the tiles of one
+// atlas (shaders/lpv/sky_depth.vert; a row of tiles per view, the cascades that hold the whole
+// scene sharing one, lpv::sky_uniforms); then, per cell of the propagation box, the SH of the
+// sky its centre sees along those directions (shaders/lpv/sky_visibility.comp), per unit of the
+// sky's radiance. Writes lpv.sky in the volumes' layout; the resolve adds its light
+// (resolve.comp, LPV_SKY).
 #include "engine/graph/node_context.hpp"
 #include "engine/util/error.hpp"
 #include "engine/vk/context.hpp"
@@ -19,13 +21,15 @@ void LpvModule::add_sky(eng::rg::RenderGraph& graph, const FramePtr& f) {
     if (!f->geometry) eng::fail("{} needs geometry (FrameInputs::scene or ::geometry)", node);
     const uint32_t n = f->settings.grid, count = f->settings.cascades;
     const uint32_t tile = f->sky.dims.z, directions = f->sky.dims.x;
-    const uint32_t width = tile * directions, height = tile * count;
+    const uint32_t rows = uint32_t(f->sky.reach[0].w);
+    if (rows == 0 || rows > count) eng::fail("{}: {} rows of sky views", node, rows);
+    const uint32_t width = tile * directions, height = tile * rows;
     const uint32_t limit = context_.info().limits.maxImageDimension2D;
     if (width > limit || height > limit) {
         eng::fail(
-            "{}: its depth views need a {}x{} atlas ({} directions x {} texels, {} cascades), "
+            "{}: its depth views need a {}x{} atlas ({} directions x {} texels, {} views), "
             "more than this device's maxImageDimension2D ({}); use fewer cells per axis",
-            node, width, height, directions, tile, count, limit);
+            node, width, height, directions, tile, rows, limit);
     }
 
     struct Depth {
@@ -39,13 +43,13 @@ void LpvModule::add_sky(eng::rg::RenderGraph& graph, const FramePtr& f) {
                                        ImageInfo::image_2d(VK_FORMAT_D32_SFLOAT, width, height)),
                         eng::rg::Attachment::cleared_depth(1.0f));
         },
-        [f, node, directions, count](const Depth&, eng::rg::NodeContext& ctx) {
+        [f, node, directions, rows](const Depth&, eng::rg::NodeContext& ctx) {
             eng::vk::GraphicsPipelineDesc desc;
             desc.vertex = "lpv/sky_depth.vert";
             desc.depth_test = desc.depth_write = true;
             desc.depth_compare = VK_COMPARE_OP_LESS;
             ModuleGeometryPass pass(ctx, node + ".depth", desc, {0, ctx.uniform(f->sky)},
-                                    directions * count, false);
+                                    directions * rows, false);
             f->geometry->draw(pass);
         });
 

@@ -112,8 +112,16 @@ uint32_t assign_voxel_tiles(Uniforms& u, uint32_t cascades);
 std::vector<glm::vec3> sky_directions();
 
 // The sky light's views of every cascade (shaders/include/lpv/sky.glsl): each cascade's bounding
-// sphere, reaching towards the sky as far as the scene goes.
+// sphere, reaching towards the sky as far as the scene goes; for the cascades that hold the
+// whole scene one view of the scene's sphere (and the cells within a finest cell of it), which
+// they share (assign_sky_tiles: the atrium's four cascades render 32 views instead of 128).
 SkyUniforms sky_uniforms(const std::vector<CascadeGrid>& cascades, const eng::scene::Bounds& scene,
                          uint32_t grid);
+
+// The sky atlas's rows of tiles for a frame's first `cascades` cascades, as assign_rsm_tiles
+// does for the RSM: cascades with the same view read one row. Sets every cascade's reach.y (its
+// row) and reach.w (the row count), and for each row t, reach[t].z (the cascade whose view row
+// t renders); returns the row count.
+uint32_t assign_sky_tiles(SkyUniforms& u, uint32_t cascades);
 
 }  // namespace lpv

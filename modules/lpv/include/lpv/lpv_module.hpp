@@ -302,6 +302,7 @@ private:
         eng::scene::DirectionalLight sun;
         std::vector<CascadeGrid> cascades;
         std::vector<glm::vec4> voxel_grids;  // CascadeUniform::voxel_grid, per cascade
+        std::vector<glm::vec4> sky_views;    // SkyUniforms::cascade, per cascade
         const eng::scene::GpuScene* scene = nullptr;
         uint64_t geometry_version = 0;
         std::weak_ptr<const Emitters> emitters;  // the host's (FrameInputs::emitters)

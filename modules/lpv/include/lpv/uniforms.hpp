@@ -73,8 +73,10 @@ static_assert(sizeof(Uniforms) == 224 * kMaxCascades + 16 * 4 + 64 + 16 * 5 + 8 
 // The sky light's views and constants (shaders/include/lpv/sky.glsl, std140).
 inline constexpr int kSkyDirections = 32;
 struct SkyUniforms {
-    glm::vec4 cascade[kMaxCascades]{};      // xyz: centre of the cascade's cube, w: radius
-    glm::vec4 reach[kMaxCascades]{};        // x: how far the view reaches towards the sky
+    glm::vec4 cascade[kMaxCascades]{};  // xyz: centre of the cascade's cube, w: radius
+    // x: how far the view reaches towards the sky; y: the atlas row the cascade reads, z
+    // (element t): the cascade whose view row t renders, w: the row count (assign_sky_tiles)
+    glm::vec4 reach[kMaxCascades]{};
     glm::vec4 direction[kSkyDirections]{};  // xyz: unit direction towards the sky, w: solid angle
     glm::uvec4 dims{0u};                    // directions, cascades, tile size, N
 };
