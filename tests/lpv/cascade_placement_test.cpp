@@ -234,6 +234,16 @@ TEST(CascadePlacement, TheCascadesThatHoldTheWholeSceneAreVoxelizedOnOneGridFixe
     EXPECT_TRUE(holds(w.cascade[2].voxel_grid, yard));
     EXPECT_EQ(w.cascade[3].voxel.x, 2);
     EXPECT_EQ(w.cascade[2].voxel.y, 2);
+    // A host's cascades of 1/128 and 2 m cells, both holding a 0.2 m box: the coarse one is 256
+    // times coarser (its share of a face per fragment would round to nothing in fixed point)
+    // and keeps its own grid.
+    const eng::scene::Bounds small{{0.01f, 0.01f, 0.01f}, {0.21f, 0.21f, 0.21f}};
+    const std::vector<glm::vec4> far_apart =
+        lpv::voxel_grids({lpv::CascadeGrid{glm::vec3(0.0f), 0.0078125f, 32},
+                          lpv::CascadeGrid{glm::vec3(0.0f), 2.0f, 32}},
+                         small);
+    EXPECT_EQ(far_apart[0].w, 0.00390625f);
+    EXPECT_EQ(far_apart[1], glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     // A scene as wide as its cube, whose snapped grid would lose its far edge: the cube's own.
     const lpv::CascadeGrid exact{glm::vec3(0.25f, 0.0f, 0.0f), 1.0f, 32};
     const eng::scene::Bounds wide{{0.25f, 0.0f, 0.0f}, {32.25f, 1.0f, 1.0f}};

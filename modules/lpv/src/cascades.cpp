@@ -197,7 +197,10 @@ std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
     if (!glm::all(glm::lessThanEqual(scene.max, corner + g.extent())))
         shared = grids[size_t(finest)];
     for (size_t c = 0; c < cascades.size(); ++c) {
-        if (holds_scene(cascades[c], scene)) grids[c] = shared;
+        if (holds_scene(cascades[c], scene) &&
+            cascades[c].cell_size <= kMaxSharedVoxelCellRatio * g.cell_size) {
+            grids[c] = shared;
+        }
     }
     return grids;
 }

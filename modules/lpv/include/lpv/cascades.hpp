@@ -88,6 +88,11 @@ uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share);
 
 // Voxelization pixels per cell along each axis (lpv.voxelize: a face is sampled at 2 x 2 points).
 inline constexpr uint32_t kVoxelSamples = 2;
+// The coarsest cell, relative to the finest, that shares a voxelization grid (voxel_grids): a
+// fragment then adds (1 / (2 x 128))^2 = 2^-16 of a face, one step of the fixed-point
+// voxelization (LPV_COVERAGE_SCALE), which would round a coarser cascade's share to nothing.
+// The default cascades (each twice the last's cell) reach 128 only at the eighth.
+inline constexpr float kMaxSharedVoxelCellRatio = 128.0f;
 
 // The pixel grids the cascades' geometry volumes are voxelized on (CascadeUniform::voxel_grid):
 // xyz the min corner, w the pixel, kVoxelSamples * N pixels along each axis. A cascade's own is
@@ -96,7 +101,7 @@ inline constexpr uint32_t kVoxelSamples = 2;
 // it stays where it is while they move): the scene is drawn once for all of them, and the
 // coarser ones get more samples per face (the atrium's four cascades: one draw of the scene per
 // axis instead of four). Where the snapped grid would not hold the scene, the finest such
-// cascade's own.
+// cascade's own; a cascade over kMaxSharedVoxelCellRatio times coarser keeps its own.
 std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
                                    const eng::scene::Bounds& scene);
 
