@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <vector>
 
 #include "engine/util/error.hpp"
 
@@ -138,25 +139,49 @@ PropagationBox propagation_box(const CascadeGrid& cascade, const eng::scene::Bou
     return box;
 }
 
-uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share) {
+namespace {
+
+// One tile per distinct view among the first `cascades` cascades: cascade c reads the tile of
+// the first cascade e < c with same(e, c), else renders one of its own. For the RSM's tiles, the
+// voxelization's and the sky's rows (assign_rsm_tiles, assign_voxel_tiles, assign_sky_tiles).
+struct Tiles {
+    std::vector<uint32_t> of_cascade;  // the tile each cascade reads
+    std::vector<uint32_t> cascade_of;  // per tile, the cascade whose view it renders
+};
+template <typename Same>
+Tiles assign_tiles(const char* what, uint32_t cascades, const Same& same) {
     if (cascades > uint32_t(kMaxCascades)) {
-        eng::fail("assign_rsm_tiles: {} cascades, at most {}", cascades, kMaxCascades);
+        eng::fail("{}: {} cascades, at most {}", what, cascades, kMaxCascades);
     }
-    uint32_t tiles = 0;
+    Tiles t;
     for (uint32_t c = 0; c < cascades; ++c) {
-        uint32_t tile = tiles;
-        for (uint32_t e = 0; share && e < c; ++e) {
-            // Bit-identical views render bit-identical tiles (the texel area follows the view).
-            if (u.cascade[e].rsm_view_proj == u.cascade[c].rsm_view_proj) {
-                tile = uint32_t(u.cascade[e].rsm.y);
+        uint32_t tile = uint32_t(t.cascade_of.size());
+        for (uint32_t e = 0; e < c; ++e) {
+            if (same(e, c)) {
+                tile = t.of_cascade[e];
                 break;
             }
         }
-        if (tile == tiles) u.cascade[tiles++].rsm.z = float(c);
-        u.cascade[c].rsm.y = float(tile);
+        if (tile == t.cascade_of.size()) t.cascade_of.push_back(c);
+        t.of_cascade.push_back(tile);
     }
-    for (uint32_t c = 0; c < cascades; ++c) u.cascade[c].rsm.w = float(tiles);
-    return tiles;
+    return t;
+}
+
+}  // namespace
+
+uint32_t assign_rsm_tiles(Uniforms& u, uint32_t cascades, bool share) {
+    // Bit-identical views render bit-identical tiles (the texel area follows the view).
+    const Tiles t = assign_tiles("assign_rsm_tiles", cascades, [&](uint32_t e, uint32_t c) {
+        return share && u.cascade[e].rsm_view_proj == u.cascade[c].rsm_view_proj;
+    });
+    const float tiles = float(t.cascade_of.size());
+    for (size_t k = 0; k < t.cascade_of.size(); ++k) u.cascade[k].rsm.z = float(t.cascade_of[k]);
+    for (uint32_t c = 0; c < cascades; ++c) {
+        u.cascade[c].rsm.y = float(t.of_cascade[c]);
+        u.cascade[c].rsm.w = tiles;
+    }
+    return uint32_t(t.cascade_of.size());
 }
 
 namespace {
@@ -206,23 +231,15 @@ std::vector<glm::vec4> voxel_grids(const std::vector<CascadeGrid>& cascades,
 }
 
 uint32_t assign_voxel_tiles(Uniforms& u, uint32_t cascades) {
-    if (cascades > uint32_t(kMaxCascades)) {
-        eng::fail("assign_voxel_tiles: {} cascades, at most {}", cascades, kMaxCascades);
-    }
-    int tiles = 0;
+    const Tiles t = assign_tiles("assign_voxel_tiles", cascades, [&](uint32_t e, uint32_t c) {
+        return u.cascade[e].voxel_grid == u.cascade[c].voxel_grid;
+    });
+    for (size_t k = 0; k < t.cascade_of.size(); ++k) u.cascade[k].voxel.y = int(t.cascade_of[k]);
     for (uint32_t c = 0; c < cascades; ++c) {
-        int tile = tiles;
-        for (uint32_t e = 0; e < c; ++e) {
-            if (u.cascade[e].voxel_grid == u.cascade[c].voxel_grid) {
-                tile = u.cascade[e].voxel.x;
-                break;
-            }
-        }
-        if (tile == tiles) u.cascade[tiles++].voxel.y = int(c);
-        u.cascade[c].voxel.x = tile;
+        u.cascade[c].voxel.x = int(t.of_cascade[c]);
+        u.cascade[c].voxel.z = int(t.cascade_of.size());
     }
-    for (uint32_t c = 0; c < cascades; ++c) u.cascade[c].voxel.z = tiles;
-    return uint32_t(tiles);
+    return uint32_t(t.cascade_of.size());
 }
 
 std::vector<glm::vec3> sky_directions() {
@@ -273,23 +290,15 @@ SkyUniforms sky_uniforms(const std::vector<CascadeGrid>& cascades, const eng::sc
 }
 
 uint32_t assign_sky_tiles(SkyUniforms& u, uint32_t cascades) {
-    if (cascades > uint32_t(kMaxCascades)) {
-        eng::fail("assign_sky_tiles: {} cascades, at most {}", cascades, kMaxCascades);
-    }
-    uint32_t tiles = 0;
+    const Tiles t = assign_tiles("assign_sky_tiles", cascades, [&](uint32_t e, uint32_t c) {
+        return u.cascade[e] == u.cascade[c] && u.reach[e].x == u.reach[c].x;
+    });
+    for (size_t k = 0; k < t.cascade_of.size(); ++k) u.reach[k].z = float(t.cascade_of[k]);
     for (uint32_t c = 0; c < cascades; ++c) {
-        uint32_t tile = tiles;
-        for (uint32_t e = 0; e < c; ++e) {
-            if (u.cascade[e] == u.cascade[c] && u.reach[e].x == u.reach[c].x) {
-                tile = uint32_t(u.reach[e].y);
-                break;
-            }
-        }
-        if (tile == tiles) u.reach[tiles++].z = float(c);
-        u.reach[c].y = float(tile);
+        u.reach[c].y = float(t.of_cascade[c]);
+        u.reach[c].w = float(t.cascade_of.size());
     }
-    for (uint32_t c = 0; c < cascades; ++c) u.reach[c].w = float(tiles);
-    return tiles;
+    return uint32_t(t.cascade_of.size());
 }
 
 }  // namespace lpv
