@@ -32,6 +32,7 @@ engine_add_library(lpv_gi EXPORT gi SOURCES
     src/node_fog.cpp
     src/node_glossy.cpp
     src/node_bounce.cpp
+    src/node_floor.cpp
     src/settings.cpp)
 target_link_libraries(lpv_gi PUBLIC lpv_gi_core lpv_engine)
 include(${PROJECT_SOURCE_DIR}/shaders/lpv/shaders.cmake)

@@ -64,12 +64,25 @@ layout(binding = 8, rgba16f) uniform writeonly image2D out_indirect;
 
 // Irradiance (W/m^2 per channel) from cascade c at world position p for normal n.
 vec3 cascade_irradiance(int c, vec3 p, vec3 n) {
-    vec3 uvw = lpv_volume_uvw(c, lpv_resolve_coordinate(c, p, n, gv, gv_offset));
+    vec3 q = lpv_resolve_coordinate(c, p, n, gv, gv_offset);
+    vec3 uvw = lpv_volume_uvw(c, q);
+#ifdef LPV_FLOOR
+    // Settings::floor_volumes: acc_* hold the whole light in their first half along X and the
+    // floors' (every emitter's but those facing up) in the second, and a receiver facing up
+    // reads the second (lpv_math.h, is_floor). One fetch per volume either way: llvmpipe would
+    // run both sides of a choice between two sets of fetches, or both loops of one trip each.
+    float half_width = float(lpv_n() * lpv_cascades());
+    vec3 light_uvw = vec3((uvw.x * half_width + (is_floor(n) ? half_width : 0.0)) /
+                              (2.0 * half_width),
+                          uvw.y, uvw.z);
+#else
+    vec3 light_uvw = uvw;
+#endif
     LpvCell v;
-    v.r = texture(acc_r, uvw);
-    v.g = texture(acc_g, uvw);
-    v.b = texture(acc_b, uvw);
-    v.m = texture(acc_m, uvw);
+    v.r = texture(acc_r, light_uvw);
+    v.g = texture(acc_g, light_uvw);
+    v.b = texture(acc_b, light_uvw);
+    v.m = texture(acc_m, light_uvw);
     bool mask = (lpv.dims.w & LPV_FLAG_EMITTER_MASK) != 0u;
     vec3 e = cell_irradiance(v, n, mask);
 #ifdef LPV_BOUNCES

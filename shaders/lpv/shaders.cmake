@@ -18,11 +18,13 @@ foreach(emission "" ".emission")
     engine_add_shader(lpv/inject_rsm.comp VARIANT float.translucency${emission} DEFINES LPV_TRANSLUCENCY=1 ${emission_define})
     engine_add_shader(lpv/inject_rsm.comp VARIANT int.translucency${emission} DEFINES INTEGER_ATOMICS=1 LPV_TRANSLUCENCY=1 ${emission_define})
 endforeach()
-# The resolve's builds: every combination of half resolution, the sky light, more bounces and
-# damping (resolve.comp says why they are builds, not branches), named in that order.
+# The resolve's builds: every combination of half resolution, the sky light, more bounces,
+# damping and the floors' volumes (resolve.comp says why they are builds, not branches), named
+# in that order.
 # Build `mask` has option k when bit k of it is set.
-set(resolve_options half:LPV_RESOLVE_HALF sky:LPV_SKY bounces:LPV_BOUNCES damping:LPV_DAMPING)
-foreach(mask RANGE 15)
+set(resolve_options half:LPV_RESOLVE_HALF sky:LPV_SKY bounces:LPV_BOUNCES damping:LPV_DAMPING
+    floor:LPV_FLOOR)
+foreach(mask RANGE 31)
     set(parts "")
     set(defines "")
     set(bit 1)

@@ -371,7 +371,8 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixelWithAndWithoutTheEmitterM
     // back accumulation at each pixel's position and normal (and the albedo, like resolve.comp),
     // with the emitter mask on (the default) and off. The GPU filters the volumes in hardware,
     // with trilinear weights quantized to its sub-texel precision (8 bits on lavapipe): ~0.4 %
-    // of a pixel's light; stated 2 % + 1e-3 of the mean.
+    // of a pixel's light; stated 2 % + 1e-3 of the mean. The floor's pixels read the floors'
+    // volumes (Settings::floor_volumes, lpv::shared::is_floor), read back beside them.
     const scene::Scene cornell = scene::cornell_box();
     double means[2] = {0, 0};
     for (const bool mask : {true, false}) {
@@ -382,11 +383,27 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixelWithAndWithoutTheEmitterM
         r.settings.lpv.emitter_mask = mask;
         r.render(cornell.cameras[0], cornell.lights[0],
                  {"indirect", "albedo", "normal", "depth", "lpv.accum.r", "lpv.accum.g",
-                  "lpv.accum.b", "lpv.accum.m", "lpv.gv", "lpv.gv.offset"});
+                  "lpv.accum.b", "lpv.accum.m", "lpv.floor.accum.r", "lpv.floor.accum.g",
+                  "lpv.floor.accum.b", "lpv.floor.accum.m", "lpv.gv", "lpv.gv.offset"});
         const lpv::CascadeGrid& cascade = r.lpv().cascades()[0];
         lpv::ShGrid acc(int(cascade.n), cascade.cell_size, cascade.origin);
+        lpv::ShGrid floor_acc(int(cascade.n), cascade.cell_size, cascade.origin);
         const char* names[4] = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b", "lpv.accum.m"};
-        for (int c = 0; c < 4; ++c) *acc.channels()[size_t(c)] = cells_of(r.readback(names[c]));
+        const char* floor_names[4] = {"lpv.floor.accum.r", "lpv.floor.accum.g", "lpv.floor.accum.b",
+                                      "lpv.floor.accum.m"};
+        for (int c = 0; c < 4; ++c) {
+            *acc.channels()[size_t(c)] = cells_of(r.readback(names[c]));
+            *floor_acc.channels()[size_t(c)] = cells_of(r.readback(floor_names[c]));
+        }
+        // The floors' volumes hold less light than the whole: the sunlit floor's is not in them.
+        double all_dc = 0.0, floor_dc = 0.0;
+        for (size_t i = 0; i < acc.g.size(); ++i) {
+            all_dc += acc.g[i].x;
+            floor_dc += floor_acc.g[i].x;
+        }
+        EXPECT_GT(floor_dc, 0.0);
+        EXPECT_LT(floor_dc, 0.9 * all_dc);
+        size_t floor_pixels = 0;
         lpv::GvGrid gv(int(cascade.n), cascade.cell_size, cascade.origin);
         gv.coverage = cells_of(r.readback("lpv.gv"));
         gv.offset = cells_of(r.readback("lpv.gv.offset"));
@@ -407,8 +424,11 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixelWithAndWithoutTheEmitterM
                 if (std::min({border.x, border.y, border.z}) < 1.0f) continue;  // outside
                 const glm::vec3 n = glm::normalize(
                     glm::vec3(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]));
+                const bool is_floor = lpv::shared::is_floor(n);
+                floor_pixels += is_floor;
                 const glm::vec3 irradiance =
-                    lpv::resolve(acc, gv, p, n, mask) * r.lpv().volume_scale();
+                    lpv::resolve(is_floor ? floor_acc : acc, gv, p, n, mask) *
+                    r.lpv().volume_scale();
                 const float* a = albedo.at(x, y);
                 for (int c = 0; c < 3; ++c)
                     e[c] = a[c] * (1.0f - a[3]) * lpv::shared::LPV_INV_PI * irradiance[c];
@@ -432,6 +452,7 @@ TEST_F(Gi, TheResolveMatchesTheCpuReferenceAtEveryPixelWithAndWithoutTheEmitterM
             "over, %zu lit\n",
             mask ? "on" : "off", worst, bad, lit);
         EXPECT_GT(lit, 10000u) << mask;
+        EXPECT_GT(floor_pixels, 1000u) << mask;
         EXPECT_EQ(bad, 0u) << mask;
         means[mask ? 0 : 1] = scale;
     }

@@ -33,11 +33,14 @@ const std::vector<std::string> kSh = {"lpv.injected.r", "lpv.injected.g", "lpv.i
                                       "lpv.injected.m"};
 const std::vector<std::string> kAccum = {"lpv.accum.r", "lpv.accum.g", "lpv.accum.b",
                                          "lpv.accum.m"};
+const std::vector<std::string> kFloor = {"lpv.floor.accum.r", "lpv.floor.accum.g",
+                                         "lpv.floor.accum.b", "lpv.floor.accum.m"};
 const std::string kGv = "lpv.gv";
 
-// R, G, B and the emitter mask of the injected and accumulated light, and the GV.
+// R, G, B and the emitter mask of the injected and accumulated light, the GV, and the floors'
+// accumulated light (Settings::floor_volumes, on by default).
 struct Frame {
-    std::vector<glm::vec4> sh[4], gv, accum[4];
+    std::vector<glm::vec4> sh[4], gv, accum[4], floor[4];
 };
 
 std::vector<glm::vec4> cells(const rg::ImageReadback& rb) {
@@ -51,11 +54,14 @@ Frame render(samples::Renderer& r, const scene::Scene& s) {
     std::vector<std::string> capture = kSh;
     capture.push_back(kGv);
     capture.insert(capture.end(), kAccum.begin(), kAccum.end());
+    const bool floor = r.settings.lpv.floor_volumes;
+    if (floor) capture.insert(capture.end(), kFloor.begin(), kFloor.end());
     r.render(s.cameras[0], s.lights[0], capture);
     Frame f;
     for (int c = 0; c < 4; ++c) {
         f.sh[c] = cells(r.readback(kSh[c]));
         f.accum[c] = cells(r.readback(kAccum[c]));
+        if (floor) f.floor[c] = cells(r.readback(kFloor[c]));
     }
     f.gv = cells(r.readback(kGv));
     return f;
@@ -523,10 +529,44 @@ TEST_F(Injection, GraphicsVariantsLightTheCornellBoxLikeCompute) {
     for (const std::string variant : {"graphics-gather", "graphics-scatter"}) {
         const Frame graphics = render(r, cornell, variant);
         const double error = relative_error(graphics.accum, compute.accum, 4);
-        std::printf("%s vs compute-gather, %u propagations: accumulation relative error %.3g\n",
-                    variant.c_str(), r.settings.lpv.propagations, error);
+        // The floors' volumes too: their injection leaves out the VPLs facing up in both.
+        const double floor = relative_error(graphics.floor, compute.floor, 4);
+        std::printf(
+            "%s vs compute-gather, %u propagations: accumulation relative error %.3g, the "
+            "floors' %.3g\n",
+            variant.c_str(), r.settings.lpv.propagations, error, floor);
         EXPECT_LT(error, 1e-4) << variant;
+        EXPECT_LT(floor, 1e-4) << variant;
     }
+}
+
+TEST_F(Injection, TheFloorsVolumesHoldTheLightOfEveryEmitterButThoseFacingUp) {
+    // Settings::floor_volumes: in the Cornell box, whose sunlit floor patch is most of its
+    // VPLs' flux, the floors' volumes hold no light of an emitter facing up: every cell's mask
+    // (sum of flux x normal, flux) has its y at most half its flux (lpv_math.h, faces_up), where
+    // the whole light's floor cells have nearly all of it up; and they hold the walls' light.
+    const scene::Scene cornell = scene::cornell_box();
+    samples::Renderer r(context(), cornell);
+    small_frame(r, lpv::VolumeFormat::Float32);
+    const Frame f = render(r, cornell);
+    double all = 0.0, floor = 0.0, up_cells = 0.0;
+    for (size_t i = 0; i < f.accum[3].size(); ++i) {
+        const glm::vec4 m = f.accum[3][i], fm = f.floor[3][i];
+        all += m.w;
+        floor += fm.w;
+        EXPECT_LE(fm.y, 0.5f * fm.w + 1e-6f) << "cell " << i;
+        up_cells += m.y > 0.9f * m.w && m.w > 0.0f;
+    }
+    std::printf(
+        "the floors' volumes hold %.3f of the whole light's flux; %.0f cells of it face up\n",
+        floor / all, up_cells);
+    EXPECT_GT(up_cells, 100.0);
+    EXPECT_GT(floor, 0.01 * all);
+    EXPECT_LT(floor, 0.9 * all);
+    // Off, none are built.
+    r.settings.lpv.floor_volumes = false;
+    r.render(cornell.cameras[0], cornell.lights[0]);
+    for (const auto& t : r.timings()) EXPECT_EQ(t.name.find("floor"), std::string::npos) << t.name;
 }
 
 // Cascade c of a volume of `count` cascades side by side along X, as one n^3 cascade.

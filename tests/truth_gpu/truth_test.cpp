@@ -193,17 +193,25 @@ TEST_F(Truth, TheSecondBounceCarriesTheEnergyCyclesGivesIt) {
     }
 }
 
-TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyGoalToo) {
+TEST_F(Truth, TheSharedCornellBoxIsWithinTheEnergyCorrelationAndSunlitGoalsToo) {
     const auto folder = shared_scene("blender-cornell-sun");  // fails where CI is set
     if (folder.empty()) GTEST_SKIP() << "../shared/scenes/blender-cornell-sun is not present";
     const truth::TruthScene t = truth::load_shared_scene(folder);
     const scene::Scene s = scene::load_gltf(t.gltf);
     const Loaded l{t, s};
     const truth::Score sc = truth::score(render(l), t);
-    std::printf("shared cornell: energy %.3f, correlation %.3f\n", sc.energy, sc.correlation);
-    EXPECT_GE(sc.energy, 0.8);  // measured 0.95
+    std::printf("shared cornell: energy %.3f, correlation %.3f, sunlit %.3f, shadowed %.3f\n",
+                sc.energy, sc.correlation, sc.sunlit.ratio(), sc.shadowed.ratio());
+    EXPECT_GE(sc.energy, 0.8);  // measured 0.94
     EXPECT_LE(sc.energy, 1.25);
-    EXPECT_GE(sc.correlation, 0.8);  // measured 0.88
+    EXPECT_GE(sc.correlation, 0.8);  // measured 0.89
+    // Its sunlit floor patch beside the sunlit side of the tall block: 0.83 with the floors'
+    // volumes (Settings::floor_volumes), 0.67 without, where the block's light was masked off
+    // the floor with the floor's own.
+    EXPECT_GE(sc.sunlit.ratio(), 0.75);
+    EXPECT_LE(sc.sunlit.ratio(), 1.33);
+    EXPECT_GE(sc.shadowed.ratio(), 0.75);  // measured 0.96
+    EXPECT_LE(sc.shadowed.ratio(), 1.33);
 }
 
 TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
@@ -218,11 +226,11 @@ TEST_F(Truth, PerPixelCorrelationMeetsTheGoal) {
 
 TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFallShort) {
     // Goal: ours / truth within 0.75-1.33 on sunlit and on shadowed pixels, each. It holds for
-    // the courtyard (measured 0.95 and 0.96) and the town (1.16, 1.19), and on the shadowed
-    // pixels everywhere. Sunlit pixels that are floors facing the sky, whose truth comes from
-    // the few sunlit walls beside them, get less: their cells' light comes mostly from
-    // themselves, and the emitter mask that keeps a floor from lighting itself also dims the
-    // walls' light there (measured: the Cornell box's sunlit floor 0.20, the plaza's 0.56).
+    // the courtyard (measured 1.06 and 0.89) and the town (1.13, 1.17), the shared Cornell box
+    // (TheSharedCornellBox...), and on the shadowed pixels everywhere. Short: the Cornell box's
+    // sunlit floor (0.20), whose truth is the light of sunlit slivers of the blocks that no RSM
+    // resolves, and the plaza's (0.61), lit by walls farther away than 16 steps carry light
+    // (tests/truth/README.md, "What holds the sunlit row back").
     for (const char* name : {"courtyard", "town"}) {
         const truth::Score s = score(name);
         EXPECT_GE(s.sunlit.ratio(), 0.75) << name;
@@ -234,7 +242,7 @@ TEST_F(Truth, SunlitAndShadowedRatiosAreWithinTheGoalOutdoorsButSunlitFloorsFall
         EXPECT_LE(s.shadowed.ratio(), 1.33) << name;
     }
     EXPECT_NEAR(score("cornell").sunlit.ratio(), 0.20, 0.1);
-    EXPECT_NEAR(score("plaza").sunlit.ratio(), 0.52, 0.15);
+    EXPECT_NEAR(score("plaza").sunlit.ratio(), 0.61, 0.15);
 }
 
 TEST_F(Truth, TheThinDividersDarkFaceStaysDark) {

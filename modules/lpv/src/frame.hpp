@@ -61,12 +61,14 @@ struct Frame {
                    (settings.translucency ? 2u : 1u) +
                uint32_t(uniforms.emission.x);
     }
-    // The volumes a frame keeps for reuse: the accumulation's four, the geometry volume and its
+    // The volumes a frame keeps for reuse: the accumulation's four (and the floors', where they
+    // are on), the geometry volume and its
     // blockers' positions (the resolve's interpolation and the glossy march read them), the sky
     // light's and the fog's march source (the sun's visibility with the light's DC), and the
     // later bounces' four, where they are on.
     std::vector<std::string> kept_volumes() const {
         std::vector<std::string> v(names.accum.begin(), names.accum.end());
+        if (settings.floor_volumes) v.insert(v.end(), names.floor.begin(), names.floor.end());
         v.push_back(names.gv);
         v.push_back(names.gv_offset);
         if (settings.sky_light) v.push_back(names.sky);

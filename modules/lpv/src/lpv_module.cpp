@@ -46,6 +46,7 @@ Names::Names(std::string_view name) : instance(name) {
         injected[size_t(i)] = (*this)(std::string("injected.") + c);
         accum[size_t(i)] = (*this)(std::string("accum.") + c);
         bounces[size_t(i)] = (*this)(std::string("bounces.") + c);
+        floor[size_t(i)] = (*this)(std::string("floor.accum.") + c);
     }
 }
 
@@ -271,7 +272,11 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
         const std::string what = std::string("inject.") + to_string(i);
         registry.add_node(
             {n(what), rsm, volumes,
-             [this, i, what](RenderGraph& g) { add_injection(g, frame_for_setup(what), i); },
+             [this, i, what](RenderGraph& g) {
+                 const FramePtr f = frame_for_setup(what);
+                 add_injection(g, f, i);
+                 if (f->settings.floor_volumes) add_vpl_injection(g, floor_frame(f), i);
+             },
              i == Injection::Compute
                  ? "the RSM merged into VPLs (Settings::rsm_supersample), and those into the "
                    "volumes with compute atomics"
@@ -295,6 +300,12 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
                            [this, p, what](RenderGraph& g) {
                                const FramePtr f = frame_for_setup(what);
                                add_propagation(g, f, p);
+                               // Where the injection's node injected the floors' volumes
+                               // (a graph given its own injected light has none).
+                               if (f->settings.floor_volumes &&
+                                   g.blackboard().has(floor_frame(f)->names.injected[0])) {
+                                   add_floor_propagation(g, f, p);
+                               }
                                if (f->settings.bounces > 1) add_bounces(g, f);
                            },
                            descriptions[int(p)]});
@@ -320,6 +331,10 @@ void LpvModule::add_injection(RenderGraph& graph, const FramePtr& f, Injection i
     // for it), the atrium's frame at 1024x600 took 340-370 ms against 240 (5 runs each); with
     // nothing merged but the voxelization put before the RSM, 320-355 ms.
     add_rsm_vpls(graph, f);
+    add_vpl_injection(graph, f, injection);
+}
+
+void LpvModule::add_vpl_injection(RenderGraph& graph, const FramePtr& f, Injection injection) {
     if (injection == Injection::Compute) {
         add_inject_compute(graph, f);
     } else {
@@ -394,6 +409,10 @@ eng::rg::ImageHandle LpvModule::add(RenderGraph& graph, const FrameInputs& input
         add_voxelize(graph, build);
         add_injection(graph, build, build->settings.injection);
         add_propagation(graph, build, build->settings.propagator);
+        if (f->settings.floor_volumes) {
+            add_vpl_injection(graph, floor_frame(build), build->settings.injection);
+            add_floor_propagation(graph, build, build->settings.propagator);
+        }
         if (f->settings.bounces > 1) add_bounces(graph, build);
         if (f->settings.sky_light) add_sky(graph, build);
         if (f->settings.fog > 0.0f) add_fog_volumes(graph, build);

@@ -50,7 +50,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
         ImageHandle bounces[kVolumeImages];  // Settings::bounces > 1
     };
     const bool half = f->settings.resolve == Resolve::Half, sky = f->settings.sky_light;
-    const bool bounces = f->settings.bounces > 1;
+    const bool bounces = f->settings.bounces > 1, floor = f->settings.floor_volumes;
     // At half resolution the upsampling writes its pixels two at a time into a buffer that a
     // third pass copies into the indirect layer (resolve_upsample.comp, LPV_UPSAMPLE_PACKED),
     // where the target can be a copy's destination: always our own; a host's imported target
@@ -69,6 +69,17 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
             "'{}.sky' (variant 'on') before the resolve",
             node, f->names.sky, instance_.stage);
     }
+    if (floor && !bb.has(f->names.floor[0])) {
+        eng::fail(
+            "{}: Settings::floor_volumes is on but '{}' is not on the blackboard; build the "
+            "injection and propagation stages (which build them) before the resolve, or turn "
+            "floor_volumes off",
+            node, f->names.floor[0]);
+    }
+    // The light the resolve reads: the accumulation, or with the floors' volumes both side by
+    // side (add_floor_combine).
+    const std::array<std::string, kVolumeImages> light =
+        floor ? add_floor_combine(graph, f) : f->names.accum;
     const Data& data = graph.add_multipass_node<Data>(
         node, eng::rg::NodeKind::Compute,
         packed ? 3
@@ -78,9 +89,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
             eng::rg::NodeBuilder b = node_builder.pass(0);
             d.normal = b.read(bb.image(io.normal));
             d.depth = b.read(bb.image(io.depth));
-            for (int i = 0; i < kVolumeImages; ++i) {
-                d.acc[i] = b.read(bb.image(f->names.accum[size_t(i)]));
-            }
+            for (int i = 0; i < kVolumeImages; ++i) d.acc[i] = b.read(bb.image(light[size_t(i)]));
             d.gv = b.read(bb.image(f->names.gv));
             d.gv_offset = b.read(bb.image(f->names.gv_offset));
             if (sky) d.sky = b.read(bb.image(f->names.sky));
@@ -89,6 +98,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                     d.bounces[i] = b.read(bb.image(f->names.bounces[size_t(i)]));
                 }
             }
+
             if (half) {
                 const uint32_t w = (r.width + 1) / 2, h = (r.height + 1) / 2;
                 d.half_samples = b.write(b.create_image(
@@ -117,13 +127,15 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                 d.out = b.write(out);
             }
         },
-        [this, f, r, half, sky, bounces, packed, packed_width, packed_height](
+        [this, f, r, half, sky, bounces, floor, packed, packed_width, packed_height](
             const Data& d, eng::rg::NodeContext& ctx) {
             const auto uniforms = ctx.uniform(f->uniforms);
-            // Damping and the sky light are builds of their own (resolve.comp says why).
+            // Damping, the sky light, the bounces and the floors' volumes are builds of their
+            // own (resolve.comp says why).
             const std::string shader = std::string("lpv/resolve") + (half ? ".half" : "") +
                                        (sky ? ".sky" : "") + (bounces ? ".bounces" : "") +
-                                       (f->settings.damping ? ".damping" : "") + ".comp";
+                                       (f->settings.damping ? ".damping" : "") +
+                                       (floor ? ".floor" : "") + ".comp";
             const VkSampler point = point_.handle(), linear = linear_.handle();
             // The volumes' pass: at every pixel, or at one of every 2x2 block into the samples.
             std::vector<eng::rg::Binding> volumes{
@@ -139,6 +151,7 @@ void LpvModule::add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f) {
                     volumes.push_back({10 + i, d.bounces[i], linear});
                 }
             }
+
             const std::vector<eng::rg::Binding> upsample = upsample_bindings(
                 uniforms, point, d.albedo, d.normal, d.depth, d.half_samples,
                 packed ? eng::rg::Binding{8, d.packed} : eng::rg::Binding{8, d.out});

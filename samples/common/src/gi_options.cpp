@@ -83,6 +83,11 @@ void add_gi_options(Cli& cli, RenderSettings& r) {
         "--emitter-mask", "on|off",
         "leave out light from emitters facing the receiver's way (no self-lighting) [on]",
         [&](const std::string& v) { r.lpv.emitter_mask = Cli::to_bool("--emitter-mask", v); });
+    cli.option(
+        "--floor-volumes", "on|off",
+        "floors read light volumes without the emitters that face up, so that a floor's "
+        "own sunlit patch does not mask the light of the walls beside it [on]",
+        [&](const std::string& v) { r.lpv.floor_volumes = Cli::to_bool("--floor-volumes", v); });
     cli.option("--reuse", "on|off",
                "GI updated only when needed: reuse the last volumes while the sun, the geometry, "
                "the settings that shape the volumes and the cascades' placement stay the same [on]",

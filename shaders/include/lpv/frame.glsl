@@ -14,6 +14,7 @@
 #define LPV_FLAG_EMITTER_MASK 8u          // lpv_math.h: masked_irradiance
 #define LPV_FLAG_REVERSED_DEPTH 16u       // the G-buffer depth is reversed-Z (resolve)
 #define LPV_FLAG_DIRECTION_PRESERVING 32u // lpv_math.h: LPV_PROPAGATION_*
+#define LPV_FLAG_FLOOR_VOLUMES 64u        // the floors' volumes' injection (inject_point.glsl)
 
 struct LpvCascade {
     vec4 origin_cell;        // xyz: world min corner, w: cell size

@@ -45,8 +45,10 @@ int lpv_inject_points() {
 
 // The VPL at p of unit normal n and flux F (W, relative to the volume scale) in cascade c: the
 // cell containing p + s/2 n, carrying sh_cos(n) F / (pi s^2) and its emitter mask. False where it
-// falls outside the cascade or carries nothing.
+// falls outside the cascade or carries nothing, or faces up in the floors' volumes.
 bool lpv_vpl_point(int c, vec3 p, vec3 n, vec3 flux, out InjectedPoint point) {
+    // The floors' volumes (Settings::floor_volumes) hold no emitter facing up.
+    if ((lpv.dims.w & LPV_FLAG_FLOOR_VOLUMES) != 0u && faces_up(n)) return false;
     vec3 origin = lpv.cascade[c].origin_cell.xyz;
     float s = lpv.cascade[c].origin_cell.w;
     // The volumes hold intensity per unit of the cell's cross-section (lpv_math.h, units).

@@ -374,6 +374,20 @@ LPV_FN float luminance_of(vec3 rgb) {
     return 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z;
 }
 
+// The floors' volumes (lpv::Settings::floor_volumes): every emitter's light but that of those
+// facing up, a normal's y over half its length (a merged VPL's mean normal is shorter than 1),
+// which a floor cannot receive and whose mask, where they share cells with a wall's, took the
+// wall's light from the floor too. A receiver reads them instead of the whole light where it is a
+// floor: its unit normal within 45 degrees of up (is_floor; between 45 and 60 degrees a surface
+// can still receive some of the light of emitters facing up). The choice is a step, not a
+// blend: the resolve reads one set or the other per pixel, at the cost of one.
+LPV_FN bool faces_up(vec3 n) {
+    return n.y > 0.5f * length(n);
+}
+LPV_FN bool is_floor(vec3 n) {
+    return n.y > 0.70710678f;
+}
+
 // The mask of a VPL of luminance flux `flux` and unit normal n.
 LPV_FN vec4 vpl_mask(vec3 n, float flux) {
     return vec4(n * flux, flux);

@@ -98,6 +98,9 @@ struct Names {
     // Settings::bounces > 1: the accumulated light of the bounces after the first, apart from
     // it, so that the resolve masks each with its own emitters (lpv_math.h, masked_irradiance).
     std::array<std::string, 4> bounces;
+    // Settings::floor_volumes: the accumulated light of every emitter but those facing up, which
+    // the floors read (the "<instance>.floor" propagation's accumulation).
+    std::array<std::string, 4> floor;
     std::string sky;  // the sky light's volume (Settings::sky_light)
     // The fog's march source (Settings::fog): the accumulated light's DC coefficients and the
     // sun's visibility from every cell.
@@ -248,7 +251,9 @@ private:
     void add_propagate_compute_scatter(eng::rg::RenderGraph& graph, const FramePtr& f, bool slots);
     void add_propagate_graphics_gather(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_propagate_graphics_scatter(eng::rg::RenderGraph& graph, const FramePtr& f);
+    // The VPLs' merge (add_rsm_vpls) and their injection (add_vpl_injection).
     void add_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
+    void add_vpl_injection(eng::rg::RenderGraph& graph, const FramePtr& f, Injection injection);
     void add_propagation(eng::rg::RenderGraph& graph, const FramePtr& f, Propagator propagator);
     void add_sky(eng::rg::RenderGraph& graph, const FramePtr& f);
     // lpv.fog.source (Settings::fog), with the volumes.
@@ -256,6 +261,14 @@ private:
     void add_resolve(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_glossy(eng::rg::RenderGraph& graph, const FramePtr& f);
     void add_bounces(eng::rg::RenderGraph& graph, const FramePtr& f);
+    // Settings::floor_volumes (node_floor.cpp): the frame of the floors' volumes, whose
+    // injection (add_vpl_injection) leaves out the emitters facing up; their propagation into
+    // Names::floor; and the images the resolve reads, the whole light and the floors' side by
+    // side along X (their blackboard names).
+    static FramePtr floor_frame(const FramePtr& f);
+    void add_floor_propagation(eng::rg::RenderGraph& graph, const FramePtr& f,
+                               Propagator propagator);
+    std::array<std::string, 4> add_floor_combine(eng::rg::RenderGraph& graph, const FramePtr& f);
     // A graphics node on a device without what it needs: a named error.
     void require_features(const std::string& node,
                           std::initializer_list<eng::vk::Feature> features) const;

@@ -12,6 +12,8 @@ inline constexpr uint32_t kFlagPencil = 4u;
 inline constexpr uint32_t kFlagEmitterMask = 8u;
 inline constexpr uint32_t kFlagReversedDepth = 16u;        // the G-buffer depth is reversed-Z
 inline constexpr uint32_t kFlagDirectionPreserving = 32u;  // lpv_math.h: LPV_PROPAGATION_*
+// The injection of the floors' volumes (Settings::floor_volumes): emitters facing up left out.
+inline constexpr uint32_t kFlagFloorVolumes = 64u;
 
 struct CascadeUniform {
     glm::vec4 origin_cell{0.0f};  // xyz: min corner, w: cell size
