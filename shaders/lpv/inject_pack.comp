@@ -26,6 +26,16 @@ float value(int at) {
 void main() {
     ivec3 t = ivec3(gl_GlobalInvocationID);
     if (t.x >= lpv_n() * lpv_cascades() || t.y >= lpv_n() || t.z >= lpv_n()) return;
+    // Nothing is injected beyond the propagation box (every VPL lies in the scene, and its cell
+    // within half a cell of it): zero there without reading the sums (most of a cascade's cells
+    // in a scene smaller than it; the propagation's partial tiles still read them).
+    if (!lpv_propagates(lpv_cascade_of(t), lpv_cell_of(t))) {
+        imageStore(out_r, t, vec4(0.0));
+        imageStore(out_g, t, vec4(0.0));
+        imageStore(out_b, t, vec4(0.0));
+        imageStore(out_m, t, vec4(0.0));
+        return;
+    }
     int i = lpv_index(lpv_cascade_of(t), lpv_cell_of(t));
     vec4 r, g, b, m;
     for (int k = 0; k < 4; ++k) {
