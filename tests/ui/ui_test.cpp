@@ -57,21 +57,15 @@ TEST_F(Ui, EverySettingAndExtensionHasAControlAndEveryNodeAGraph) {
     samples::RenderSettings s;
     s.lpv.sky_light = true;  // its radiance shows with it
     frame(s);
-    for (const char* label : {"sun elevation",     "sun azimuth",
-                              "exposure",          "GI on",
-                              "variant",           "injection",
-                              "propagator",        "propagation",
-                              "cascades",          "grid",
-                              "propagations",      "RSM size",
-                              "RSM supersampling", "cell size",
-                              "GI intensity",      "occlusion",
-                              "emitter mask",      "damping",
-                              "reuse volumes",     "half-res resolve",
-                              "f32 volumes",       "sky light",
-                              "sky radiance",      "fog (1/m)",
-                              "bounces",           "glossy reflections",
-                              "translucency",      "lpv.rsm",
-                              "lpv.resolve"}) {
+    for (const char* label :
+         {"sun elevation",     "sun azimuth", "exposure",           "GI on",
+          "variant",           "injection",   "propagator",         "propagation",
+          "cascades",          "grid",        "propagations",       "RSM size",
+          "RSM supersampling", "cell size",   "GI intensity",       "occlusion",
+          "emitter mask",      "damping",     "floor volumes",      "reuse volumes",
+          "half-res resolve",  "f32 volumes", "sky light",          "sky radiance",
+          "fog (1/m)",         "bounces",     "glossy reflections", "translucency",
+          "lpv.rsm",           "lpv.resolve"}) {
         ASSERT_TRUE(layout_.count(label)) << label;
         const glm::vec4 r = layout_.at(label);
         EXPECT_GT(r.z, r.x) << label;

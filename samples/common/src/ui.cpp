@@ -168,6 +168,8 @@ bool settings_window(RenderSettings& s, UiControls& c, const TimingHistory& hist
         ui.checkbox("emitter mask", gi.emitter_mask);
         ImGui::SameLine();
         ui.checkbox("damping", gi.damping);
+        ImGui::SameLine();
+        ui.checkbox("floor volumes", gi.floor_volumes);
         ui.checkbox("reuse volumes", gi.reuse);
         ImGui::SameLine();
         bool half = gi.resolve == lpv::Resolve::Half, f32 = gi.format == lpv::VolumeFormat::Float32;
