@@ -303,7 +303,7 @@ void LpvModule::register_nodes(eng::mod::Registry& registry) {
                                // Where the injection's node injected the floors' volumes
                                // (a graph given its own injected light has none).
                                if (f->settings.floor_volumes &&
-                                   g.blackboard().has(floor_frame(f)->names.injected[0])) {
+                                   g.blackboard().has(floor_names(f->names).injected[0])) {
                                    add_floor_propagation(g, f, p);
                                }
                                if (f->settings.bounces > 1) add_bounces(g, f);

@@ -12,15 +12,20 @@
 
 namespace lpv {
 
-LpvModule::FramePtr LpvModule::floor_frame(const FramePtr& f) {
-    auto floor = std::make_shared<Frame>(*f);
-    floor->names = Names(f->names.instance + ".floor");
+Names LpvModule::floor_names(const Names& frame) {
+    Names floor(frame.instance + ".floor");
     for (std::string Names::*shared :
          {&Names::rsm_flux, &Names::rsm_normal, &Names::rsm_depth, &Names::rsm_transmitted,
           &Names::vpl_flux, &Names::vpl_normal, &Names::vpl_depth, &Names::vpl_transmitted,
           &Names::gv, &Names::gv_offset}) {
-        floor->names.*shared = f->names.*shared;
+        floor.*shared = frame.*shared;
     }
+    return floor;
+}
+
+LpvModule::FramePtr LpvModule::floor_frame(const FramePtr& f) {
+    auto floor = std::make_shared<Frame>(*f);
+    floor->names = floor_names(f->names);
     floor->uniforms.dims.w |= kFlagFloorVolumes;
     return floor;
 }

@@ -265,6 +265,7 @@ private:
     // injection (add_vpl_injection) leaves out the emitters facing up; their propagation into
     // Names::floor; and the images the resolve reads, the whole light and the floors' side by
     // side along X (their blackboard names).
+    static Names floor_names(const Names& frame);  // the frame's VPLs and GV, its own volumes
     static FramePtr floor_frame(const FramePtr& f);
     void add_floor_propagation(eng::rg::RenderGraph& graph, const FramePtr& f,
                                Propagator propagator);
